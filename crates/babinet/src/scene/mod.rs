@@ -1,0 +1,60 @@
+//! Scenes: the loaded description (shapes, BSDFs, emitters, sensors, integrator settings) and the
+//! render-ready `Scene` with its acceleration structure.
+
+pub mod mitsuba;
+
+use crate::emitters::Emitter;
+use crate::error::Location;
+use crate::geometry::TriangleMesh;
+use crate::optics::bsdf::Bsdf;
+use crate::sensors::SensorDesc;
+use std::path::PathBuf;
+
+/// One shape, already tessellated and in world space.
+#[derive(Debug, Clone)]
+pub struct Shape {
+    /// The XML `id` (or a generated `"shape_<n>"` when absent); later issues attach sensors and
+    /// materials by id.
+    pub id: String,
+    pub mesh: TriangleMesh,
+    /// Index into `SceneDescription::bsdfs`.
+    pub bsdf: usize,
+    /// Index into `SceneDescription::emitters` if the shape is an area light.
+    pub emitter: Option<usize>,
+    /// Where the shape was declared.
+    pub source: Location,
+}
+
+#[derive(Debug, Clone)]
+pub struct NamedBsdf {
+    pub id: Option<String>,
+    pub bsdf: Bsdf,
+}
+
+/// Path-tracer settings (Mitsuba `path`).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct IntegratorDesc {
+    /// Longest path in segments; −1 = unbounded (Mitsuba's convention; 1 = emitters seen directly).
+    pub max_depth: i32,
+    /// Depth from which Russian roulette starts (Mitsuba default 5).
+    pub rr_depth: u32,
+    pub hide_emitters: bool,
+}
+
+impl Default for IntegratorDesc {
+    fn default() -> Self {
+        IntegratorDesc { max_depth: -1, rr_depth: 5, hide_emitters: false }
+    }
+}
+
+/// Everything a scene file declares.
+#[derive(Debug, Clone, Default)]
+pub struct SceneDescription {
+    pub shapes: Vec<Shape>,
+    pub bsdfs: Vec<NamedBsdf>,
+    pub emitters: Vec<Emitter>,
+    pub sensors: Vec<SensorDesc>,
+    pub integrator: IntegratorDesc,
+    /// The top-level scene file.
+    pub source: PathBuf,
+}
