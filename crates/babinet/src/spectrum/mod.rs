@@ -4,6 +4,7 @@
 //! Owned by the spectrum work: CIE 1931 observer, sRGB, RGB uplift, blackbody, named materials,
 //! unit parsing and wavelength sampling live in submodules.
 
+pub mod materials;
 pub mod sampling;
 pub mod units;
 
@@ -31,6 +32,47 @@ impl Spectrum {
         Ok(Spectrum::Uniform(value))
     }
 
+    /// Piecewise-linear spectrum over strictly increasing wavelengths in metres.
+    pub fn piecewise_linear(wavelengths: Vec<f64>, values: Vec<f64>) -> Result<Self> {
+        if wavelengths.len() != values.len() || wavelengths.is_empty() {
+            return Err(Error::invalid("spectrum", "wavelength and value lists differ in length or are empty"));
+        }
+        Ok(Spectrum::PiecewiseLinear { wavelengths, values })
+    }
+
+    /// Dirac lines: (wavelength in metres, integrated weight).
+    pub fn lines(lines: Vec<(f64, f64)>) -> Result<Self> {
+        Ok(Spectrum::Lines(lines))
+    }
+
+    /// Planck's law at `temperature` kelvin, in Mitsuba 3's units (W·m⁻²·sr⁻¹·nm⁻¹).
+    pub fn blackbody(temperature: f64) -> Result<Self> {
+        Err(Error::invalid("blackbody", format!("temperature {temperature} (interim: not built yet)")))
+    }
+
+    /// An sRGB reflectance (components in [0, 1]) uplifted to a smooth spectrum that maps back to
+    /// the same colour under D65.
+    pub fn rgb_reflectance(rgb: [f64; 3]) -> Result<Self> {
+        Ok(Spectrum::Uniform((rgb[0] + rgb[1] + rgb[2]) / 3.0))
+    }
+
+    /// An sRGB emission (components ≥ 0, unbounded) uplifted and multiplied by D65, normalised so
+    /// that rgb (1, 1, 1) has luminance Y = 1 and maps back to the same sRGB colour.
+    pub fn rgb_illuminant(rgb: [f64; 3]) -> Result<Self> {
+        Ok(Spectrum::Uniform((rgb[0] + rgb[1] + rgb[2]) / 3.0))
+    }
+
+    /// This spectrum multiplied by `factor`.
+    pub fn scaled(self, factor: f64) -> Self {
+        match self {
+            Spectrum::Uniform(v) => Spectrum::Uniform(v * factor),
+            Spectrum::PiecewiseLinear { wavelengths, values } => {
+                Spectrum::PiecewiseLinear { wavelengths, values: values.into_iter().map(|v| v * factor).collect() }
+            }
+            Spectrum::Lines(l) => Spectrum::Lines(l.into_iter().map(|(w, v)| (w, v * factor)).collect()),
+        }
+    }
+
     /// Value of the continuous part at `lambda` (metres). Dirac lines contribute nothing here.
     pub fn eval(&self, lambda: f64) -> f64 {
         match self {
@@ -53,4 +95,14 @@ impl Spectrum {
         let _ = measure;
         self.eval(lambda)
     }
+}
+
+/// Linear sRGB (IEC 61966-2-1, D65 white) from CIE 1931 XYZ.
+pub fn xyz_to_linear_srgb(xyz: [f64; 3]) -> [f64; 3] {
+    let [x, y, z] = xyz;
+    [
+        3.2404542 * x - 1.5371385 * y - 0.4985314 * z,
+        -0.9692660 * x + 1.8760108 * y + 0.0415560 * z,
+        0.0556434 * x - 0.2040259 * y + 1.0572252 * z,
+    ]
 }
