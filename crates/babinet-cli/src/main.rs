@@ -1,1 +1,40 @@
-fn main() {}
+//! `babinet` — command-line interface of the babinet wave-optical path tracer.
+
+mod render_cmd;
+
+use clap::{Parser, Subcommand};
+use std::process::ExitCode;
+
+/// babinet: a spectral, wave-optical path tracer (free-space diffraction, Gaussian beams, radio).
+///
+/// Scenes are Mitsuba 3 XML files (see docs/scene-format.md). Examples:
+///
+///   babinet render scenes/cornell-box/cornell-box.xml -o out/
+///
+///   babinet render scene.xml -o out/ -D spp=64 --seed 7 --threads 2
+#[derive(Parser, Debug)]
+#[command(name = "babinet", version, about, long_about, verbatim_doc_comment)]
+struct Cli {
+    #[command(subcommand)]
+    command: Command,
+}
+
+#[derive(Subcommand, Debug)]
+enum Command {
+    /// Render every sensor of a scene to EXR (linear), PNG (sRGB) and NPY (float64) files.
+    Render(render_cmd::RenderArgs),
+}
+
+fn main() -> ExitCode {
+    let cli = Cli::parse();
+    let result = match cli.command {
+        Command::Render(args) => render_cmd::run(args),
+    };
+    match result {
+        Ok(code) => code,
+        Err(e) => {
+            eprintln!("error: {e:#}");
+            ExitCode::FAILURE
+        }
+    }
+}

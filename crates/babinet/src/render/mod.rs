@@ -1,1 +1,141 @@
-//! render
+//! Render jobs: progressive passes over the image, rows in parallel (rayon), a counter-based
+//! random stream per (pixel, sample) so the result is bitwise identical for any thread count, and
+//! cooperative cancellation (Ctrl-C) that keeps every completed sample.
+
+use crate::error::{Error, Result};
+use crate::film::Film;
+use crate::integrators::path::RayCount;
+use crate::integrators::{PathIntegrator, PathVertex};
+use crate::rng::SampleStream;
+use crate::scene::Scene;
+use crate::sensors::PerspectiveCamera;
+use crate::spectrum::WavelengthSampler;
+use rayon::prelude::*;
+use std::sync::atomic::{AtomicBool, AtomicU64, Ordering};
+use std::time::Instant;
+
+/// Number of progressive passes a render is split into (finer passes react faster to Ctrl-C and
+/// give smoother progress; each pass renders every pixel).
+const TARGET_PASSES: u32 = 32;
+
+#[derive(Debug, Clone, Default)]
+pub struct RenderOptions {
+    /// Samples per pixel; `None` = the scene's sampler `sample_count`.
+    pub spp: Option<u32>,
+    /// Seed; `None` = the scene's sampler `seed`.
+    pub seed: Option<u64>,
+    /// Worker threads; 0 = all cores.
+    pub threads: usize,
+    /// Index of the first sample: a render of samples [first, first + spp) can be merged with
+    /// other ranges into exactly the film a single render of all of them gives.
+    pub first_sample: u64,
+}
+
+#[derive(Debug, Clone, Copy, Default, PartialEq)]
+pub struct RenderStats {
+    pub seconds: f64,
+    /// Camera samples taken (pixel samples).
+    pub samples: u64,
+    pub rays: u64,
+    /// Samples whose estimate was NaN or infinite and was discarded (counted as zero).
+    pub invalid_samples: u64,
+    pub threads: usize,
+}
+
+#[derive(Debug, Clone)]
+pub struct RenderOutput {
+    pub film: Film,
+    pub stats: RenderStats,
+    /// True if the render stopped early; `film` holds every sample completed.
+    pub interrupted: bool,
+}
+
+/// Called from worker threads with (samples done, samples total).
+pub type ProgressFn<'a> = dyn Fn(u64, u64) + Sync + 'a;
+
+/// Renders sensor `sensor` of `scene`.
+pub fn render(
+    scene: &Scene,
+    sensor: usize,
+    options: &RenderOptions,
+    cancel: &AtomicBool,
+    progress: &ProgressFn<'_>,
+) -> Result<RenderOutput> {
+    let desc = scene
+        .sensors
+        .get(sensor)
+        .ok_or_else(|| Error::invalid("sensor", format!("index {sensor}, the scene has {}", scene.sensors.len())))?;
+    let camera = PerspectiveCamera::new(desc)?;
+    let spp = options.spp.unwrap_or(desc.sampler.sample_count);
+    let seed = options.seed.unwrap_or(desc.sampler.seed);
+    let emission: Vec<_> = scene.emitters.iter().map(|e| e.spectrum()).collect();
+    let wavelengths = WavelengthSampler::new(desc.film.response, &emission)?;
+    let integrator = PathIntegrator::new(scene.integrator, desc.measure);
+    let (width, height) = camera.resolution();
+    let mut film = Film::new(width, height, desc.film.response);
+    let channels = film.channels();
+
+    let threads = if options.threads == 0 { rayon::current_num_threads().max(1) } else { options.threads };
+    let pool = rayon::ThreadPoolBuilder::new()
+        .num_threads(threads)
+        .build()
+        .map_err(|e| Error::invalid("threads", e.to_string()))?;
+
+    let total = spp as u64 * width as u64 * height as u64;
+    let done = AtomicU64::new(0);
+    let rays = AtomicU64::new(0);
+    let invalid = AtomicU64::new(0);
+    let start = Instant::now();
+    let pass_spp = spp.div_ceil(TARGET_PASSES).max(1);
+
+    let mut next = 0u32;
+    while next < spp && !cancel.load(Ordering::Relaxed) {
+        let count = pass_spp.min(spp - next);
+        let first = options.first_sample + next as u64;
+        let (sum_rows, count_rows) = film.rows_mut();
+        pool.install(|| {
+            sum_rows.zip(count_rows).enumerate().par_bridge().for_each(|(y, (sums, counts))| {
+                if cancel.load(Ordering::Relaxed) {
+                    return;
+                }
+                let mut ray_count = RayCount::default();
+                let mut bad = 0u64;
+                for x in 0..width as usize {
+                    let pixel = y as u64 * width as u64 + x as u64;
+                    let acc = &mut sums[x * channels..(x + 1) * channels];
+                    for s in first..first + count as u64 {
+                        let mut rng = SampleStream::new(seed, pixel, s);
+                        let wl = wavelengths.sample(rng.next_f64());
+                        let jitter = rng.next_2d();
+                        let ray = camera.ray(glam::DVec2::new(x as f64 + jitter.x, y as f64 + jitter.y));
+                        let vertex = PathVertex::new(wl.lambda);
+                        let value = integrator.estimate(scene, &ray, &vertex, wl.measure, &mut rng, &mut ray_count);
+                        if value.is_finite() {
+                            for (a, w) in acc.iter_mut().zip(wl.weight) {
+                                *a += w * value;
+                            }
+                        } else {
+                            bad += 1;
+                        }
+                    }
+                    counts[x] += count;
+                }
+                rays.fetch_add(ray_count.0, Ordering::Relaxed);
+                invalid.fetch_add(bad, Ordering::Relaxed);
+                let d = done.fetch_add(count as u64 * width as u64, Ordering::Relaxed) + count as u64 * width as u64;
+                progress(d, total);
+            });
+        });
+        next += count;
+    }
+    let samples = done.load(Ordering::Relaxed);
+    let stats = RenderStats {
+        seconds: start.elapsed().as_secs_f64(),
+        samples,
+        rays: rays.load(Ordering::Relaxed),
+        invalid_samples: invalid.load(Ordering::Relaxed),
+        threads,
+    };
+    scene.count_rays(stats.rays);
+    Ok(RenderOutput { film, stats, interrupted: samples < total })
+}

@@ -58,3 +58,8 @@ pub struct SceneDescription {
     /// The top-level scene file.
     pub source: PathBuf,
 }
+
+mod render_scene;
+pub use render_scene::{Scene, SurfaceInteraction};
+mod builder;
+pub use builder::SceneBuilder;

@@ -1,0 +1,215 @@
+//! Backward (camera-to-light) spectral path tracer with next-event estimation and multiple
+//! importance sampling (Veach 1997, §9.2, power heuristic β = 2), Russian roulette, and Mitsuba 3's
+//! `max_depth` convention (1 = emitters seen directly, 2 = direct illumination, −1 = unbounded).
+
+use super::PathVertex;
+use crate::math::Frame;
+use crate::optics::bsdf::{Bsdf, BsdfSample};
+use crate::rng::SampleStream;
+use crate::scene::{IntegratorDesc, Scene, SurfaceInteraction};
+use crate::sensors::{CameraRay, Measure};
+use crate::spectrum::SpectralMeasure;
+use glam::{DVec2, DVec3};
+
+/// Largest survival probability of Russian roulette (Mitsuba 3 uses 0.95 too): a path is never
+/// certain to continue, which bounds path length with unbounded `max_depth`.
+const RR_MAX_SURVIVAL: f64 = 0.95;
+
+/// Veach's power heuristic with β = 2.
+#[inline]
+fn power_heuristic(pdf_a: f64, pdf_b: f64) -> f64 {
+    let (a, b) = (pdf_a * pdf_a, pdf_b * pdf_b);
+    if a + b > 0.0 {
+        a / (a + b)
+    } else {
+        0.0
+    }
+}
+
+/// What a path can do at a surface hit. Today: the surface BSDF, or — for the first hit of an
+/// irradiance sensor — an ideal cosine probe (f·cos = cos θ, so the estimate is irradiance).
+/// Free-space diffraction joins here as another interaction (next issue).
+enum Interaction<'a> {
+    Surface(&'a Bsdf),
+    IrradianceProbe,
+}
+
+impl Interaction<'_> {
+    fn is_delta(&self) -> bool {
+        match self {
+            Interaction::Surface(b) => b.is_delta(),
+            Interaction::IrradianceProbe => false,
+        }
+    }
+    fn eval(&self, lambda: f64, wo: DVec3, wi: DVec3) -> f64 {
+        match self {
+            Interaction::Surface(b) => b.eval(lambda, wo, wi),
+            Interaction::IrradianceProbe => wi.z.max(0.0),
+        }
+    }
+    fn pdf(&self, lambda: f64, wo: DVec3, wi: DVec3) -> f64 {
+        match self {
+            Interaction::Surface(b) => b.pdf(lambda, wo, wi),
+            Interaction::IrradianceProbe => crate::math::warp::cosine_hemisphere_pdf(wi.z),
+        }
+    }
+    fn sample(&self, lambda: f64, wo: DVec3, u_lobe: f64, u: DVec2) -> Option<BsdfSample> {
+        match self {
+            Interaction::Surface(b) => b.sample(lambda, wo, u_lobe, u),
+            Interaction::IrradianceProbe => {
+                let wi = crate::math::warp::square_to_cosine_hemisphere(u);
+                let pdf = crate::math::warp::cosine_hemisphere_pdf(wi.z);
+                // f·cos/pdf = cos θ / (cos θ/π) = π.
+                (pdf > 0.0).then_some(BsdfSample { wi, weight: std::f64::consts::PI, pdf, delta: false })
+            }
+        }
+    }
+}
+
+#[derive(Debug, Clone, Copy)]
+pub struct PathIntegrator {
+    pub settings: IntegratorDesc,
+    pub measure: Measure,
+}
+
+/// Rays traced by one estimate (statistics).
+#[derive(Debug, Default, Clone, Copy)]
+pub struct RayCount(pub u64);
+
+impl PathIntegrator {
+    pub fn new(settings: IntegratorDesc, measure: Measure) -> Self {
+        PathIntegrator { settings, measure }
+    }
+
+    /// Path length limit in segments (u32::MAX for unbounded).
+    fn max_depth(&self) -> u32 {
+        if self.settings.max_depth < 0 {
+            u32::MAX
+        } else {
+            self.settings.max_depth as u32
+        }
+    }
+
+    /// Radiance (or, for irradiance sensors, irradiance at the first hit) carried toward the
+    /// camera along `ray` at the path's wavelength, for the spectral `measure` it was sampled with.
+    pub fn estimate(
+        &self,
+        scene: &Scene,
+        camera_ray: &CameraRay,
+        vertex: &PathVertex,
+        measure: SpectralMeasure,
+        rng: &mut SampleStream,
+        rays: &mut RayCount,
+    ) -> f64 {
+        let lambda = vertex.wavelength;
+        let max_depth = self.max_depth();
+        let light_pmf = if scene.emitters.is_empty() { 0.0 } else { 1.0 / scene.emitters.len() as f64 };
+        let mut radiance = 0.0;
+        let mut beta = 1.0;
+        let mut origin = camera_ray.origin + camera_ray.dir * camera_ray.t_min;
+        let mut dir = camera_ray.dir;
+        let mut t_max = camera_ray.t_max - camera_ray.t_min;
+        // State of the previous scattering event, for MIS on emitter hits.
+        let mut prev_pdf = 0.0;
+        let mut prev_delta = true;
+        let mut prev_p = origin;
+
+        // `depth` = index of the current hit; the path to it has depth + 1 segments.
+        let mut depth: u32 = 0;
+        while depth < max_depth {
+            rays.0 += 1;
+            let Some(hit) = scene.intersect(origin, dir, t_max) else { break };
+            let SurfaceInteraction { shape, point: sp, .. } = hit;
+            let shape = &scene.shapes[shape];
+            let probe = depth == 0 && self.measure == Measure::Irradiance;
+
+            // Emission seen at this hit (path of depth + 1 segments).
+            if let Some(ei) = shape.emitter {
+                if !probe && !(depth == 0 && self.settings.hide_emitters) {
+                    let emitter = &scene.emitters[ei];
+                    let le = emitter.eval_area(lambda, measure, sp.ng, -dir);
+                    if le > 0.0 {
+                        let w = if prev_delta {
+                            1.0
+                        } else {
+                            power_heuristic(prev_pdf, light_pmf * emitter.pdf_direct(prev_p, sp.p, sp.ng))
+                        };
+                        radiance += beta * w * le;
+                    }
+                }
+            }
+            if depth + 1 >= max_depth {
+                break;
+            }
+
+            let (interaction, frame) = if probe {
+                // The probe faces the camera: irradiance on the side the pixel sees.
+                let n = if sp.ng.dot(dir) < 0.0 { sp.ng } else { -sp.ng };
+                (Interaction::IrradianceProbe, Frame::from_normal(n))
+            } else {
+                (Interaction::Surface(&scene.bsdfs[shape.bsdf]), Frame::from_normal(sp.ns))
+            };
+            let wo = frame.to_local(-dir);
+
+            // Next-event estimation (path of depth + 2 segments).
+            if !interaction.is_delta() && light_pmf > 0.0 {
+                let u_light = rng.next_f64();
+                let u_pos = rng.next_2d();
+                let li = ((u_light * scene.emitters.len() as f64) as usize).min(scene.emitters.len() - 1);
+                let emitter = &scene.emitters[li];
+                if let Some(es) = emitter.sample_direct(sp.p, lambda, measure, u_pos) {
+                    let wi = frame.to_local(es.wi);
+                    let f = interaction.eval(lambda, wo, wi);
+                    if f > 0.0 && es.value > 0.0 {
+                        let o = scene.spawn_origin(sp.p, sp.ng, es.wi);
+                        let dist = if es.dist.is_finite() {
+                            (es.p - o).length() * (1.0 - 1e-6) - scene.ray_offset(es.p)
+                        } else {
+                            f64::INFINITY
+                        };
+                        rays.0 += 1;
+                        if dist > 0.0 && !scene.occluded(o, es.wi, dist) {
+                            let w = if es.delta {
+                                1.0
+                            } else {
+                                power_heuristic(light_pmf * es.pdf, interaction.pdf(lambda, wo, wi))
+                            };
+                            radiance += beta * f * es.value / light_pmf * w;
+                        }
+                    }
+                }
+            } else {
+                // Keep the random-number dimensions aligned across paths.
+                rng.next_f64();
+                rng.next_2d();
+            }
+
+            // Continue the path by sampling the interaction.
+            let u_lobe = rng.next_f64();
+            let u_dir = rng.next_2d();
+            let Some(bs) = interaction.sample(lambda, wo, u_lobe, u_dir) else { break };
+            if !(bs.weight > 0.0 && bs.weight.is_finite()) {
+                break;
+            }
+            beta *= bs.weight;
+            let wi_world = frame.to_world(bs.wi);
+            prev_pdf = bs.pdf;
+            prev_delta = bs.delta;
+            prev_p = sp.p;
+            origin = scene.spawn_origin(sp.p, sp.ng, wi_world);
+            dir = wi_world;
+            t_max = f64::INFINITY;
+
+            // Russian roulette from rr_depth on (counted in path segments, like Mitsuba).
+            if depth + 1 >= self.settings.rr_depth {
+                let q = beta.min(RR_MAX_SURVIVAL);
+                if rng.next_f64() >= q {
+                    break;
+                }
+                beta /= q;
+            }
+            depth += 1;
+        }
+        radiance
+    }
+}

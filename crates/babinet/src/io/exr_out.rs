@@ -1,0 +1,29 @@
+//! OpenEXR output (linear, float32, uncompressed-free: ZIP compression by the `exr` crate).
+
+use crate::error::{Error, Result};
+use exr::prelude::*;
+use std::path::Path;
+
+fn exr_error(path: &Path, e: exr::error::Error) -> Error {
+    Error::io(path, std::io::Error::other(e.to_string()))
+}
+
+/// Writes linear RGB, row-major from the top-left pixel.
+pub fn write_exr_rgb(path: &Path, width: u32, height: u32, rgb: &[[f32; 3]]) -> Result<()> {
+    assert_eq!(rgb.len(), width as usize * height as usize);
+    let w = width as usize;
+    write_rgb_file(path, w, height as usize, |x, y| {
+        let p = rgb[y * w + x];
+        (p[0], p[1], p[2])
+    })
+    .map_err(|e| exr_error(path, e))
+}
+
+/// Writes one linear channel named `Y`.
+pub fn write_exr_mono(path: &Path, width: u32, height: u32, values: &[f32]) -> Result<()> {
+    assert_eq!(values.len(), width as usize * height as usize);
+    let w = width as usize;
+    let channels = SpecificChannels::build().with_channel("Y").with_pixel_fn(|pos: Vec2<usize>| (values[pos.y() * w + pos.x()],));
+    let image = Image::from_channels((w, height as usize), channels);
+    image.write().to_file(path).map_err(|e| exr_error(path, e))
+}

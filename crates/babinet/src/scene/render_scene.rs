@@ -1,0 +1,147 @@
+//! The render-ready scene: shapes concatenated into one BVH, with the maps from BVH primitives
+//! back to shapes, the light-selection distribution and ray offsets scaled to the scene.
+
+use super::{IntegratorDesc, SceneDescription, Shape};
+use crate::accel::{Bvh, Ray};
+use crate::emitters::Emitter;
+use crate::error::{Error, Result};
+use crate::geometry::mesh::SurfacePoint;
+use crate::optics::bsdf::Bsdf;
+use crate::sensors::SensorDesc;
+use glam::{DVec3, Vec3};
+use std::sync::atomic::{AtomicU64, Ordering};
+
+/// Relative size of the ray-origin offset: many f32 ulps of the hit coordinates, so the BVH's f32
+/// arithmetic cannot re-hit the surface, yet orders of magnitude below optical wavelengths at the
+/// FSD paper's centimetre Cornell-box scale (2·10⁴ λ).
+const RAY_OFFSET_ULPS: f64 = 64.0 * f32::EPSILON as f64;
+/// Floor of the offset relative to the scene's extent (for hits near the origin).
+const RAY_OFFSET_EXTENT_FRACTION: f64 = 1e-7;
+
+/// A ray–surface hit with f64 surface data.
+#[derive(Debug, Clone, Copy)]
+pub struct SurfaceInteraction {
+    pub shape: usize,
+    pub triangle: usize,
+    pub t: f64,
+    pub point: SurfacePoint,
+}
+
+#[derive(Debug)]
+pub struct Scene {
+    pub shapes: Vec<Shape>,
+    pub bsdfs: Vec<Bsdf>,
+    pub emitters: Vec<Emitter>,
+    pub sensors: Vec<SensorDesc>,
+    pub integrator: IntegratorDesc,
+    bvh: Bvh,
+    /// `prim_start[s]` = first BVH primitive of shape s (prefix sums of triangle counts).
+    prim_start: Vec<u32>,
+    /// Axis-aligned bounds of all geometry.
+    pub bounds_min: DVec3,
+    pub bounds_max: DVec3,
+    rays_traced: AtomicU64,
+}
+
+impl Scene {
+    pub fn new(desc: SceneDescription) -> Result<Scene> {
+        let mut tris: Vec<[Vec3; 3]> = Vec::new();
+        let mut prim_start = Vec::with_capacity(desc.shapes.len() + 1);
+        let (mut lo, mut hi) = (DVec3::splat(f64::INFINITY), DVec3::splat(f64::NEG_INFINITY));
+        for shape in &desc.shapes {
+            shape.mesh.validate(&format!("shape '{}' ({})", shape.id, shape.source))?;
+            if shape.bsdf >= desc.bsdfs.len() {
+                return Err(Error::invalid("scene", format!("shape '{}' refers to a missing BSDF", shape.id)));
+            }
+            if let Some(e) = shape.emitter {
+                if e >= desc.emitters.len() {
+                    return Err(Error::invalid("scene", format!("shape '{}' refers to a missing emitter", shape.id)));
+                }
+            }
+            prim_start.push(tris.len() as u32);
+            let m = &shape.mesh;
+            for t in &m.indices {
+                tris.push([m.positions[t[0] as usize], m.positions[t[1] as usize], m.positions[t[2] as usize]]);
+            }
+            for p in &m.positions {
+                lo = lo.min(p.as_dvec3());
+                hi = hi.max(p.as_dvec3());
+            }
+        }
+        if tris.len() > u32::MAX as usize {
+            return Err(Error::invalid("scene", "more than 2³² triangles"));
+        }
+        prim_start.push(tris.len() as u32);
+        if tris.is_empty() {
+            lo = DVec3::ZERO;
+            hi = DVec3::ZERO;
+        }
+        let bvh = Bvh::build(&tris);
+        Ok(Scene {
+            shapes: desc.shapes,
+            bsdfs: desc.bsdfs.into_iter().map(|b| b.bsdf).collect(),
+            emitters: desc.emitters,
+            sensors: desc.sensors,
+            integrator: desc.integrator,
+            bvh,
+            prim_start,
+            bounds_min: lo,
+            bounds_max: hi,
+            rays_traced: AtomicU64::new(0),
+        })
+    }
+
+    pub fn triangle_count(&self) -> usize {
+        *self.prim_start.last().unwrap_or(&0) as usize
+    }
+
+    /// Length of the bounding-box diagonal.
+    pub fn extent(&self) -> f64 {
+        (self.bounds_max - self.bounds_min).length()
+    }
+
+    /// Maps a BVH primitive id to (shape, local triangle).
+    fn locate(&self, prim: u32) -> (usize, usize) {
+        let s = self.prim_start.partition_point(|&start| start <= prim) - 1;
+        (s, (prim - self.prim_start[s]) as usize)
+    }
+
+    /// Closest hit along `origin + t·dir` (unit `dir`) for t in (0, t_max).
+    pub fn intersect(&self, origin: DVec3, dir: DVec3, t_max: f64) -> Option<SurfaceInteraction> {
+        let ray = Ray { origin: origin.as_vec3(), dir: dir.as_vec3() };
+        let hit = self.bvh.intersect(&ray, t_max.min(f32::MAX as f64) as f32)?;
+        let (shape, triangle) = self.locate(hit.prim);
+        let point = self.shapes[shape].mesh.surface_point(triangle, hit.u as f64, hit.v as f64);
+        Some(SurfaceInteraction { shape, triangle, t: hit.t as f64, point })
+    }
+
+    /// True if anything blocks `origin + t·dir` for t in (0, t_max).
+    pub fn occluded(&self, origin: DVec3, dir: DVec3, t_max: f64) -> bool {
+        let ray = Ray { origin: origin.as_vec3(), dir: dir.as_vec3() };
+        self.bvh.occluded(&ray, t_max.min(f32::MAX as f64) as f32)
+    }
+
+    /// Offset distance for spawning rays at `p`.
+    pub fn ray_offset(&self, p: DVec3) -> f64 {
+        (p.abs().max_element() * RAY_OFFSET_ULPS).max(self.extent() * RAY_OFFSET_EXTENT_FRACTION)
+    }
+
+    /// A point just off the surface at `p` (geometric normal `ng`) on the side `dir` leaves to.
+    pub fn spawn_origin(&self, p: DVec3, ng: DVec3, dir: DVec3) -> DVec3 {
+        let eps = self.ray_offset(p);
+        if ng.dot(dir) >= 0.0 {
+            p + ng * eps
+        } else {
+            p - ng * eps
+        }
+    }
+
+    /// Adds to the traced-ray counter (for statistics).
+    pub fn count_rays(&self, n: u64) {
+        self.rays_traced.fetch_add(n, Ordering::Relaxed);
+    }
+
+    pub fn rays_traced(&self) -> u64 {
+        self.rays_traced.load(Ordering::Relaxed)
+    }
+}
