@@ -1,7 +1,15 @@
 //! Emitters in Mitsuba 3's conventions: point, spot, directional and area lights.
 //! Quantities are spectral (per unit wavelength for continuous spectra, integrated for lines).
 
-use crate::geometry::{Transform, TriangleMesh};
+pub mod area;
+pub mod directional;
+pub mod point;
+pub mod spot;
+
+pub use area::AreaEmitter;
+pub use spot::SpotProfile;
+
+use crate::geometry::Transform;
 use crate::spectrum::{SpectralMeasure, Spectrum};
 use glam::{DVec2, DVec3};
 
@@ -23,41 +31,54 @@ pub struct EmitterSample {
     pub delta: bool,
 }
 
-/// Area emitter on one shape: uniform radiance on the front side (where the normal points).
-#[derive(Debug, Clone, PartialEq)]
-pub struct AreaEmitter {
-    /// Index of the shape in the scene.
-    pub shape: usize,
-    pub radiance: Spectrum,
-    /// World-space triangles of the emitting shape.
-    pub triangles: Vec<[DVec3; 3]>,
-    pub triangle_cdf: Vec<f64>,
-    pub total_area: f64,
+/// A ray leaving an emitter, for light tracing and BDPT light subpaths.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct EmissionSample {
+    pub origin: DVec3,
+    /// Unit direction of travel.
+    pub direction: DVec3,
+    /// Unit surface normal at `origin` for area lights, the travel direction for directional
+    /// lights, zero for point and spot lights.
+    pub normal: DVec3,
+    /// Area density of `origin` (1 when the position is a delta: point, spot).
+    pub pdf_pos: f64,
+    /// Solid-angle density of `direction` (1 when the direction is a delta: directional).
+    pub pdf_dir: f64,
+    pub delta_pos: bool,
+    pub delta_dir: bool,
+    /// Emitted quantity · cos θ / (pdf_pos · pdf_dir): the power this ray carries (its mean
+    /// over samples is the emitter's power).
+    pub weight: f64,
+}
+
+/// Bounding sphere of the scene; directional lights emit through its cross-section.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct SceneSphere {
+    pub center: DVec3,
+    pub radius: f64,
 }
 
 #[derive(Debug, Clone, PartialEq)]
 pub enum Emitter {
     /// Isotropic point light (Mitsuba `point`), intensity in W/(sr·m) per wavelength.
-    Point { position: DVec3, intensity: Spectrum },
+    Point {
+        position: DVec3,
+        intensity: Spectrum,
+    },
     /// Spot light (Mitsuba `spot`): local +z is the axis; linear falloff in angle between
     /// `beam_width` and `cutoff_angle` (degrees).
-    Spot { to_world: Transform, intensity: Spectrum, cutoff_angle_deg: f64, beam_width_deg: f64 },
+    Spot {
+        to_world: Transform,
+        intensity: Spectrum,
+        cutoff_angle_deg: f64,
+        beam_width_deg: f64,
+    },
     /// Distant light (Mitsuba `directional`): `direction` is where the light travels.
-    Directional { direction: DVec3, irradiance: Spectrum },
+    Directional {
+        direction: DVec3,
+        irradiance: Spectrum,
+    },
     Area(AreaEmitter),
-}
-
-impl AreaEmitter {
-    pub fn new(shape: usize, mesh: &TriangleMesh, radiance: Spectrum) -> Self {
-        let triangles: Vec<[DVec3; 3]> = (0..mesh.triangle_count()).map(|t| mesh.vertices(t)).collect();
-        let mut acc = 0.0;
-        let mut triangle_cdf = Vec::with_capacity(triangles.len());
-        for t in &triangles {
-            acc += 0.5 * (t[1] - t[0]).cross(t[2] - t[0]).length();
-            triangle_cdf.push(acc);
-        }
-        AreaEmitter { shape, radiance, triangles, triangle_cdf, total_area: acc }
-    }
 }
 
 impl Emitter {
@@ -74,27 +95,35 @@ impl Emitter {
         !matches!(self, Emitter::Area(_))
     }
 
-    /// Samples direct illumination at `reference` (world space).
-    pub fn sample_direct(&self, reference: DVec3, lambda: f64, measure: SpectralMeasure, u: DVec2) -> Option<EmitterSample> {
-        let _ = u;
+    /// Samples direct illumination at `reference` (world space): `value` is the incident
+    /// radiance over the solid-angle pdf for area lights, I·falloff/r² for point and spot
+    /// lights, E for directional lights (those three are deltas, pdf 1). Area lights return
+    /// `None` when the sampled point faces away from `reference`.
+    pub fn sample_direct(
+        &self,
+        reference: DVec3,
+        lambda: f64,
+        measure: SpectralMeasure,
+        u: DVec2,
+    ) -> Option<EmitterSample> {
+        let q = self.spectrum().eval_emission(lambda, measure);
         match self {
-            Emitter::Point { position, intensity } => {
-                let d = *position - reference;
-                let dist2 = d.length_squared();
-                if dist2 <= 0.0 {
-                    return None;
-                }
-                let dist = dist2.sqrt();
-                Some(EmitterSample {
-                    p: *position,
-                    wi: d / dist,
-                    dist,
-                    value: intensity.eval_emission(lambda, measure) / dist2,
-                    pdf: 1.0,
-                    delta: true,
-                })
+            Emitter::Point { position, .. } => point::sample_direct(*position, q, reference),
+            Emitter::Spot {
+                to_world,
+                cutoff_angle_deg,
+                beam_width_deg,
+                ..
+            } => spot::sample_direct(
+                to_world,
+                q,
+                SpotProfile::from_degrees(*cutoff_angle_deg, *beam_width_deg),
+                reference,
+            ),
+            Emitter::Directional { direction, .. } => {
+                directional::sample_direct(*direction, q, reference)
             }
-            _ => None,
+            Emitter::Area(a) => a.sample_direct(q, reference, u),
         }
     }
 
@@ -107,21 +136,107 @@ impl Emitter {
         }
     }
 
-    /// Solid-angle density with which `sample_direct` from `reference` picks point `p` (normal
-    /// `ng`) on this area emitter.
+    /// Solid-angle density with which `sample_direct` from `reference` picks point `p`
+    /// (geometric normal `ng`) on this area emitter; zero when the emitter faces away from
+    /// `reference`, and for delta lights.
     pub fn pdf_direct(&self, reference: DVec3, p: DVec3, ng: DVec3) -> f64 {
         match self {
-            Emitter::Area(a) => {
-                let d = p - reference;
-                let dist2 = d.length_squared();
-                let cos = (ng.dot(d) / dist2.sqrt()).abs();
-                if cos <= 0.0 || a.total_area <= 0.0 {
-                    0.0
-                } else {
-                    dist2 / (cos * a.total_area)
-                }
-            }
+            Emitter::Area(a) => a.pdf_direct(reference, p, ng),
             _ => 0.0,
+        }
+    }
+
+    /// Samples a ray leaving the emitter (position from `u_pos`, direction from `u_dir`) for
+    /// light tracing. `bounds` is only used by directional lights.
+    pub fn sample_emission(
+        &self,
+        u_pos: DVec2,
+        u_dir: DVec2,
+        lambda: f64,
+        measure: SpectralMeasure,
+        bounds: &SceneSphere,
+    ) -> Option<EmissionSample> {
+        let q = self.spectrum().eval_emission(lambda, measure);
+        match self {
+            Emitter::Point { position, .. } => Some(point::sample_emission(*position, q, u_dir)),
+            Emitter::Spot {
+                to_world,
+                cutoff_angle_deg,
+                beam_width_deg,
+                ..
+            } => spot::sample_emission(
+                to_world,
+                q,
+                SpotProfile::from_degrees(*cutoff_angle_deg, *beam_width_deg),
+                u_dir,
+            ),
+            Emitter::Directional { direction, .. } => {
+                directional::sample_emission(*direction, q, bounds, u_pos)
+            }
+            Emitter::Area(a) => a.sample_emission(q, u_pos, u_dir),
+        }
+    }
+
+    /// Densities (pdf_pos, pdf_dir) with which `sample_emission` produces a ray from `origin`
+    /// (surface normal `normal` for area lights) along unit `direction`: the reverse-path
+    /// densities BDPT needs. Delta components report 1, like [`EmissionSample`].
+    pub fn pdf_emission(
+        &self,
+        origin: DVec3,
+        normal: DVec3,
+        direction: DVec3,
+        bounds: &SceneSphere,
+    ) -> (f64, f64) {
+        let _ = origin;
+        match self {
+            Emitter::Point { .. } => (1.0, crate::math::warp::UNIFORM_SPHERE_PDF),
+            Emitter::Spot {
+                to_world,
+                cutoff_angle_deg,
+                beam_width_deg,
+                ..
+            } => {
+                let profile = SpotProfile::from_degrees(*cutoff_angle_deg, *beam_width_deg);
+                (
+                    1.0,
+                    spot::pdf_emission_direction(to_world, profile, direction),
+                )
+            }
+            Emitter::Directional { .. } => {
+                let area = std::f64::consts::PI * bounds.radius * bounds.radius;
+                (if area > 0.0 { 1.0 / area } else { 0.0 }, 1.0)
+            }
+            Emitter::Area(a) => {
+                let pos = if a.total_area > 0.0 {
+                    1.0 / a.total_area
+                } else {
+                    0.0
+                };
+                (
+                    pos,
+                    crate::math::warp::cosine_hemisphere_pdf(normal.dot(direction)),
+                )
+            }
+        }
+    }
+
+    /// Emitted power at λ (W per unit wavelength, or W in a line): the weight for
+    /// power-proportional light selection. Directional lights count the power crossing the
+    /// scene's bounding sphere.
+    pub fn power(&self, lambda: f64, measure: SpectralMeasure, bounds: &SceneSphere) -> f64 {
+        let q = self.spectrum().eval_emission(lambda, measure);
+        match self {
+            Emitter::Point { .. } => point::power(q),
+            Emitter::Spot {
+                cutoff_angle_deg,
+                beam_width_deg,
+                ..
+            } => spot::power(
+                q,
+                SpotProfile::from_degrees(*cutoff_angle_deg, *beam_width_deg),
+            ),
+            Emitter::Directional { .. } => directional::power(q, bounds),
+            Emitter::Area(a) => a.power(q),
         }
     }
 }

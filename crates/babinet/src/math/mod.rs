@@ -1,5 +1,6 @@
 //! Small numerical building blocks shared by every module.
 
+pub mod chi2;
 pub mod distribution;
 pub mod frame;
 pub mod warp;
