@@ -41,7 +41,7 @@ fn sphere_integral(g: impl Fn(DVec3) -> f64, n: usize) -> f64 {
 #[test]
 fn diffuse_sampling_passes_chi2() {
     let cases = [(0.0, 1.0), (0.5, 1.0), (1.2, 1.0), (1.5, 1.0), (0.8, -1.0)];
-    for &(theta, side) in &cases {
+    for (case, &(theta, side)) in cases.iter().enumerate() {
         // The last case goes through `twosided` (wo below the surface).
         let bsdf = if side > 0.0 {
             diffuse(0.7)
@@ -61,6 +61,7 @@ fn diffuse_sampling_passes_chi2() {
             },
             |w| bsdf.pdf(LAMBDA, wo, w),
         );
+        eprintln!("θo {theta} side {side}: {}", r.message);
         assert!(r.passed, "θo {theta} side {side}: {}", r.message);
         assert!((r.pdf_integral - 1.0).abs() < 1e-4, "{}", r.message);
     }

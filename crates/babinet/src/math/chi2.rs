@@ -34,6 +34,14 @@ pub const MIN_EXPECTED_COUNT: f64 = 5.0;
 /// Default significance level of one test (Mitsuba's BSDF tests use 0.01).
 pub const DEFAULT_SIGNIFICANCE: f64 = 0.01;
 
+/// Default quadrature error per cell: 5 % of its Poisson standard deviation √E, so the
+/// quadrature adds < 0.25 % to the variance of the statistic.
+pub const QUAD_TOLERANCE: f64 = 0.05;
+
+/// Default adaptive depth: 2⁸ refinement per axis resolves a discontinuity line to well under a
+/// count for cells of ~10³ expected samples.
+pub const QUAD_MAX_DEPTH: u32 = 8;
+
 /// How the polar coordinate of the grid is parameterised.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub enum PolarParam {
@@ -52,8 +60,12 @@ pub struct Chi2Config {
     pub res_polar: usize,
     /// Number of azimuthal cells.
     pub res_azimuth: usize,
-    /// Simpson sub-intervals per cell and axis (rounded up to even).
+    /// Simpson sub-intervals per cell and axis before adaptive refinement (rounded up to even).
     pub quad_res: usize,
+    /// Adaptive quadrature tolerance, in units of a cell's Poisson noise √E.
+    pub quad_tol: f64,
+    /// Maximum number of adaptive subdivision levels per panel.
+    pub max_depth: u32,
     pub sample_count: usize,
     /// Uniform variates consumed per sample (the length of the slice given to the sampler).
     pub sample_dim: usize,
@@ -72,6 +84,8 @@ impl Default for Chi2Config {
             res_polar: 51,
             res_azimuth: 102,
             quad_res: 4,
+            quad_tol: QUAD_TOLERANCE,
+            max_depth: QUAD_MAX_DEPTH,
             sample_count: 1_000_000,
             sample_dim: 3,
             polar: PolarParam::CosTheta,
@@ -152,38 +166,54 @@ impl Chi2Test {
         (DVec3::new(sin_t * phi.cos(), sin_t * phi.sin(), cos_t), jac)
     }
 
-    /// Expected probability of each cell: ∫_cell pdf dω by composite Simpson's rule on the
-    /// (t, s) grid, with `quad_res` (even) sub-intervals per cell and axis.
+    /// Expected probability of each cell, ∫_cell pdf dω, by adaptive 2-D Simpson quadrature on
+    /// the (t, s) grid: every cell starts as (`quad_res`/2)² Simpson panels, and a panel is split
+    /// into four while the split changes its value by more than its share of the cell's
+    /// tolerance (classical adaptive Simpson, e.g. Lyness 1969), down to `max_depth` levels.
+    /// The tolerance is `quad_tol`·√E counts for a cell with E expected samples, i.e. a small
+    /// fraction of the cell's Poisson noise, so discontinuous densities (the edges of a light
+    /// source seen from a point, a hemisphere's rim) do not bias the test.
     pub fn integrate_pdf(&self, pdf: &impl Fn(DVec3) -> f64) -> Vec<f64> {
         let c = &self.config;
-        let m = (c.quad_res.max(2) + 1) & !1;
+        let panels = c.quad_res.max(2).div_ceil(2);
         let (nt, ns) = (c.res_polar, c.res_azimuth);
-        let (ht, hs) = (1.0 / (nt * m) as f64, 1.0 / (ns * m) as f64);
-        let simpson_w = |k: usize| -> f64 {
-            if k == 0 || k == m {
-                1.0
-            } else if k % 2 == 1 {
-                4.0
+        let n = c.sample_count.max(1) as f64;
+        let f = |t: f64, s: f64| {
+            let (d, jac) = self.direction_at(t, s);
+            let p = pdf(d);
+            if p.is_finite() {
+                p * jac
             } else {
-                2.0
+                0.0
             }
         };
         let mut out = vec![0.0; nt * ns];
         for i in 0..nt {
             for j in 0..ns {
-                let mut acc = 0.0;
-                for a in 0..=m {
-                    let t = (i * m + a) as f64 * ht;
-                    for b in 0..=m {
-                        let s = (j * m + b) as f64 * hs;
-                        let (d, jac) = self.direction_at(t, s);
-                        let p = pdf(d);
-                        if p.is_finite() {
-                            acc += simpson_w(a) * simpson_w(b) * p * jac;
-                        }
-                    }
-                }
-                out[i * ns + j] = acc * ht * hs / 9.0;
+                let (t0, s0) = (i as f64 / nt as f64, j as f64 / ns as f64);
+                let (dt, ds) = (1.0 / (nt * panels) as f64, 1.0 / (ns * panels) as f64);
+                let rect = |a: usize, b: usize| {
+                    let (ta, sb) = (t0 + a as f64 * dt, s0 + b as f64 * ds);
+                    (ta, ta + dt, sb, sb + ds)
+                };
+                let coarse: Vec<f64> = (0..panels * panels)
+                    .map(|k| {
+                        let (ta, tb, sa, sb) = rect(k / panels, k % panels);
+                        simpson9(&f, ta, tb, sa, sb)
+                    })
+                    .collect();
+                let estimate: f64 = coarse.iter().sum();
+                let tol = c.quad_tol * (estimate.abs() * n).max(1.0).sqrt()
+                    / n
+                    / (panels * panels) as f64;
+                out[i * ns + j] = coarse
+                    .iter()
+                    .enumerate()
+                    .map(|(k, &whole)| {
+                        let (ta, tb, sa, sb) = rect(k / panels, k % panels);
+                        adaptive_simpson(&f, ta, tb, sa, sb, whole, tol, c.max_depth)
+                    })
+                    .sum();
             }
         }
         out
@@ -254,6 +284,53 @@ impl Chi2Test {
         );
         result
     }
+}
+
+/// Simpson's rule on one panel [t0, t1] × [s0, s1] with 3 × 3 nodes (weights 1-4-1 ⊗ 1-4-1).
+fn simpson9(f: &impl Fn(f64, f64) -> f64, t0: f64, t1: f64, s0: f64, s1: f64) -> f64 {
+    const W: [f64; 3] = [1.0, 4.0, 1.0];
+    let (tm, sm) = (0.5 * (t0 + t1), 0.5 * (s0 + s1));
+    let (ts, ss) = ([t0, tm, t1], [s0, sm, s1]);
+    let mut acc = 0.0;
+    for (a, &t) in ts.iter().enumerate() {
+        for (b, &s) in ss.iter().enumerate() {
+            acc += W[a] * W[b] * f(t, s);
+        }
+    }
+    acc * (t1 - t0) * (s1 - s0) / 36.0
+}
+
+/// Recursive refinement of one panel whose single-panel estimate is `whole`.
+#[allow(clippy::too_many_arguments)]
+fn adaptive_simpson(
+    f: &impl Fn(f64, f64) -> f64,
+    t0: f64,
+    t1: f64,
+    s0: f64,
+    s1: f64,
+    whole: f64,
+    tol: f64,
+    depth: u32,
+) -> f64 {
+    let (tm, sm) = (0.5 * (t0 + t1), 0.5 * (s0 + s1));
+    let quads = [
+        (t0, tm, s0, sm),
+        (tm, t1, s0, sm),
+        (t0, tm, sm, s1),
+        (tm, t1, sm, s1),
+    ];
+    let parts = quads.map(|(a, b, c, d)| simpson9(f, a, b, c, d));
+    let sum: f64 = parts.iter().sum();
+    if depth == 0 || (sum - whole).abs() <= tol {
+        return sum;
+    }
+    // Children share the parent's tolerance (τ/2 each: errors of a discontinuity's strip halve
+    // per level, so τ/4 would never be met along a line).
+    quads
+        .iter()
+        .zip(parts)
+        .map(|(&(a, b, c, d), p)| adaptive_simpson(f, a, b, c, d, p, 0.5 * tol, depth - 1))
+        .sum()
 }
 
 /// Šidák correction: the per-test level that keeps the family-wise rejection rate at `alpha`
