@@ -49,9 +49,11 @@ fn diffuse_sampling_passes_chi2() {
             Bsdf::two_sided(diffuse(0.7))
         };
         let wo = dir(theta, 0.4, side);
+        // Distinct seeds: cosine sampling does not depend on wo, so equal seeds would repeat one test.
         let cfg = Chi2Config {
             sample_count: 400_000,
             test_count: cases.len(),
+            seed: 1 + case as u64,
             ..Chi2Config::default()
         };
         let r = Chi2Test::new(cfg).run(
