@@ -495,8 +495,11 @@ fn gamma_cont_frac(a: f64, x: f64) -> f64 {
 pub struct SplitMix64(u64);
 
 impl SplitMix64 {
+    /// Seeds through the output mix, so that nearby seeds (1, 2, … or multiples of the
+    /// increment) do not give shifted copies of one stream.
     pub fn new(seed: u64) -> Self {
-        SplitMix64(seed)
+        let mut g = SplitMix64(seed);
+        SplitMix64(g.next_u64())
     }
     pub fn next_u64(&mut self) -> u64 {
         self.0 = self.0.wrapping_add(0x9E37_79B9_7F4A_7C15);
