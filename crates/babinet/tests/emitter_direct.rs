@@ -302,3 +302,33 @@ fn directional_light_delivers_its_irradiance() {
     // On a horizontal receiver the irradiance is E cos θ = 2 · 0.8.
     assert!((s.value * s.wi.dot(DVec3::Z) - 1.6).abs() < 1e-15);
 }
+
+#[test]
+fn area_chi2_rejects_a_density_without_the_cosine() {
+    // The same harness must reject the classic bug p_ω = r²/A (cos θ_e forgotten), normalised so
+    // that only the shape of the density is wrong.
+    let m = rectangle(-1.0, -1.0, 2.0, 2.0, 0.5);
+    let e = Emitter::Area(AreaEmitter::new(0, &m, Spectrum::Uniform(1.0)));
+    let wrong = |w: DVec3| {
+        if w.z > 0.0 && (w.x / w.z * 0.5).abs() <= 1.0 && (w.y / w.z * 0.5).abs() <= 1.0 {
+            let d = 0.5 / w.z;
+            d * d / 4.0
+        } else {
+            0.0
+        }
+    };
+    let cfg = Chi2Config {
+        sample_count: 200_000,
+        ..Chi2Config::default()
+    };
+    let t = Chi2Test::new(cfg);
+    let norm: f64 = t.integrate_pdf(&wrong).iter().sum();
+    let r = t.run(
+        |u| {
+            e.sample_direct(DVec3::ZERO, LAMBDA, M, DVec2::new(u[0], u[1]))
+                .map(|s| (s.wi, s.value))
+        },
+        |w| wrong(w) / norm,
+    );
+    assert!(!r.passed && r.p_value < 1e-6, "{}", r.message);
+}

@@ -58,6 +58,8 @@ pub struct SceneSphere {
     pub radius: f64,
 }
 
+// `Spot` carries its 4×4 transform and inverse inline; emitters are few, so boxing buys nothing.
+#[allow(clippy::large_enum_variant)]
 #[derive(Debug, Clone, PartialEq)]
 pub enum Emitter {
     /// Isotropic point light (Mitsuba `point`), intensity in W/(sr·m) per wavelength.

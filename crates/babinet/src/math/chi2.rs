@@ -393,6 +393,8 @@ pub fn chi2_survival(dof: f64, x: f64) -> f64 {
 /// tabulated in Numerical Recipes 3rd ed. §6.1 and widely reproduced); relative error ≈ 1e-15.
 pub fn ln_gamma(x: f64) -> f64 {
     const G: f64 = 7.0;
+    // Published digits kept verbatim (more than f64 holds) so the provenance can be checked.
+    #[allow(clippy::excessive_precision)]
     const C: [f64; 9] = [
         0.999_999_999_999_809_93,
         676.520_368_121_885_1,
@@ -546,8 +548,8 @@ mod tests {
         }
         assert!(close(gamma_p(0.5, 1.0), 0.842_700_792_949_714_9, 1e-12));
         // Q(n, x) = e^{−x} Σ_{k<n} x^k/k! for integer n.
-        let (n, x) = (4.0, 3.0);
-        let reference = (-x as f64).exp() * (1.0 + x + x * x / 2.0 + x * x * x / 6.0);
+        let (n, x) = (4.0, 3.0f64);
+        let reference = (-x).exp() * (1.0 + x + x * x / 2.0 + x * x * x / 6.0);
         assert!(close(gamma_q(n, x), reference, 1e-12));
         assert!(close(gamma_p(3.0, 7.5) + gamma_q(3.0, 7.5), 1.0, 1e-14));
     }

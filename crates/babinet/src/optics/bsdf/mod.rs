@@ -83,6 +83,8 @@ impl Bsdf {
     }
 
     /// Solid-angle density with which `sample` produces `wi`; zero for delta lobes.
+    // No current lobe's density depends on λ; the parameter is part of the interface.
+    #[allow(clippy::only_used_in_recursion)]
     pub fn pdf(&self, lambda: f64, wo: DVec3, wi: DVec3) -> f64 {
         match self {
             Bsdf::Diffuse { .. } => diffuse::pdf(wo, wi),
