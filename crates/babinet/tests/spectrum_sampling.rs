@@ -151,6 +151,14 @@ fn estimator_is_unbiased_for_several_spectra() {
         std::slice::from_ref(&spike),
         std::slice::from_ref(&spike),
     );
+    // … and beside an emitter that is zero around it (a red band).
+    let band = Spectrum::piecewise_linear(
+        vec![600e-9, 610e-9, 690e-9, 700e-9],
+        vec![0.0, 1.0, 1.0, 0.0],
+    )
+    .unwrap();
+    let with_spike = [band, spike.clone()];
+    assert_unbiased("sub-nm spike beside a red band", &with_spike, &with_spike);
     // No emission at all: sensor-only density, still unbiased for whatever is measured.
     assert_unbiased("no emitters", &[], std::slice::from_ref(&bb));
 }
