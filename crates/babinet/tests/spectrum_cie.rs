@@ -1,4 +1,5 @@
 //! CIE tables and sRGB against published sums and the standards' own numbers.
+#![allow(clippy::needless_range_loop)] // matrix products read best with explicit indices
 
 use babinet::spectrum::cie::{self, CIE_Y_INTEGRAL};
 use babinet::spectrum::srgb::{SRGB_TO_XYZ, XYZ_TO_SRGB};

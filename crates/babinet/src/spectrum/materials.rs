@@ -144,6 +144,7 @@ const AL_RAKIC_1995: &[(f64, f64, f64)] = &[
 /// Chromium, P. B. Johnson & R. W. Christy, "Optical constants of transition metals: Ti, V, Cr,
 /// Mn, Fe, Co, Ni, and Pd", Phys. Rev. B 9, 5056 (1974); rows 0.354–0.892 µm as tabulated in the
 /// refractiveindex.info database (`data-nk/main/Cr/Johnson.yml`, CC0).
+#[allow(clippy::approx_constant)] // κ = 3.14 at 0.451 µm is a measurement, not π.
 const CR_JOHNSON_CHRISTY_1974: &[(f64, f64, f64)] = &[
     (0.354, 1.84, 2.64),
     (0.368, 1.87, 2.69),

@@ -123,7 +123,7 @@ fn solve3(a: &[[f64; 3]; 3], b: [f64; 3]) -> Option<[f64; 3]> {
             + m[0][2] * (m[1][0] * m[2][1] - m[1][1] * m[2][0])
     };
     let d = det(a);
-    if !(d.abs() > 1e-300) || !d.is_finite() {
+    if !d.is_finite() || d.abs() <= 1e-300 {
         return None;
     }
     let mut x = [0.0; 3];
