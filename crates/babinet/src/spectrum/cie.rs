@@ -155,3 +155,27 @@ pub fn d65_luminance() -> f64 {
             / CIE_Y_INTEGRAL
     })
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn interpolation_hits_nodes_and_edges() {
+        let close = |a: [f64; 3], b: [f64; 3]| (0..3).all(|k| (a[k] - b[k]).abs() < 1e-15);
+        assert!(close(cmf(360e-9), cmf_node(0)));
+        assert!(close(cmf(830e-9), cmf_node(CIE_SAMPLES - 1)));
+        let mid = cmf(555.5e-9);
+        let (a, b) = (cmf_node(195), cmf_node(196));
+        assert!((mid[1] - 0.5 * (a[1] + b[1])).abs() < 1e-12);
+        assert!((d65(562.5e-9) - 0.5 * (d65(560e-9) + d65(565e-9))).abs() < 1e-9);
+        assert_eq!(d65(299e-9), 0.0);
+    }
+
+    #[test]
+    fn d65_weights_are_normalised() {
+        let y: f64 = d65_weights().iter().map(|w| w[1]).sum();
+        assert!((y - 1.0).abs() < 1e-12);
+        assert_eq!(reflectance_to_xyz_d65(&Spectrum::Uniform(1.0))[1], y);
+    }
+}

@@ -257,3 +257,46 @@ fn cache() -> &'static Mutex<HashMap<[u64; 3], SigmoidFit>> {
     static CACHE: OnceLock<Mutex<HashMap<[u64; 3], SigmoidFit>>> = OnceLock::new();
     CACHE.get_or_init(|| Mutex::new(HashMap::new()))
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn sigmoid_inverse_and_derivative() {
+        for y in [1e-6, 0.1, 0.5, 0.9, 1.0 - 1e-6] {
+            assert!((sigmoid(sigmoid_inverse(y)) - y).abs() < 1e-12);
+        }
+        for x in [-30.0, -1.0, 0.0, 0.7, 12.0] {
+            let h = 1e-6;
+            let fd = (sigmoid(x + h) - sigmoid(x - h)) / (2.0 * h);
+            assert!((fd - sigmoid_derivative(x)).abs() < 1e-8);
+        }
+        assert_eq!(sigmoid(f64::INFINITY), 1.0);
+        assert_eq!(sigmoid(f64::NEG_INFINITY), 0.0);
+    }
+
+    #[test]
+    fn analytic_jacobian_matches_finite_differences() {
+        let c = [3.0, -2.5, 0.4];
+        let (_, j) = xyz_with_jacobian(c);
+        for k in 0..3 {
+            let h = 1e-6;
+            let (mut cp, mut cm) = (c, c);
+            cp[k] += h;
+            cm[k] -= h;
+            let (xp, _) = xyz_with_jacobian(cp);
+            let (xm, _) = xyz_with_jacobian(cm);
+            for r in 0..3 {
+                assert!(((xp[r] - xm[r]) / (2.0 * h) - j[r][k]).abs() < 1e-7);
+            }
+        }
+    }
+
+    #[test]
+    fn grey_fits_are_nearly_constant() {
+        let fit = fit_reflectance([0.18; 3]);
+        assert!(fit.delta_e < 1e-6);
+        assert!(fit.coeffs[0].abs() < 0.05 && fit.coeffs[1].abs() < 0.05);
+    }
+}
