@@ -30,7 +30,8 @@ pub fn sigmoid(x: f64) -> f64 {
     0.5 + x / (2.0 * (1.0 + x * x).sqrt())
 }
 
-/// dS/dx = ½ (1 + x²)^(−3/2).
+/// dS/dx = ½ (1 + x²)^(−3/2); `xyz_with_jacobian` inlines it, the tests check both.
+#[cfg(test)]
 fn sigmoid_derivative(x: f64) -> f64 {
     0.5 / (1.0 + x * x).powf(1.5)
 }
@@ -92,8 +93,11 @@ fn xyz_with_jacobian(c: [f64; 3]) -> ([f64; 3], [[f64; 3]; 3]) {
     for (i, wi) in w.iter().enumerate() {
         let t = i as f64 / n;
         let x = (c[0] * t + c[1]) * t + c[2];
-        let s = sigmoid(x);
-        let ds = sigmoid_derivative(x);
+        // S and S' share √(1 + x²): S = ½ + x/(2r), S' = 1/(2r³).
+        let q = 1.0 + x * x;
+        let r = q.sqrt();
+        let s = 0.5 + x / (2.0 * r);
+        let ds = 0.5 / (q * r);
         let basis = [t * t, t, 1.0];
         for k in 0..3 {
             xyz[k] += wi[k] * s;
