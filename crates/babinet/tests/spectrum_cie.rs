@@ -33,6 +33,10 @@ fn cmf_integrals_match_cie_sums() {
     assert!((z - 106.8922).abs() < 2e-3, "∫z̄ = {z}");
     // Published peak: ȳ(555 nm) = 1.0 exactly (photopic luminous efficiency V(λ)).
     assert!((cie::cmf(555e-9)[1] - 1.0).abs() < 1e-12);
+    // Spot values of the CIE 1931 table (CIE 015:2018 Table 6 / ISO 11664-1).
+    let close = |a: [f64; 3], b: [f64; 3]| (0..3).all(|k| (a[k] - b[k]).abs() < 1e-6);
+    assert!(close(cie::cmf(450e-9), [0.33620, 0.038000, 1.77211]));
+    assert!(close(cie::cmf(600e-9), [1.0622, 0.631000, 0.000800]));
     assert_eq!(cie::cmf(359e-9), [0.0; 3]);
     assert_eq!(cie::cmf(831e-9), [0.0; 3]);
 }
@@ -43,6 +47,9 @@ fn d65_table_values_and_white_point() {
     assert!((cie::d65(560e-9) - 100.0).abs() < 1e-12);
     assert!((cie::d65(300e-9) - 0.0341).abs() < 1e-9);
     assert!((cie::d65(830e-9) - 60.3125).abs() < 1e-9);
+    assert!((cie::d65(400e-9) - 82.7549).abs() < 1e-9);
+    assert!((cie::d65(500e-9) - 109.354).abs() < 1e-9);
+    assert!((cie::d65(700e-9) - 71.6091).abs() < 1e-9);
     // D65 chromaticity (x, y) = (0.31272, 0.32903) for the 2° observer (CIE 015:2018 Table 3).
     let d65 = Spectrum::piecewise_linear(
         (300..=830).step_by(5).map(|l| l as f64 * 1e-9).collect(),

@@ -261,6 +261,9 @@ fn lines_and_continuous_emitters_mix() {
         .all(|&(w, p)| (360e-9..=830e-9).contains(&w) && p > 0.0));
     // Each emitter gets half of the samples (equal shares by construction).
     assert!((sampler.continuous_probability() - 0.5).abs() < 1e-12);
+    // A spectrum listed twice counts twice: 2 of 3 shares.
+    let twice = WavelengthSampler::new(SensorResponse::Rgb, &[&bb, &l, &bb]).unwrap();
+    assert!((twice.continuous_probability() - 2.0 / 3.0).abs() < 1e-12);
     let line_sum: f64 = ls.iter().map(|x| x.1).sum();
     assert!((line_sum - 0.5).abs() < 1e-12);
     // Line masses are weight × sensitivity: compare 546.1 nm (weight 3 + 1) with 435.8 nm (2).

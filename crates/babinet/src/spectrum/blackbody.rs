@@ -1,5 +1,9 @@
 //! Planck's law for the spectral radiance of a black body, in Mitsuba 3's units
 //! (W·m⁻²·sr⁻¹·nm⁻¹, i.e. per nanometre of wavelength).
+//!
+//! Mitsuba 3's `blackbody` spectrum returns the same values but is zero outside its
+//! `wavelength_min`/`wavelength_max` (default 360–830 nm); babinet evaluates Planck's law at every
+//! wavelength (radio and IR users need it). An RGB film sees only 360–830 nm, so images agree.
 
 use super::units::SPEED_OF_LIGHT;
 

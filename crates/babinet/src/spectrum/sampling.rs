@@ -79,9 +79,9 @@ fn sensitivity(xyz: [f64; 3]) -> f64 {
 }
 
 impl WavelengthSampler {
-    /// Builds the sampler for `response` from the scene's emission spectra (all of them: an
-    /// emitter left out is still unbiased through the defensive fraction if continuous, but its
-    /// lines are never sampled).
+    /// Builds the sampler for `response` from the scene's emission spectra, one per emitter (all
+    /// of them: an emitter left out is still unbiased through the defensive fraction if
+    /// continuous, but its lines are never sampled). Repeated spectra count once per occurrence.
     pub fn new(response: SensorResponse, emission: &[&Spectrum]) -> Result<Self> {
         if let SensorResponse::Monochrome { wavelength } = response {
             if !(wavelength.is_finite() && wavelength > 0.0) {
@@ -101,7 +101,15 @@ impl WavelengthSampler {
         let mut shaped = vec![0.0; CIE_SAMPLES];
         let mut continuous_mass = 0.0;
         let mut line_masses: Vec<(f64, f64)> = Vec::new();
-        for e in emission {
+        // Identical spectra (many lamps of one kind) are tabulated once and weighted by their count.
+        let mut unique: Vec<(&Spectrum, f64)> = Vec::new();
+        for &e in emission {
+            match unique.iter_mut().find(|(u, _)| *u == e) {
+                Some((_, count)) => *count += 1.0,
+                None => unique.push((e, 1.0)),
+            }
+        }
+        for (e, count) in unique {
             let values: Vec<f64> = if e.has_continuous_part() {
                 (0..CIE_SAMPLES)
                     .map(|i| sanitize(e.eval(cie::node_lambda(i))) * sens[i])
@@ -125,11 +133,12 @@ impl WavelengthSampler {
             if !(total.is_finite() && total > 0.0) {
                 continue;
             }
+            let share = count / total;
             for (s, v) in shaped.iter_mut().zip(&values) {
-                *s += v / total;
+                *s += v * share;
             }
-            continuous_mass += c_mass / total;
-            line_masses.extend(lines.into_iter().map(|(l, m)| (l, m / total)));
+            continuous_mass += c_mass * share;
+            line_masses.extend(lines.into_iter().map(|(l, m)| (l, m * share)));
         }
 
         let line_mass: f64 = line_masses.iter().map(|l| l.1).sum();
