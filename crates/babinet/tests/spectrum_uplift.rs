@@ -188,3 +188,22 @@ fn illuminant_round_trip_including_values_above_one() {
         assert!((back[k] - t).abs() < 5.0 * TOL, "{back:?}");
     }
 }
+
+#[test]
+fn reflectance_round_trip_on_the_whole_cube() {
+    // 6³ colours covering the cube's faces, edges and corners (the hardest, most saturated
+    // targets), through the library's 1 nm D65 integration.
+    let n = 6;
+    for i in 0..n {
+        for j in 0..n {
+            for k in 0..n {
+                let rgb = [i, j, k].map(|v| v as f64 / (n - 1) as f64);
+                let s = Spectrum::rgb_reflectance(rgb).unwrap();
+                let back = xyz_to_linear_srgb(cie::reflectance_to_xyz_d65(&s));
+                for c in 0..3 {
+                    assert!((back[c] - rgb[c]).abs() < TOL, "{rgb:?} → {back:?}");
+                }
+            }
+        }
+    }
+}
