@@ -1,11 +1,11 @@
 //! RGB → spectrum uplift after Jakob & Hanika 2019, "A Low-Dimensional Function Space for
 //! Efficient Spectral Upsampling" (Computer Graphics Forum 38(2), Eurographics).
 //!
-//! A colour becomes s(λ) = S(c₀t² + c₁t + c₂) with the sigmoid S(x) = ½ + x / (2√(1 + x²)) (paper
-//! Eq. 3) and t = (λ − 360 nm) / 470 nm the normalised wavelength (the paper's optimiser also
-//! works on a normalised axis; it keeps the 3×3 normal equations well conditioned). The
-//! coefficients are fitted per colour when the spectrum is built, like one entry of the paper's
-//! table (§3.2): Gauss–Newton with Levenberg–Marquardt damping on the CIELAB difference between
+//! A colour becomes s(λ) = S(c₀t² + c₁t + c₂) with the paper's sigmoid S(x) = ½ + x / (2√(1 + x²))
+//! and t = (λ − 360 nm) / 470 nm the normalised wavelength (the paper's optimiser also works on a
+//! normalised axis; it keeps the 3×3 normal equations well conditioned). The coefficients are
+//! fitted per colour when the spectrum is built, as the paper's optimiser fits one entry of its
+//! table: Gauss–Newton with Levenberg–Marquardt damping on the CIELAB difference between
 //! the target colour and the reflectance seen under D65, started from a grey and walked to the
 //! target in small steps (the paper fills its table the same way, warm-starting each entry from
 //! its neighbour). Scenes hold few colours, so there is no precomputed 3-D table; fits are cached.
@@ -22,7 +22,7 @@ pub fn normalised_wavelength(lambda: f64) -> f64 {
     ((lambda - VISIBLE_MIN) / (VISIBLE_MAX - VISIBLE_MIN)).clamp(0.0, 1.0)
 }
 
-/// The sigmoid of Jakob & Hanika Eq. 3: maps ℝ onto (0, 1) with algebraic (not exponential) tails.
+/// The sigmoid of Jakob & Hanika 2019: maps ℝ onto (0, 1) with algebraic (not exponential) tails.
 pub fn sigmoid(x: f64) -> f64 {
     if x.is_infinite() {
         return if x > 0.0 { 1.0 } else { 0.0 };
