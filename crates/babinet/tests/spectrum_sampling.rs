@@ -387,3 +387,34 @@ fn degenerate_inputs_fall_back_to_the_sensor_and_never_nan() {
         prev = a.lambda;
     }
 }
+
+#[test]
+fn continuous_branch_inverts_its_declared_cdf() {
+    // sample(u) must land where the declared CDF equals u: CDF(λ) = ∫ p from 360 nm to λ, by
+    // Simpson's rule per 1 nm bin (exact for the quadratic integral of a linear density).
+    let bb = Spectrum::blackbody(2200.0).unwrap();
+    let rgb = Spectrum::rgb_illuminant([0.1, 0.9, 0.3]).unwrap();
+    let l = lines();
+    let sampler = WavelengthSampler::new(SensorResponse::Rgb, &[&bb, &rgb, &l]).unwrap();
+    let pc = sampler.continuous_probability();
+    let simpson = |a: f64, b: f64| {
+        let m = 0.5 * (a + b);
+        let p = |x: f64| sampler.continuous_pdf(x * 1e-9);
+        (b - a) / 6.0 * (p(a) + 4.0 * p(m) + p(b))
+    };
+    let cdf = |lambda: f64| {
+        let nm = lambda * 1e9;
+        let whole = (nm - 360.0).floor().max(0.0) as usize;
+        let full: f64 = (0..whole)
+            .map(|i| simpson(360.0 + i as f64, 361.0 + i as f64))
+            .sum();
+        full + simpson(360.0 + whole as f64, nm)
+    };
+    for i in 0..2000 {
+        let u = (i as f64 + 0.5) / 2000.0 * pc;
+        let s = sampler.sample(u);
+        assert_eq!(s.measure, SpectralMeasure::Continuous);
+        let c = cdf(s.lambda);
+        assert!((c - u).abs() < 1e-9, "u = {u}: CDF(λ = {}) = {c}", s.lambda);
+    }
+}
