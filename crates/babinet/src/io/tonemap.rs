@@ -1,20 +1,12 @@
-//! Display transforms: exposure, clamping and the sRGB transfer function (IEC 61966-2-1).
+//! Display transforms: exposure, clamping to [0, 1] and sRGB encoding (IEC 61966-2-1).
 
-/// sRGB encoding of a linear value in [0, 1] (IEC 61966-2-1 §5.2).
-pub fn srgb_encode(linear: f64) -> f64 {
-    let v = linear.clamp(0.0, 1.0);
-    if v <= 0.003_130_8 {
-        12.92 * v
-    } else {
-        1.055 * v.powf(1.0 / 2.4) - 0.055
-    }
-}
+use crate::spectrum::srgb_encode;
 
 /// Linear RGB → 8-bit sRGB with exposure `2^ev`; NaN maps to 0.
 pub fn to_srgb8(rgb: &[[f64; 3]], ev: f64) -> Vec<[u8; 3]> {
     let scale = ev.exp2();
     rgb.iter()
-        .map(|p| p.map(|c| if c.is_nan() { 0 } else { (srgb_encode(c * scale) * 255.0 + 0.5) as u8 }))
+        .map(|p| p.map(|c| if c.is_nan() { 0 } else { (srgb_encode((c * scale).clamp(0.0, 1.0)) * 255.0 + 0.5) as u8 }))
         .collect()
 }
 
@@ -35,12 +27,18 @@ mod tests {
     use super::*;
 
     #[test]
-    fn srgb_known_values() {
-        assert_eq!(srgb_encode(0.0), 0.0);
-        assert!((srgb_encode(1.0) - 1.0).abs() < 1e-12);
-        // 18 % grey encodes to ≈ 0.4613 (IEC 61966-2-1 curve).
-        assert!((srgb_encode(0.18) - 0.46135).abs() < 1e-4);
-        // Continuity at the linear/power junction.
-        assert!((12.92 * 0.003_130_8 - (1.055 * 0.003_130_8f64.powf(1.0 / 2.4) - 0.055)).abs() < 1e-6);
+    fn clamps_and_encodes() {
+        let px = to_srgb8(&[[0.0, 1.0, 2.0], [0.18, f64::NAN, -1.0]], 0.0);
+        assert_eq!(px[0], [0, 255, 255]);
+        // 18 % grey encodes to ≈ 0.4613 → 118.
+        assert_eq!(px[1], [118, 0, 0]);
+        assert_eq!(to_srgb8(&[[0.5, 0.5, 0.5]], 1.0)[0], [255, 255, 255]);
+    }
+
+    #[test]
+    fn auto_exposure_maps_quantile_to_white() {
+        let v: Vec<[f64; 3]> = (1..=100).map(|i| [i as f64 * 0.01, 0.0, 0.0]).collect();
+        assert!((auto_exposure(&v, 1.0) - 0.0).abs() < 1e-12);
+        assert!((auto_exposure(&[[0.25, 0.0, 0.0]], 0.5) - 2.0).abs() < 1e-12);
     }
 }
