@@ -1,6 +1,7 @@
 //! Scenes: the loaded description (shapes, BSDFs, emitters, sensors, integrator settings) and the
 //! render-ready `Scene` with its acceleration structure.
 
+pub mod meshio;
 pub mod mitsuba;
 
 use crate::emitters::Emitter;
@@ -43,7 +44,11 @@ pub struct IntegratorDesc {
 
 impl Default for IntegratorDesc {
     fn default() -> Self {
-        IntegratorDesc { max_depth: -1, rr_depth: 5, hide_emitters: false }
+        IntegratorDesc {
+            max_depth: -1,
+            rr_depth: 5,
+            hide_emitters: false,
+        }
     }
 }
 

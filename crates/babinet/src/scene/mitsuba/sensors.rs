@@ -1,0 +1,241 @@
+//! Sensor plugins: `perspective` with its nested `hdrfilm` and `independent` sampler, Mitsuba 3
+//! defaults (`src/sensors/perspective.cpp`, `include/mitsuba/render/sensor.h: parse_fov`,
+//! `src/films/hdrfilm.cpp`, `src/samplers/independent.cpp`), plus babinet's `measure` and
+//! monochrome `wavelength` extensions.
+
+use super::element::Element;
+use super::loader::Loader;
+use super::properties::Props;
+use super::registry::{FILMS, FILTERS, SAMPLERS, SENSORS};
+use crate::error::Result;
+use crate::sensors::{FilmDesc, FovAxis, Measure, SamplerDesc, SensorDesc};
+use crate::spectrum::units::parse_wavelength;
+use crate::spectrum::SensorResponse;
+
+/// Mitsuba's hdrfilm default resolution.
+const DEFAULT_WIDTH: u32 = 768;
+const DEFAULT_HEIGHT: u32 = 576;
+/// Mitsuba's independent-sampler defaults.
+const DEFAULT_SAMPLE_COUNT: u32 = 4;
+const DEFAULT_SEED: u64 = 0;
+/// Mitsuba's perspective clip planes.
+const DEFAULT_NEAR_CLIP: f64 = 1e-2;
+const DEFAULT_FAR_CLIP: f64 = 1e4;
+/// Without `fov` Mitsuba assumes a 50 mm lens on a 36 × 24 mm ("35 mm") film, fov along the
+/// diagonal.
+const DEFAULT_FOCAL_LENGTH: &str = "50mm";
+const FILM_WIDTH_MM: f64 = 36.0;
+const FILM_HEIGHT_MM: f64 = 24.0;
+/// Largest film side accepted (guards against absurd allocations downstream).
+const MAX_RESOLUTION: i64 = 1 << 16;
+
+impl<'a> Loader<'a> {
+    pub(crate) fn sensor(&mut self, el: &'a Element) -> Result<SensorDesc> {
+        let ctor = SENSORS.lookup(el)?;
+        el.check_attrs(&["type", "id", "name"], &[])?;
+        let mut props = self.props(el)?;
+        let s = ctor(self, &mut props)?;
+        props.finish()?;
+        Ok(s)
+    }
+
+    fn film(&mut self, props: &mut Props<'a>) -> Result<FilmDesc> {
+        let Some(child) = props.child("film")? else {
+            return Ok(FilmDesc {
+                width: DEFAULT_WIDTH,
+                height: DEFAULT_HEIGHT,
+                response: SensorResponse::Rgb,
+            });
+        };
+        let el = inline(child.el, child.via)?;
+        let ctor = FILMS.lookup(el)?;
+        el.check_attrs(&["type", "id", "name"], &[])?;
+        let mut p = self.props(el)?;
+        let f = ctor(self, &mut p)?;
+        p.finish()?;
+        Ok(f)
+    }
+
+    fn sampler(&mut self, props: &mut Props<'a>) -> Result<SamplerDesc> {
+        let Some(child) = props.child("sampler")? else {
+            return Ok(SamplerDesc {
+                sample_count: DEFAULT_SAMPLE_COUNT,
+                seed: DEFAULT_SEED,
+            });
+        };
+        let el = inline(child.el, child.via)?;
+        let ctor = SAMPLERS.lookup(el)?;
+        el.check_attrs(&["type", "id", "name"], &[])?;
+        let mut p = self.props(el)?;
+        let s = ctor(&mut p)?;
+        p.finish()?;
+        Ok(s)
+    }
+}
+
+fn inline<'a>(el: &'a Element, via: Option<&'a Element>) -> Result<&'a Element> {
+    match via {
+        Some(r) => Err(r.err(format!(
+            "a <{}> must be written inside its sensor, not referenced",
+            el.tag
+        ))),
+        None => Ok(el),
+    }
+}
+
+/// Field of view and axis as Mitsuba's `parse_fov` reads them: `fov` (degrees) with `fov_axis`,
+/// or `focal_length` ("<f>mm", default 50mm) converted to a diagonal fov on 36 × 24 mm film.
+fn field_of_view(p: &mut Props) -> Result<(f64, FovAxis)> {
+    if p.has("fov") && p.has("focal_length") {
+        return Err(p.el.err("give either 'fov' or 'focal_length', not both"));
+    }
+    if let Some(fov) = p.float("fov")? {
+        let site = p.element("fov").unwrap_or(p.el);
+        if !(fov > 0.0 && fov < 180.0) {
+            return Err(site.err(format!("fov {fov}° must be in (0°, 180°)")));
+        }
+        let axis = match p
+            .string("fov_axis")?
+            .map(|s| s.to_ascii_lowercase())
+            .as_deref()
+        {
+            None | Some("x") => FovAxis::X,
+            Some("y") => FovAxis::Y,
+            Some("diagonal") => FovAxis::Diagonal,
+            Some("smaller") => FovAxis::Smaller,
+            Some("larger") => FovAxis::Larger,
+            Some(other) => {
+                return Err(p.element("fov_axis").unwrap_or(p.el).err(format!(
+                    "fov_axis '{other}' is not one of x, y, diagonal, smaller, larger"
+                )))
+            }
+        };
+        return Ok((fov, axis));
+    }
+    let text = p
+        .string("focal_length")?
+        .unwrap_or_else(|| DEFAULT_FOCAL_LENGTH.to_string());
+    let site = p.element("focal_length").unwrap_or(p.el);
+    let number = text.trim().strip_suffix("mm").unwrap_or(text.trim());
+    let f: f64 = number
+        .trim()
+        .parse()
+        .map_err(|_| site.err(format!("focal_length '{text}' is not of the form '<x>mm'")))?;
+    if !(f > 0.0 && f.is_finite()) {
+        return Err(site.err(format!("focal_length '{text}' must be positive")));
+    }
+    let diagonal = FILM_WIDTH_MM.hypot(FILM_HEIGHT_MM);
+    Ok((
+        2.0 * (diagonal / (2.0 * f)).atan().to_degrees(),
+        FovAxis::Diagonal,
+    ))
+}
+
+pub(crate) fn perspective<'a>(l: &mut Loader<'a>, p: &mut Props<'a>) -> Result<SensorDesc> {
+    let to_world = p.transform("to_world")?.unwrap_or_default();
+    let (fov_deg, fov_axis) = field_of_view(p)?;
+    let near_clip = p.float_or("near_clip", DEFAULT_NEAR_CLIP)?;
+    let far_clip = p.float_or("far_clip", DEFAULT_FAR_CLIP)?;
+    if !(near_clip > 0.0 && far_clip > near_clip) {
+        return Err(p.el.err(format!(
+            "need 0 < near_clip < far_clip (got {near_clip}, {far_clip})"
+        )));
+    }
+    let measure = match p.string("measure")?.as_deref() {
+        None | Some("radiance") => Measure::Radiance,
+        Some("irradiance") => Measure::Irradiance,
+        Some(other) => {
+            return Err(p.element("measure").unwrap_or(p.el).err(format!(
+                "measure '{other}' is not 'radiance' or 'irradiance'"
+            )))
+        }
+    };
+    let film = l.film(p)?;
+    let sampler = l.sampler(p)?;
+    Ok(SensorDesc {
+        id: p.el.attr("id").map(str::to_string),
+        to_world,
+        fov_deg,
+        fov_axis,
+        near_clip,
+        far_clip,
+        film,
+        sampler,
+        measure,
+    })
+}
+
+/// Output-format parameters of Mitsuba's hdrfilm that babinet accepts and leaves to its writers.
+const FORMAT_PARAMS: [(&str, &[&str]); 3] = [
+    (
+        "pixel_format",
+        &["luminance", "luminance_alpha", "rgb", "rgba", "xyz", "xyza"],
+    ),
+    ("component_format", &["float16", "float32", "uint32"]),
+    ("file_format", &["openexr", "exr", "rgbe", "pfm"]),
+];
+
+/// `width`, `height`; babinet extension `wavelength` (e.g. "500nm", "3.5GHz") for a monochrome
+/// film recording that single wavelength.
+pub(crate) fn hdrfilm<'a>(_: &mut Loader<'a>, p: &mut Props<'a>) -> Result<FilmDesc> {
+    let width = p.integer_in("width", i64::from(DEFAULT_WIDTH), 1, MAX_RESOLUTION)? as u32;
+    let height = p.integer_in("height", i64::from(DEFAULT_HEIGHT), 1, MAX_RESOLUTION)? as u32;
+    let response = match p.string("wavelength")? {
+        None => SensorResponse::Rgb,
+        Some(w) => {
+            let site = p.element("wavelength").unwrap_or(p.el);
+            SensorResponse::Monochrome {
+                wavelength: parse_wavelength(&w).map_err(|m| site.err(m))?,
+            }
+        }
+    };
+    for (name, allowed) in FORMAT_PARAMS {
+        if let Some(v) = p.string(name)? {
+            if !allowed.contains(&v.as_str()) {
+                let site = p.element(name).unwrap_or(p.el);
+                return Err(site.err(format!("{name} '{v}' is not one of {}", allowed.join(", "))));
+            }
+        }
+    }
+    for c in p.children("rfilter") {
+        let el = inline(c.el, c.via)?;
+        let ctor = FILTERS.lookup(el)?;
+        el.check_attrs(&["type", "id", "name"], &[])?;
+        let mut fp = Props::new(el, &Default::default())?;
+        ctor(&mut fp)?;
+        fp.finish()?;
+    }
+    Ok(FilmDesc {
+        width,
+        height,
+        response,
+    })
+}
+
+/// Reconstruction filters are accepted for compatibility and ignored: babinet splats each sample
+/// into its pixel (a box filter). Their `radius`/`stddev` parameters are accepted too.
+pub(crate) fn rfilter<'a>(p: &mut Props<'a>) -> Result<()> {
+    for name in ["radius", "stddev"] {
+        if let Some(v) = p.float(name)? {
+            if !(v > 0.0) {
+                return Err(p
+                    .element(name)
+                    .unwrap_or(p.el)
+                    .err(format!("{name} {v} must be positive")));
+            }
+        }
+    }
+    Ok(())
+}
+
+/// `sample_count` (per pixel), `seed`.
+pub(crate) fn independent<'a>(p: &mut Props<'a>) -> Result<SamplerDesc> {
+    let sample_count = p.integer_in(
+        "sample_count",
+        i64::from(DEFAULT_SAMPLE_COUNT),
+        1,
+        i64::from(u32::MAX),
+    )? as u32;
+    let seed = p.integer_in("seed", DEFAULT_SEED as i64, 0, i64::MAX)? as u64;
+    Ok(SamplerDesc { sample_count, seed })
+}
