@@ -13,15 +13,17 @@ use glam::{DVec3, Vec2, Vec3};
 use std::f64::consts::{PI, TAU};
 
 /// Default number of segments around the circumference of a tessellated disk or sphere.
-/// 64 segments keep the area error below 0.17 % (disk: 1 − sin(2π/N)/(2π/N) ≈ (2π/N)²/6 =
-/// 1.6e-3; sphere: 1.7e-3, measured in `tests/scene_shapes.rs`).
+/// With 64 segments the polygonal disk lacks 0.16 % of the area (1 − sin(2π/N)/(2π/N) ≈
+/// (2π/N)²/6), the sphere 0.20 % of the area and 0.40 % of the volume (measured in
+/// `tests/scene_shapes.rs`); errors fall as 1/N².
 pub const DEFAULT_SEGMENTS: u32 = 64;
 
 /// Fewest segments that still give a closed, non-degenerate polygon / sphere.
 pub const MIN_SEGMENTS: u32 = 3;
 
-/// Most segments accepted (a sphere then has ~2·65536²/2 triangles, far beyond any sane use).
-pub const MAX_SEGMENTS: u32 = 65_536;
+/// Most segments accepted: a sphere then has N² ≈ 4.2 M triangles, beyond any sensible use, and a
+/// typo cannot exhaust memory.
+pub const MAX_SEGMENTS: u32 = 2048;
 
 fn v3(x: f64, y: f64, z: f64) -> Vec3 {
     Vec3::new(x as f32, y as f32, z as f32)

@@ -87,6 +87,8 @@ struct Property {
 #[derive(Debug)]
 struct ElementDef {
     name: String,
+    /// Header line declaring the element.
+    line: u32,
     count: usize,
     props: Vec<Property>,
 }
@@ -206,6 +208,7 @@ fn parse_header(data: &[u8], file: &Path) -> Result<Header> {
                 }
                 elements.push(ElementDef {
                     name: words[1].to_string(),
+                    line: line_no,
                     count,
                     props: Vec::new(),
                 });
@@ -283,7 +286,7 @@ trait Source {
 
 struct AsciiSource<'a> {
     file: &'a Path,
-    lines: std::iter::Peekable<std::iter::Enumerate<std::str::Lines<'a>>>,
+    lines: std::iter::Enumerate<std::str::Lines<'a>>,
     first_line: u32,
     line: u32,
     tokens: Vec<&'a str>,
@@ -484,12 +487,9 @@ fn vertex_layout(def: &ElementDef, file: &Path) -> Result<VertexLayout> {
         .into_iter()
         .collect::<Option<Vec<_>>>()
     else {
-        return Err(Error::parse(
-            Location {
-                file: file.into(),
-                element: "PLY header, element vertex".into(),
-                ..Default::default()
-            },
+        return Err(header_err(
+            file,
+            def.line,
             "vertex element lacks scalar x, y and z properties",
         ));
     };
@@ -545,7 +545,7 @@ pub fn parse_ply(data: &[u8], file: &Path) -> Result<TriangleMesh> {
             })?;
             Box::new(AsciiSource {
                 file,
-                lines: text.lines().enumerate().peekable(),
+                lines: text.lines().enumerate(),
                 first_line: header.data_line,
                 line: header.data_line - 1,
                 tokens: Vec::new(),
@@ -572,6 +572,9 @@ pub fn parse_ply(data: &[u8], file: &Path) -> Result<TriangleMesh> {
             .map(|_| Vec::with_capacity(n_vertices.min(MAX_PREALLOCATION))),
         indices: Vec::new(),
     };
+    if header.format != Format::Ascii {
+        check_binary_size(&header, data.len() - header.data_start, file)?;
+    }
     let mut scalars = Vec::new();
     let mut polygon = Vec::new();
     for def in &header.elements {
@@ -668,4 +671,43 @@ pub fn parse_ply(data: &[u8], file: &Path) -> Result<TriangleMesh> {
         }
     }
     Ok(mesh)
+}
+
+/// Rejects binary bodies too short for the declared counts before reading (each instance needs at
+/// least its scalars and list counts), which also bounds the work a corrupt header can cause.
+fn check_binary_size(header: &Header, available: usize, file: &Path) -> Result<()> {
+    let mut needed: u128 = 0;
+    for def in &header.elements {
+        let min: usize = def
+            .props
+            .iter()
+            .map(|p| match p.kind {
+                Kind::Scalar(t) => t.size(),
+                Kind::List { count, .. } => count.size(),
+            })
+            .sum();
+        if min == 0 && def.count > 0 {
+            return Err(header_err(
+                file,
+                header.data_line - 1,
+                format!(
+                    "element '{}' has {} instances but no properties",
+                    def.name, def.count
+                ),
+            ));
+        }
+        needed += min as u128 * def.count as u128;
+    }
+    if needed > available as u128 {
+        return Err(Error::parse(
+            Location {
+                file: file.into(),
+                line: 0,
+                column: 0,
+                element: format!("PLY binary data (byte offset {})", header.data_start),
+            },
+            format!("truncated binary data: the header declares at least {needed} bytes, the file has {available}"),
+        ));
+    }
+    Ok(())
 }

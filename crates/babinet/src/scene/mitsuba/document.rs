@@ -159,7 +159,9 @@ impl<'r> Preprocessor<'r> {
                 roxmltree::NodeType::Text => {
                     let t = child.text().unwrap_or("");
                     if !t.trim().is_empty() {
-                        let p = doc.text_pos_at(child.range().start);
+                        // Point at the first non-blank character, not at the preceding newline.
+                        let p =
+                            doc.text_pos_at(child.range().start + (t.len() - t.trim_start().len()));
                         return Err(Error::parse(
                             Location {
                                 file: (**file).clone(),

@@ -288,10 +288,11 @@ impl<'a> Props<'a> {
             )));
         }
         if let Some((c, _)) = self.children.iter().find(|(_, used)| !used) {
+            let what = if c.via.is_some() { "refers to" } else { "is" };
             return Err(c.site().err(format!(
-                "{} cannot contain a nested <{}>",
-                self.el.describe(),
-                c.el.tag
+                "{what} a <{}>, which {} cannot contain",
+                c.el.tag,
+                self.el.describe()
             )));
         }
         Ok(())

@@ -31,8 +31,9 @@ pub(crate) enum Role {
     Unbounded,
 }
 
-/// Nanometres per metre: Mitsuba spectra give wavelengths in nm, babinet stores metres.
-const NM: f64 = 1e-9;
+/// Nanometres per metre: Mitsuba spectra give wavelengths in nm, babinet stores metres. (Dividing
+/// by 1e9 is exact for integral nm values, multiplying by 1e-9 is not.)
+const NM_PER_M: f64 = 1e9;
 
 /// Turns a spectrum-module error into a parse error at `el`.
 pub(crate) fn at(el: &Element, r: Result<Spectrum>) -> Result<Spectrum> {
@@ -173,7 +174,10 @@ fn checked(
             ));
         }
     }
-    Ok(samples.into_iter().map(|(w, v)| (w * NM, v)).collect())
+    Ok(samples
+        .into_iter()
+        .map(|(w, v)| (w / NM_PER_M, v))
+        .collect())
 }
 
 fn inline_samples(el: &Element, toks: &[&str]) -> Result<Vec<(f64, f64)>> {

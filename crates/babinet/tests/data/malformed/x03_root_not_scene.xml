@@ -1,0 +1,2 @@
+<shape type="sphere">
+</shape>

@@ -1,0 +1,5 @@
+<scene version="3.0.0">
+  <bsdf type="diffuse">
+    <spectrum name="reflectance" value="-400:0.5, 500:0.6"/>
+  </bsdf>
+</scene>

@@ -1,0 +1,7 @@
+<scene version="3.0.0">
+  <sensor type="perspective">
+    <transform name="to_world">
+      <lookat origin="1,1,1" target="1,1,1" up="0,1,0"/>
+    </transform>
+  </sensor>
+</scene>
