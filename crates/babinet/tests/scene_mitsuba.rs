@@ -895,3 +895,25 @@ fn load_scene_reports_a_missing_scene_file() {
     assert!(matches!(e, babinet::Error::Parse { .. }));
     assert!(e.to_string().contains("no_such_scene.xml"));
 }
+
+#[test]
+fn the_example_in_the_format_docs_loads() {
+    let doc = std::fs::read_to_string(
+        Path::new(env!("CARGO_MANIFEST_DIR")).join("../../docs/scene-format.md"),
+    )
+    .unwrap();
+    let example = &doc[doc.find("## Example").unwrap()..];
+    let start = example.find("```xml\n").unwrap() + "```xml\n".len();
+    let xml = &example[start..start + example[start..].find("```").unwrap()];
+    let d = load_scene_str(xml, &data("example.xml"), &[]).unwrap_or_else(|e| panic!("{e}"));
+    assert_eq!(
+        (d.shapes.len(), d.emitters.len(), d.sensors.len()),
+        (2, 1, 1)
+    );
+    assert_eq!(
+        d.sensors[0].film.response,
+        SensorResponse::Monochrome {
+            wavelength: nm(550.0)
+        }
+    );
+}

@@ -77,7 +77,7 @@ fn ior(p: &mut Props, name: &'static str, default: &str) -> Result<f64> {
             )))
         }
     };
-    if !(v > 0.0) {
+    if v <= 0.0 {
         return Err(el.err(format!("{name} = {v} must be positive")));
     }
     Ok(v)

@@ -51,7 +51,8 @@ pub(crate) enum Value<'a> {
     Rgb([f64; 3]),
     /// A `<spectrum>`; interpreted by `spectra` once the role (emission, reflectance…) is known.
     Spectrum(&'a Element),
-    Transform(Transform),
+    /// Boxed: two 4×4 matrices would make every value large.
+    Transform(Box<Transform>),
 }
 
 impl Value<'_> {
@@ -238,7 +239,7 @@ impl<'a> Props<'a> {
     pub fn transform(&mut self, name: &'static str) -> Result<Option<Transform>> {
         match self.get(name) {
             None => Ok(None),
-            Some((Value::Transform(t), _)) => Ok(Some(t)),
+            Some((Value::Transform(t), _)) => Ok(Some(*t)),
             Some((v, el)) => Err(Self::wrong_type(el, name, "a <transform>", &v)),
         }
     }
@@ -344,7 +345,7 @@ fn parse_value(el: &Element) -> Result<Value<'_>> {
         "spectrum" => Value::Spectrum(el),
         "transform" => {
             el.check_attrs(&["name"], &["name"])?;
-            Value::Transform(parse_transform(el)?)
+            Value::Transform(Box::new(parse_transform(el)?))
         }
         _ => return Err(el.err(format!("unknown parameter tag <{tag}>"))),
     })

@@ -217,7 +217,7 @@ pub(crate) fn hdrfilm<'a>(_: &mut Loader<'a>, p: &mut Props<'a>) -> Result<FilmD
 pub(crate) fn rfilter<'a>(p: &mut Props<'a>) -> Result<()> {
     for name in ["radius", "stddev"] {
         if let Some(v) = p.float(name)? {
-            if !(v > 0.0) {
+            if v <= 0.0 {
                 return Err(p
                     .element(name)
                     .unwrap_or(p.el)

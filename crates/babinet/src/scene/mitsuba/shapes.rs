@@ -120,7 +120,7 @@ pub(crate) fn sphere<'a>(_: &mut Loader<'a>, p: &mut Props<'a>) -> Result<Triang
     let t = to_world(p)?;
     let center = p.vec3("center")?.unwrap_or(DVec3::ZERO);
     let radius = p.float_or("radius", 1.0)?;
-    if !(radius > 0.0) {
+    if radius <= 0.0 {
         return Err(p
             .element("radius")
             .unwrap_or(p.el)

@@ -81,3 +81,23 @@ fn coordinate_system(n: DVec3) -> (DVec3, DVec3) {
         DVec3::new(b, sign + n.y * n.y * a, -n.y),
     )
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn coordinate_system_is_orthonormal() {
+        for n in [
+            DVec3::X,
+            DVec3::NEG_Z,
+            DVec3::new(0.3, -0.4, 0.2).normalize(),
+            DVec3::new(-1e-9, 1.0, 0.0).normalize(),
+        ] {
+            let (s, t) = coordinate_system(n);
+            assert!((s.length() - 1.0).abs() < 1e-12 && (t.length() - 1.0).abs() < 1e-12);
+            assert!(s.dot(t).abs() < 1e-12 && s.dot(n).abs() < 1e-12 && t.dot(n).abs() < 1e-12);
+            assert!((s.cross(t) - n).length() < 1e-12, "right-handed");
+        }
+    }
+}

@@ -52,3 +52,19 @@ pub(crate) fn boolean(s: &str) -> Result<bool, String> {
         )),
     }
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn lists_split_on_commas_and_whitespace() {
+        assert_eq!(tokens(" 1, 2 ,3\t4\n,,5 "), ["1", "2", "3", "4", "5"]);
+        assert_eq!(floats("1e-3, -2.5").unwrap(), [1e-3, -2.5]);
+        assert!(float("inf").is_err() && float("NaN").is_err() && float("1.0x").is_err());
+        assert_eq!(vec3("1 2 3").unwrap(), DVec3::new(1.0, 2.0, 3.0));
+        assert!(vec3("1 2").is_err());
+        assert!(boolean("TRUE").unwrap() && !boolean("false").unwrap() && boolean("1").is_err());
+        assert!(integer("7").is_ok() && integer("7.0").is_err());
+    }
+}
