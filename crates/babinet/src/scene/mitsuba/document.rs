@@ -79,7 +79,7 @@ impl<'r> Preprocessor<'r> {
         let root = doc.root_element();
         let is_scene = root.tag_name().name() == "scene";
         if top_level && !is_scene {
-            let pos = doc.text_pos_at(root.range().start);
+            let pos = text_pos(&doc, root.range().start);
             return Err(Error::parse(
                 Location {
                     file: file.into(),
@@ -113,7 +113,7 @@ impl<'r> Preprocessor<'r> {
         node: roxmltree::Node,
         file: &Rc<PathBuf>,
     ) -> Result<Vec<Element>> {
-        let pos = doc.text_pos_at(node.range().start);
+        let pos = text_pos(doc, node.range().start);
         let mut el = Element {
             tag: node.tag_name().name().to_string(),
             attrs: Vec::new(),
@@ -161,7 +161,7 @@ impl<'r> Preprocessor<'r> {
                     if !t.trim().is_empty() {
                         // Point at the first non-blank character, not at the preceding newline.
                         let p =
-                            doc.text_pos_at(child.range().start + (t.len() - t.trim_start().len()));
+                            text_pos(doc, child.range().start + (t.len() - t.trim_start().len()));
                         return Err(Error::parse(
                             Location {
                                 file: (**file).clone(),
@@ -259,4 +259,15 @@ fn check_version(scene: &Element, required: bool) -> Result<()> {
         )));
     }
     Ok(())
+}
+
+/// Line/column of byte `offset`, snapped back to a character boundary (roxmltree's `text_pos_at`
+/// slices the text there).
+fn text_pos(doc: &roxmltree::Document, offset: usize) -> roxmltree::TextPos {
+    let text = doc.input_text();
+    let mut at = offset.min(text.len());
+    while !text.is_char_boundary(at) {
+        at -= 1;
+    }
+    doc.text_pos_at(at)
 }
