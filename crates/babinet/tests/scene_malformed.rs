@@ -91,6 +91,7 @@ const CASES: &[Case] = &[
     case("x38_duplicate_param.xml", 4, "<float name=\"radius\" value=\"2\">", "parameter 'radius' given twice"),
     case("x39_old_version.xml", 1, "<scene version=\"0.6.0\">", "predates Mitsuba 2"),
     case("x40_unsupported_sampler.xml", 3, "<sampler type=\"stratified\">", "unsupported sampler plugin 'stratified'"),
+    case("x41_negative_film_wavelength.xml", 4, "<string name=\"wavelength\" value=\"-500nm\">", "-500nm"),
     case("p01_bad_magic.ply", 1, "PLY header line 1", "not a PLY file"),
     case("p02_bad_format.ply", 2, "PLY header line 2", "unknown PLY format 'binary_middle_endian'"),
     case("p03_bad_property_type.ply", 4, "PLY header line 4", "unknown property type 'flot'"),

@@ -603,6 +603,12 @@ fn shapes_without_bsdf_share_one_default_diffuse() {
     assert_ne!(d.shapes[2].bsdf, d.shapes[0].bsdf);
     let ids: Vec<&str> = d.shapes.iter().map(|s| s.id.as_str()).collect();
     assert_eq!(ids, ["shape_0", "box", "shape_2"]);
+    // Generated ids avoid XML ids.
+    let d = ok(r#"<shape type="rectangle"/><shape type="rectangle" id="shape_0"/>"#);
+    assert_eq!(
+        (d.shapes[0].id.as_str(), d.shapes[1].id.as_str()),
+        ("shape_0_", "shape_0")
+    );
     assert_eq!(d.shapes[1].source.line, 2);
 }
 

@@ -29,10 +29,17 @@ impl<'a> Loader<'a> {
         let emitter_child = props.child("emitter")?;
         props.finish()?;
         let index = self.desc.shapes.len();
-        let id = el
-            .attr("id")
-            .map(str::to_string)
-            .unwrap_or_else(|| format!("shape_{index}"));
+        let id = match el.attr("id") {
+            Some(id) => id.to_string(),
+            None => {
+                // A generated id must not collide with an XML id used elsewhere.
+                let mut id = format!("shape_{index}");
+                while self.ids.contains_key(&id) {
+                    id.push('_');
+                }
+                id
+            }
+        };
         mesh.validate(&format!("mesh of shape '{id}'"))
             .map_err(|e| match e {
                 Error::Invalid { what, message } => el.err(format!("invalid {what}: {message}")),

@@ -1,0 +1,7 @@
+<scene version="3.0.0">
+  <sensor type="perspective">
+    <film type="hdrfilm">
+      <string name="wavelength" value="-500nm"/>
+    </film>
+  </sensor>
+</scene>
