@@ -822,6 +822,14 @@ fn strictness_on_plugins_parameters_and_nesting() {
             .contains("at most one <bsdf>")
     );
     assert!(err(r#"<texture type="bitmap"/>"#).contains("textures are not supported"));
+    // Vertices pushed out of f32 range by to_world fail TriangleMesh::validate, located at the shape.
+    let e = err(
+        r#"<shape type="rectangle"><transform name="to_world"><translate x="1e39"/></transform></shape>"#,
+    );
+    assert!(
+        e.contains("inline.xml:2") && e.contains("non-finite position"),
+        "{e}"
+    );
     assert!(
         err(r#"<shape type="rectangle" colour="red"/>"#).contains("unexpected attribute 'colour'")
     );
