@@ -1,6 +1,7 @@
 //! Scenes: the loaded description (shapes, BSDFs, emitters, sensors, integrator settings) and the
 //! render-ready `Scene` with its acceleration structure.
 
+pub mod meshio;
 pub mod mitsuba;
 
 use crate::emitters::Emitter;
