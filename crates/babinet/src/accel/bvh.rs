@@ -1,59 +1,146 @@
-//! Interim brute-force implementation of the `Bvh` interface (replaced by the SAH BVH).
+//! The `Bvh` type: storage, construction entry points and statistics. Queries live in
+//! traverse.rs (rays) and ball.rs (spheres).
 
-use super::{Hit, Ray};
+use super::aabb::Aabb;
+use super::build::{self, BuildNode, PrimRef};
+use super::wide::{self, Node4};
 use glam::Vec3;
+use rayon::prelude::*;
 
+/// Triangle BVH: 4-wide SoA nodes over a binned-SAH binary tree (see wide.rs for the choice of
+/// layout), triangles stored in leaf order next to their original ids.
+///
+/// Non-finite triangles (any NaN/∞ coordinate) are left out: they can never be hit or queried.
 #[derive(Debug, Clone, Default)]
 pub struct Bvh {
-    tris: Vec<[Vec3; 3]>,
+    pub(super) nodes: Vec<Node4>,
+    /// Triangles in leaf order.
+    pub(super) tris: Vec<[Vec3; 3]>,
+    /// `ids[i]` is the caller's index of `tris[i]`.
+    pub(super) ids: Vec<u32>,
+    bounds: Aabb,
 }
 
-/// Möller–Trumbore, for the interim implementation only.
-fn hit_triangle(ray: &Ray, t: &[Vec3; 3], t_max: f32) -> Option<(f32, f32, f32)> {
-    let e1 = t[1] - t[0];
-    let e2 = t[2] - t[0];
-    let p = ray.dir.cross(e2);
-    let det = e1.dot(p);
-    if det.abs() < 1e-20 {
-        return None;
-    }
-    let inv = 1.0 / det;
-    let s = ray.origin - t[0];
-    let u = s.dot(p) * inv;
-    if !(0.0..=1.0).contains(&u) {
-        return None;
-    }
-    let q = s.cross(e1);
-    let v = ray.dir.dot(q) * inv;
-    if v < 0.0 || u + v > 1.0 {
-        return None;
-    }
-    let tt = e2.dot(q) * inv;
-    (tt > 0.0 && tt < t_max).then_some((tt, u, v))
+/// Size and shape of a built BVH.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct BvhStats {
+    /// Triangles in the tree (non-finite ones are dropped).
+    pub triangles: usize,
+    /// 4-wide nodes.
+    pub nodes: usize,
+    /// Leaves (one per occupied leaf lane).
+    pub leaves: usize,
+    /// Deepest leaf, in 4-wide levels (root = 1).
+    pub depth: usize,
+    /// Bytes of node and triangle storage.
+    pub memory_bytes: usize,
+    /// SAH cost of the 4-wide tree (node visits + triangle tests per random ray, relative to the
+    /// root; Goldsmith & Salmon 1987 / MacDonald & Booth 1990).
+    pub sah_cost: f64,
 }
 
 impl Bvh {
-    pub fn build(triangles: &[[Vec3; 3]]) -> Self {
-        Bvh { tris: triangles.to_vec() }
+    /// Builds in parallel on the current rayon pool. Primitive id = index in `triangles`.
+    ///
+    /// # Panics
+    /// If `triangles.len() > u32::MAX` (ids are u32).
+    pub fn build(triangles: &[[Vec3; 3]]) -> Bvh {
+        Self::build_with(triangles, true)
     }
 
-    pub fn intersect(&self, ray: &Ray, t_max: f32) -> Option<Hit> {
-        let mut best: Option<Hit> = None;
-        let mut tm = t_max;
-        for (i, t) in self.tris.iter().enumerate() {
-            if let Some((tt, u, v)) = hit_triangle(ray, t, tm) {
-                tm = tt;
-                best = Some(Hit { prim: i as u32, t: tt, u, v });
+    /// Builds on the calling thread only (`parallel = false`) or with rayon.
+    pub fn build_with(triangles: &[[Vec3; 3]], parallel: bool) -> Bvh {
+        assert!(
+            u32::try_from(triangles.len()).is_ok(),
+            "Bvh: more than u32::MAX triangles"
+        );
+        let make = |(i, t): (usize, &[Vec3; 3])| {
+            let finite = t.iter().all(|v| v.is_finite());
+            finite.then(|| PrimRef::new(Aabb::of_triangle(t), i as u32))
+        };
+        let mut prims: Vec<PrimRef> = if parallel {
+            triangles.par_iter().enumerate().filter_map(make).collect()
+        } else {
+            triangles.iter().enumerate().filter_map(make).collect()
+        };
+        if prims.is_empty() {
+            return Bvh::default();
+        }
+        let root = build::build(&mut prims, parallel);
+        let nodes = wide::collapse(&root);
+        let bounds = root.bounds();
+        root_free(root);
+        let ids: Vec<u32> = prims.iter().map(|p| p.id).collect();
+        let tris = ids.iter().map(|&i| triangles[i as usize]).collect();
+        Bvh {
+            nodes,
+            tris,
+            ids,
+            bounds,
+        }
+    }
+
+    /// Bounds of all (finite) triangles; empty (`lo > hi`) for an empty BVH.
+    pub fn bounds(&self) -> (Vec3, Vec3) {
+        (self.bounds.lo, self.bounds.hi)
+    }
+
+    pub fn is_empty(&self) -> bool {
+        self.nodes.is_empty()
+    }
+
+    pub fn stats(&self) -> BvhStats {
+        let mut s = BvhStats {
+            triangles: self.tris.len(),
+            nodes: self.nodes.len(),
+            leaves: 0,
+            depth: 0,
+            memory_bytes: self.nodes.len() * std::mem::size_of::<Node4>()
+                + self.tris.len() * (std::mem::size_of::<[Vec3; 3]>() + std::mem::size_of::<u32>()),
+            sah_cost: 0.0,
+        };
+        if self.nodes.is_empty() {
+            return s;
+        }
+        let root_area = self.bounds.half_area() as f64;
+        let mut stack = vec![(0u32, 1usize, root_area)];
+        while let Some((n, depth, area)) = stack.pop() {
+            s.depth = s.depth.max(depth);
+            if root_area > 0.0 {
+                s.sah_cost += area / root_area;
+            }
+            let node = &self.nodes[n as usize];
+            for i in 0..wide::WIDTH {
+                if node.lo[0][i] > node.hi[0][i] {
+                    continue;
+                }
+                let b = Aabb {
+                    lo: Vec3::new(node.lo[0][i], node.lo[1][i], node.lo[2][i]),
+                    hi: Vec3::new(node.hi[0][i], node.hi[1][i], node.hi[2][i]),
+                };
+                if node.count[i] > 0 {
+                    s.leaves += 1;
+                    if root_area > 0.0 {
+                        s.sah_cost += b.half_area() as f64 / root_area * node.count[i] as f64;
+                    }
+                } else {
+                    stack.push((node.child[i], depth + 1, b.half_area() as f64));
+                }
             }
         }
-        best
+        s
     }
+}
 
-    pub fn occluded(&self, ray: &Ray, t_max: f32) -> bool {
-        self.tris.iter().any(|t| hit_triangle(ray, t, t_max).is_some())
-    }
-
-    pub fn ball_query(&self, center: Vec3, radius: f32, out: &mut Vec<u32>) {
-        let _ = (center, radius, out);
+/// Frees the binary tree iteratively: dropping a degenerate, deep tree recursively could
+/// overflow the stack.
+fn root_free(root: BuildNode) {
+    let mut stack = vec![root];
+    while let Some(n) = stack.pop() {
+        if let BuildNode::Inner { children, .. } = n {
+            let [a, b] = *children;
+            stack.push(a);
+            stack.push(b);
+        }
     }
 }

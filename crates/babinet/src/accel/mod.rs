@@ -6,10 +6,23 @@
 //!   p = (1−u−v)·p0 + u·p1 + v·p2;
 //! - `occluded(&Ray, t_max)` → any hit in (0, t_max);
 //! - `ball_query(center, radius, &mut out)` → every triangle intersecting the closed ball.
+//!
+//! Layout: `build` (binned SAH, rayon) → `wide` (collapse to 4-wide SoA nodes) → queries in
+//! `traverse` (rays) and `ball` (spheres); the exact per-triangle tests are in `triangle`
+//! (watertight ray test, closest point) and are public so that tests and other modules can use
+//! the very same arithmetic as brute-force references.
 
+mod aabb;
+mod ball;
+mod build;
 mod bvh;
+mod simd;
+mod traverse;
+pub mod triangle;
+mod wide;
 
-pub use bvh::Bvh;
+pub use build::{BIN_COUNT, MAX_LEAF_SIZE, TRAVERSAL_COST};
+pub use bvh::{Bvh, BvhStats};
 use glam::Vec3;
 
 /// A ray in f32 for traversal. `dir` need not be normalised; `t` is in units of `dir`.
@@ -25,4 +38,58 @@ pub struct Hit {
     pub t: f32,
     pub u: f32,
     pub v: f32,
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn assert_traits<T: Send + Sync + Clone + std::fmt::Debug + Default>() {}
+
+    #[test]
+    fn bvh_has_contract_traits() {
+        assert_traits::<Bvh>();
+    }
+
+    #[test]
+    fn empty_and_single_triangle() {
+        let ray = Ray {
+            origin: Vec3::new(0.2, 0.2, 1.0),
+            dir: Vec3::NEG_Z,
+        };
+        let empty = Bvh::default();
+        assert!(empty.intersect(&ray, f32::INFINITY).is_none());
+        assert!(!empty.occluded(&ray, f32::INFINITY));
+        let mut out = vec![];
+        empty.ball_query(Vec3::ZERO, 1.0, &mut out);
+        assert!(out.is_empty());
+        assert!(Bvh::build(&[]).is_empty());
+
+        let bvh = Bvh::build(&[[Vec3::ZERO, Vec3::X, Vec3::Y]]);
+        let h = bvh.intersect(&ray, f32::INFINITY).unwrap();
+        assert_eq!(h.prim, 0);
+        assert!((h.t - 1.0).abs() < 1e-6 && (h.u - 0.2).abs() < 1e-6 && (h.v - 0.2).abs() < 1e-6);
+        assert!(bvh.occluded(&ray, 1.5) && !bvh.occluded(&ray, 0.5));
+        bvh.ball_query(Vec3::new(0.0, 0.0, 0.9), 1.0, &mut out);
+        assert_eq!(out, vec![0]);
+    }
+
+    #[test]
+    fn non_finite_triangles_are_dropped() {
+        let bvh = Bvh::build(&[
+            [Vec3::NAN, Vec3::X, Vec3::Y],
+            [Vec3::ZERO, Vec3::X, Vec3::Y],
+        ]);
+        assert_eq!(bvh.stats().triangles, 1);
+        let h = bvh
+            .intersect(
+                &Ray {
+                    origin: Vec3::new(0.2, 0.2, 1.0),
+                    dir: Vec3::NEG_Z,
+                },
+                10.0,
+            )
+            .unwrap();
+        assert_eq!(h.prim, 1);
+    }
 }

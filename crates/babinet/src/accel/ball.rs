@@ -1,0 +1,65 @@
+//! Ball (sphere) query: every triangle meeting a closed ball.
+//!
+//! Traversal prunes by the squared distance from the centre to each child box (Arvo 1990, "A
+//! simple method for box-sphere intersection testing", Graphics Gems), then applies the exact
+//! closest-point test of triangle.rs. The box test runs in f32 and the exact test in f64, so the
+//! box radius is widened by [`BOX_SLACK`] to stay conservative: a box can only be culled when
+//! its triangles are provably outside. The only allocation is growth of `out`.
+
+use super::bvh::Bvh;
+use super::simd::F4;
+use super::triangle::triangle_meets_ball;
+use super::wide::STACK_SIZE;
+use glam::Vec3;
+
+/// Relative widening of r² in the f32 box test: the computed squared box distance has a relative
+/// error below 5ε (three subtractions/products and two sums, ε = 2⁻²⁴); 16ε leaves margin.
+const BOX_SLACK: f32 = 16.0 * f32::EPSILON;
+/// Absolute widening of r² for radii whose square is subnormal in f32: eight of the smallest
+/// subnormal steps cover the absolute rounding of the box distance (≤ one step per operation).
+const BOX_SLACK_ABS: f32 = 8.0 * f32::from_bits(1);
+
+impl Bvh {
+    /// Appends to `out` the id of every triangle whose closest point to `center` is at distance
+    /// ≤ `radius` (in no particular order, each once). Negative or NaN radii select nothing.
+    pub fn ball_query(&self, center: Vec3, radius: f32, out: &mut Vec<u32>) {
+        if self.nodes.is_empty() || !(radius >= 0.0) || !center.is_finite() {
+            return;
+        }
+        let c = center.to_array();
+        let c4 = [F4::splat(c[0]), F4::splat(c[1]), F4::splat(c[2])];
+        let r2 = F4::splat(radius * radius * (1.0 + BOX_SLACK) + BOX_SLACK_ABS);
+        let zero = F4::splat(0.0);
+        let mut stack = [(0u32, 0u32); STACK_SIZE];
+        let mut sp = 1;
+        while sp > 0 {
+            sp -= 1;
+            let (child, count) = stack[sp];
+            if count > 0 {
+                let start = child as usize;
+                for (i, tri) in self.tris[start..start + count as usize].iter().enumerate() {
+                    if triangle_meets_ball(center, radius, tri) {
+                        out.push(self.ids[start + i]);
+                    }
+                }
+                continue;
+            }
+            let n = &self.nodes[child as usize];
+            let mut d2 = zero;
+            for a in 0..3 {
+                // Per-axis gap to the slab, 0 inside; +∞ for empty lanes.
+                let below = F4::load(&n.lo[a]).sub(c4[a]);
+                let above = c4[a].sub(F4::load(&n.hi[a]));
+                let gap = F4::max_keep(F4::max_keep(below, above), zero);
+                d2 = d2.add(gap.mul(gap));
+            }
+            let mut mask = d2.le_mask(r2);
+            while mask != 0 {
+                let i = mask.trailing_zeros() as usize;
+                mask &= mask - 1;
+                stack[sp] = (n.child[i], n.count[i]);
+                sp += 1;
+            }
+        }
+    }
+}

@@ -1,0 +1,181 @@
+//! Ray traversal of the 4-wide BVH: ordered closest hit and early-out any hit.
+//!
+//! Box test: slabs with the near/far planes picked per ray from the direction signs (so no per-lane
+//! min/max of the two slab distances), `t_far` widened by `1 + 2γ₃` so that rounding never culls a
+//! box the ray touches (Ize 2013, "Robust BVH Ray Traversal", JCGT 2(2), Eq. 8; γₙ = nε/(1−nε),
+//! ε = 2⁻²⁴). Zero direction components give ±∞ reciprocals; the resulting NaNs are ignored by the
+//! `*_keep` operations (see simd.rs).
+
+use super::bvh::Bvh;
+use super::simd::F4;
+use super::triangle::WatertightRay;
+use super::wide::{Node4, STACK_SIZE};
+use super::{Hit, Ray};
+
+/// 1 + 2γ₃ with γ₃ = 3ε/(1−3ε), ε = 2⁻²⁴ (Ize 2013, Eq. 8), rounded up.
+const FAR_SCALE: f32 =
+    1.0 + 2.0 * (3.0 * f32::EPSILON * 0.5) / (1.0 - 3.0 * f32::EPSILON * 0.5) + f32::EPSILON;
+
+/// Per-ray constants of the box test.
+struct BoxRay {
+    o: [F4; 3],
+    inv: [F4; 3],
+    /// Per axis: true when the direction is negative, i.e. the near plane is `hi`.
+    neg: [bool; 3],
+}
+
+impl BoxRay {
+    fn new(ray: &Ray) -> BoxRay {
+        let d = ray.dir.to_array();
+        let o = ray.origin.to_array();
+        BoxRay {
+            o: [F4::splat(o[0]), F4::splat(o[1]), F4::splat(o[2])],
+            inv: [
+                F4::splat(1.0 / d[0]),
+                F4::splat(1.0 / d[1]),
+                F4::splat(1.0 / d[2]),
+            ],
+            // −0.0 counts as negative so that its −∞ reciprocal pairs with the `hi` near plane.
+            neg: [
+                d[0].is_sign_negative(),
+                d[1].is_sign_negative(),
+                d[2].is_sign_negative(),
+            ],
+        }
+    }
+
+    /// Entry distances of the four lanes and the mask of lanes hit within `[0, t_max]`.
+    #[inline(always)]
+    fn test(&self, n: &Node4, t_max: f32) -> ([f32; 4], u32) {
+        let mut t_near = F4::splat(0.0);
+        let mut t_far = F4::splat(f32::INFINITY);
+        for a in 0..3 {
+            let (near, far) = if self.neg[a] {
+                (&n.hi[a], &n.lo[a])
+            } else {
+                (&n.lo[a], &n.hi[a])
+            };
+            let tn = F4::load(near).sub(self.o[a]).mul(self.inv[a]);
+            let tf = F4::load(far).sub(self.o[a]).mul(self.inv[a]);
+            t_near = F4::max_keep(tn, t_near);
+            t_far = F4::min_keep(tf, t_far);
+        }
+        let t_far = F4::min_keep(t_far.mul(F4::splat(FAR_SCALE)), F4::splat(t_max));
+        (t_near.to_array(), t_near.le_mask(t_far))
+    }
+}
+
+#[derive(Clone, Copy)]
+struct Entry {
+    child: u32,
+    count: u32,
+    t: f32,
+}
+
+const EMPTY_ENTRY: Entry = Entry {
+    child: 0,
+    count: 0,
+    t: 0.0,
+};
+
+impl Bvh {
+    /// Closest hit with `t ∈ (0, t_max)`; `None` for an empty BVH, a zero or non-finite ray.
+    pub fn intersect(&self, ray: &Ray, t_max: f32) -> Option<Hit> {
+        if self.nodes.is_empty() || !(t_max > 0.0) {
+            return None;
+        }
+        let wr = WatertightRay::new(ray)?;
+        let br = BoxRay::new(ray);
+        let mut best_t = t_max;
+        let mut best: Option<(u32, f32, f32)> = None;
+        let mut stack = [EMPTY_ENTRY; STACK_SIZE];
+        stack[0] = Entry {
+            child: 0,
+            count: 0,
+            t: 0.0,
+        };
+        let mut sp = 1;
+        while sp > 0 {
+            sp -= 1;
+            let e = stack[sp];
+            if e.t > best_t {
+                continue;
+            }
+            if e.count > 0 {
+                let start = e.child as usize;
+                for (i, tri) in self.tris[start..start + e.count as usize]
+                    .iter()
+                    .enumerate()
+                {
+                    if let Some((t, u, v)) = wr.intersect(tri, best_t) {
+                        best_t = t;
+                        best = Some(((start + i) as u32, u, v));
+                    }
+                }
+                continue;
+            }
+            let node = &self.nodes[e.child as usize];
+            let (tn, mut mask) = br.test(node, best_t);
+            // Push far-to-near so that the nearest child is popped first (insertion by distance).
+            let base = sp;
+            while mask != 0 {
+                let i = mask.trailing_zeros() as usize;
+                mask &= mask - 1;
+                let new = Entry {
+                    child: node.child[i],
+                    count: node.count[i],
+                    t: tn[i],
+                };
+                let mut j = sp;
+                while j > base && stack[j - 1].t < new.t {
+                    stack[j] = stack[j - 1];
+                    j -= 1;
+                }
+                stack[j] = new;
+                sp += 1;
+            }
+        }
+        best.map(|(slot, u, v)| Hit {
+            prim: self.ids[slot as usize],
+            t: best_t,
+            u,
+            v,
+        })
+    }
+
+    /// Whether anything is hit with `t ∈ (0, t_max)`; returns at the first hit found.
+    pub fn occluded(&self, ray: &Ray, t_max: f32) -> bool {
+        if self.nodes.is_empty() || !(t_max > 0.0) {
+            return false;
+        }
+        let Some(wr) = WatertightRay::new(ray) else {
+            return false;
+        };
+        let br = BoxRay::new(ray);
+        let mut stack = [(0u32, 0u32); STACK_SIZE];
+        let mut sp = 1;
+        while sp > 0 {
+            sp -= 1;
+            let (child, count) = stack[sp];
+            if count > 0 {
+                let start = child as usize;
+                if self.tris[start..start + count as usize]
+                    .iter()
+                    .any(|t| wr.intersect(t, t_max).is_some())
+                {
+                    return true;
+                }
+                continue;
+            }
+            let node = &self.nodes[child as usize];
+            let (_, mut mask) = br.test(node, t_max);
+            while mask != 0 {
+                let i = mask.trailing_zeros() as usize;
+                mask &= mask - 1;
+                stack[sp] = (node.child[i], node.count[i]);
+                sp += 1;
+            }
+        }
+        false
+    }
+}
