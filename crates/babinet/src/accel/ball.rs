@@ -7,6 +7,7 @@
 //! its triangles are provably outside. The only allocation is growth of `out`.
 
 use super::bvh::Bvh;
+use super::packet::{LANES, NO_PRIM};
 use super::simd::F4;
 use super::triangle::triangle_meets_ball;
 use super::wide::STACK_SIZE;
@@ -37,9 +38,13 @@ impl Bvh {
             let (child, count) = stack[sp];
             if count > 0 {
                 let start = child as usize;
-                for (i, tri) in self.tris[start..start + count as usize].iter().enumerate() {
-                    if triangle_meets_ball(center, radius, tri) {
-                        out.push(self.ids[start + i]);
+                for pk in &self.packets[start..start + count as usize] {
+                    for lane in 0..LANES {
+                        if pk.id[lane] != NO_PRIM
+                            && triangle_meets_ball(center, radius, &pk.triangle(lane))
+                        {
+                            out.push(pk.id[lane]);
+                        }
                     }
                 }
                 continue;

@@ -3,6 +3,7 @@
 
 use super::aabb::Aabb;
 use super::build::{self, BuildNode, PrimRef};
+use super::packet::{TriPacket, LANES};
 use super::wide::{self, Node4};
 use glam::Vec3;
 use rayon::prelude::*;
@@ -14,10 +15,10 @@ use rayon::prelude::*;
 #[derive(Debug, Clone, Default)]
 pub struct Bvh {
     pub(super) nodes: Vec<Node4>,
-    /// Triangles in leaf order.
-    pub(super) tris: Vec<[Vec3; 3]>,
-    /// `ids[i]` is the caller's index of `tris[i]`.
-    pub(super) ids: Vec<u32>,
+    /// Leaf triangles, four per packet; each leaf owns whole packets.
+    pub(super) packets: Vec<TriPacket>,
+    /// Number of (finite) triangles stored.
+    triangles: usize,
     bounds: Aabb,
 }
 
@@ -34,8 +35,8 @@ pub struct BvhStats {
     pub depth: usize,
     /// Bytes of node and triangle storage.
     pub memory_bytes: usize,
-    /// SAH cost of the 4-wide tree (node visits + triangle tests per random ray, relative to the
-    /// root; Goldsmith & Salmon 1987 / MacDonald & Booth 1990).
+    /// SAH cost of the 4-wide tree: expected node visits + packet tests of a random ray that hits
+    /// the root box (Goldsmith & Salmon 1987 / MacDonald & Booth 1990).
     pub sah_cost: f64,
 }
 
@@ -67,15 +68,24 @@ impl Bvh {
             return Bvh::default();
         }
         let root = build::build(&mut prims, parallel);
-        let nodes = wide::collapse(&root);
+        let mut packets = Vec::with_capacity(prims.len().div_ceil(LANES) * 5 / 4);
+        let nodes = wide::collapse(&root, &mut |start, count| {
+            let first = packets.len() as u32;
+            for chunk in prims[start as usize..(start + count) as usize].chunks(LANES) {
+                let mut pk = TriPacket::EMPTY;
+                for (lane, p) in chunk.iter().enumerate() {
+                    pk.set(lane, &triangles[p.id as usize], p.id);
+                }
+                packets.push(pk);
+            }
+            (first, packets.len() as u32 - first)
+        });
         let bounds = root.bounds();
         root_free(root);
-        let ids: Vec<u32> = prims.iter().map(|p| p.id).collect();
-        let tris = ids.iter().map(|&i| triangles[i as usize]).collect();
         Bvh {
             nodes,
-            tris,
-            ids,
+            packets,
+            triangles: prims.len(),
             bounds,
         }
     }
@@ -91,12 +101,12 @@ impl Bvh {
 
     pub fn stats(&self) -> BvhStats {
         let mut s = BvhStats {
-            triangles: self.tris.len(),
+            triangles: self.triangles,
             nodes: self.nodes.len(),
             leaves: 0,
             depth: 0,
             memory_bytes: self.nodes.len() * std::mem::size_of::<Node4>()
-                + self.tris.len() * (std::mem::size_of::<[Vec3; 3]>() + std::mem::size_of::<u32>()),
+                + self.packets.len() * std::mem::size_of::<TriPacket>(),
             sah_cost: 0.0,
         };
         if self.nodes.is_empty() {
@@ -121,6 +131,7 @@ impl Bvh {
                 if node.count[i] > 0 {
                     s.leaves += 1;
                     if root_area > 0.0 {
+                        // Cost per packet test (four triangles at once).
                         s.sah_cost += b.half_area() as f64 / root_area * node.count[i] as f64;
                     }
                 } else {

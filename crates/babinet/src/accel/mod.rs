@@ -7,8 +7,9 @@
 //! - `occluded(&Ray, t_max)` → any hit in (0, t_max);
 //! - `ball_query(center, radius, &mut out)` → every triangle intersecting the closed ball.
 //!
-//! Layout: `build` (binned SAH, rayon) → `wide` (collapse to 4-wide SoA nodes) → queries in
-//! `traverse` (rays) and `ball` (spheres); the exact per-triangle tests are in `triangle`
+//! Layout: `build` (binned SAH, rayon) → `wide` (collapse to 4-wide SoA nodes, leaves as
+//! `packet`s of four triangles) → queries in `traverse` (rays) and `ball` (spheres); the exact
+//! per-triangle reference tests are in `triangle`
 //! (watertight ray test, closest point) and are public so that tests and other modules can use
 //! the very same arithmetic as brute-force references.
 
@@ -16,6 +17,7 @@ mod aabb;
 mod ball;
 mod build;
 mod bvh;
+mod packet;
 mod simd;
 mod traverse;
 pub mod triangle;

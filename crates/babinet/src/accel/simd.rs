@@ -46,10 +46,24 @@ mod imp {
         pub fn min_keep(x: F4, acc: F4) -> F4 {
             F4(unsafe { _mm_min_ps(x.0, acc.0) })
         }
+        #[inline(always)]
+        pub fn div(self, o: F4) -> F4 {
+            F4(unsafe { _mm_div_ps(self.0, o.0) })
+        }
         /// Bit i set where lane i of `self <= o` (false for NaN).
         #[inline(always)]
         pub fn le_mask(self, o: F4) -> u32 {
             unsafe { _mm_movemask_ps(_mm_cmple_ps(self.0, o.0)) as u32 }
+        }
+        /// Bit i set where lane i of `self < o` (false for NaN).
+        #[inline(always)]
+        pub fn lt_mask(self, o: F4) -> u32 {
+            unsafe { _mm_movemask_ps(_mm_cmplt_ps(self.0, o.0)) as u32 }
+        }
+        /// Bit i set where lane i of `self == o` (false for NaN).
+        #[inline(always)]
+        pub fn eq_mask(self, o: F4) -> u32 {
+            unsafe { _mm_movemask_ps(_mm_cmpeq_ps(self.0, o.0)) as u32 }
         }
         #[inline(always)]
         pub fn to_array(self) -> [f32; 4] {
@@ -107,8 +121,20 @@ mod imp {
             }))
         }
         #[inline(always)]
+        pub fn div(self, o: F4) -> F4 {
+            F4(std::array::from_fn(|i| self.0[i] / o.0[i]))
+        }
+        #[inline(always)]
         pub fn le_mask(self, o: F4) -> u32 {
             (0..4).fold(0, |m, i| m | (((self.0[i] <= o.0[i]) as u32) << i))
+        }
+        #[inline(always)]
+        pub fn lt_mask(self, o: F4) -> u32 {
+            (0..4).fold(0, |m, i| m | (((self.0[i] < o.0[i]) as u32) << i))
+        }
+        #[inline(always)]
+        pub fn eq_mask(self, o: F4) -> u32 {
+            (0..4).fold(0, |m, i| m | (((self.0[i] == o.0[i]) as u32) << i))
         }
         #[inline(always)]
         pub fn to_array(self) -> [f32; 4] {

@@ -7,6 +7,7 @@
 //! `*_keep` operations (see simd.rs).
 
 use super::bvh::Bvh;
+use super::packet::PacketRay;
 use super::simd::F4;
 use super::triangle::WatertightRay;
 use super::wide::{Node4, STACK_SIZE};
@@ -84,7 +85,7 @@ impl Bvh {
         if self.nodes.is_empty() || !(t_max > 0.0) {
             return None;
         }
-        let wr = WatertightRay::new(ray)?;
+        let pr = PacketRay::new(&WatertightRay::new(ray)?);
         let br = BoxRay::new(ray);
         let mut best_t = t_max;
         let mut best: Option<(u32, f32, f32)> = None;
@@ -103,13 +104,17 @@ impl Bvh {
             }
             if e.count > 0 {
                 let start = e.child as usize;
-                for (i, tri) in self.tris[start..start + e.count as usize]
-                    .iter()
-                    .enumerate()
-                {
-                    if let Some((t, u, v)) = wr.intersect(tri, best_t) {
-                        best_t = t;
-                        best = Some(((start + i) as u32, u, v));
+                for pk in &self.packets[start..start + e.count as usize] {
+                    let (mut mask, t, u, v) = pr.intersect(pk, best_t);
+                    // Lanes in order with strict `<`: the first of tied lanes wins, as in the
+                    // scalar reference loop.
+                    while mask != 0 {
+                        let i = mask.trailing_zeros() as usize;
+                        mask &= mask - 1;
+                        if t[i] < best_t {
+                            best_t = t[i];
+                            best = Some((pk.id[i], u[i], v[i]));
+                        }
                     }
                 }
                 continue;
@@ -135,8 +140,8 @@ impl Bvh {
                 sp += 1;
             }
         }
-        best.map(|(slot, u, v)| Hit {
-            prim: self.ids[slot as usize],
+        best.map(|(prim, u, v)| Hit {
+            prim,
             t: best_t,
             u,
             v,
@@ -151,6 +156,7 @@ impl Bvh {
         let Some(wr) = WatertightRay::new(ray) else {
             return false;
         };
+        let pr = PacketRay::new(&wr);
         let br = BoxRay::new(ray);
         let mut stack = [(0u32, 0u32); STACK_SIZE];
         let mut sp = 1;
@@ -159,9 +165,9 @@ impl Bvh {
             let (child, count) = stack[sp];
             if count > 0 {
                 let start = child as usize;
-                if self.tris[start..start + count as usize]
+                if self.packets[start..start + count as usize]
                     .iter()
-                    .any(|t| wr.intersect(t, t_max).is_some())
+                    .any(|pk| pr.intersect(pk, t_max).0 != 0)
                 {
                     return true;
                 }

@@ -23,9 +23,9 @@ pub const STACK_SIZE: usize = (WIDTH - 1) * (MAX_SAH_DEPTH as usize + 32) + 1;
 pub struct Node4 {
     pub lo: [[f32; WIDTH]; 3],
     pub hi: [[f32; WIDTH]; 3],
-    /// Inner child: index into the node array. Leaf: first triangle of its range.
+    /// Inner child: index into the node array. Leaf: first triangle packet of its range.
     pub child: [u32; WIDTH],
-    /// 0 for an inner child (or empty lane), else the leaf's triangle count.
+    /// 0 for an inner child (or empty lane), else the leaf's packet count.
     pub count: [u32; WIDTH],
 }
 
@@ -49,7 +49,9 @@ impl Node4 {
 
 /// Collapses a binary tree into 4-wide nodes (depth-first order, root at index 0). A root leaf
 /// becomes a node with one occupied lane, so traversal always starts at an inner node.
-pub fn collapse(root: &BuildNode) -> Vec<Node4> {
+/// `leaf(start, count)` stores the triangles of a binary leaf and returns the lane's
+/// `(child, count)` (first packet, packet count).
+pub fn collapse(root: &BuildNode, leaf: &mut impl FnMut(u32, u32) -> (u32, u32)) -> Vec<Node4> {
     let mut nodes = Vec::new();
     match root {
         BuildNode::Leaf {
@@ -58,18 +60,23 @@ pub fn collapse(root: &BuildNode) -> Vec<Node4> {
             count,
         } => {
             let mut n = Node4::EMPTY;
-            n.set_lane(0, bounds, *start, *count);
+            let (c, k) = leaf(*start, *count);
+            n.set_lane(0, bounds, c, k);
             nodes.push(n);
         }
         BuildNode::Inner { .. } => {
-            emit(root, &mut nodes);
+            emit(root, &mut nodes, leaf);
         }
     }
     nodes
 }
 
 /// Writes the 4-wide node for binary inner node `b`, returns its index.
-fn emit(b: &BuildNode, nodes: &mut Vec<Node4>) -> u32 {
+fn emit(
+    b: &BuildNode,
+    nodes: &mut Vec<Node4>,
+    leaf: &mut impl FnMut(u32, u32) -> (u32, u32),
+) -> u32 {
     let mut kids: Vec<&BuildNode> = match b {
         BuildNode::Inner { children, .. } => vec![&children[0], &children[1]],
         BuildNode::Leaf { .. } => unreachable!("emit is only called on inner nodes"),
@@ -96,8 +103,8 @@ fn emit(b: &BuildNode, nodes: &mut Vec<Node4>) -> u32 {
     nodes.push(Node4::EMPTY);
     for (lane, k) in kids.iter().enumerate() {
         let (child, count) = match k {
-            BuildNode::Leaf { start, count, .. } => (*start, *count),
-            BuildNode::Inner { .. } => (emit(k, nodes), 0),
+            BuildNode::Leaf { start, count, .. } => leaf(*start, *count),
+            BuildNode::Inner { .. } => (emit(k, nodes, leaf), 0),
         };
         nodes[index].set_lane(lane, &k.bounds(), child, count);
     }

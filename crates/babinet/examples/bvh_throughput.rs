@@ -1,0 +1,105 @@
+//! Closest-hit ray throughput of `babinet::accel::Bvh` on a mesh and rays read from raw files;
+//! driven by benches/bvh_vs_embree.py, which runs Embree 4 on the same data.
+//!
+//! Usage: bvh_throughput VERTICES INDICES RAYS THREADS OUT [REPEATS]
+//! - VERTICES: little-endian f32 x,y,z per vertex; INDICES: u32 triple per triangle;
+//! - RAYS: f32 ox,oy,oz,dx,dy,dz per ray; OUT: per ray f32 t (∞ for a miss) then i32 prim (−1);
+//! - THREADS: rayon threads for both the build and the trace; REPEATS (default 3): the best of
+//!   this many timed passes is reported.
+//!
+//! Prints one line of `key=value` pairs.
+
+use babinet::accel::{Bvh, Ray};
+use glam::Vec3;
+use rayon::prelude::*;
+use std::time::Instant;
+
+/// Rays per rayon task: large enough to amortise scheduling, small enough to balance 2 threads.
+const CHUNK: usize = 4096;
+
+fn read_f32(path: &str) -> Vec<f32> {
+    let b = std::fs::read(path).unwrap_or_else(|e| panic!("{path}: {e}"));
+    b.chunks_exact(4)
+        .map(|c| f32::from_le_bytes([c[0], c[1], c[2], c[3]]))
+        .collect()
+}
+
+fn main() {
+    let args: Vec<String> = std::env::args().collect();
+    if args.len() < 6 {
+        eprintln!("usage: bvh_throughput VERTICES INDICES RAYS THREADS OUT [REPEATS]");
+        std::process::exit(2);
+    }
+    let threads: usize = args[4].parse().expect("THREADS");
+    let repeats: usize = args.get(6).map_or(3, |s| s.parse().expect("REPEATS"));
+    let pool = rayon::ThreadPoolBuilder::new()
+        .num_threads(threads)
+        .build()
+        .expect("thread pool");
+
+    let v = read_f32(&args[1]);
+    let idx: Vec<u32> = read_f32(&args[2]).into_iter().map(f32::to_bits).collect();
+    let r = read_f32(&args[3]);
+    let verts: Vec<Vec3> = v
+        .chunks_exact(3)
+        .map(|c| Vec3::new(c[0], c[1], c[2]))
+        .collect();
+    let tris: Vec<[Vec3; 3]> = idx
+        .chunks_exact(3)
+        .map(|t| {
+            [
+                verts[t[0] as usize],
+                verts[t[1] as usize],
+                verts[t[2] as usize],
+            ]
+        })
+        .collect();
+    let rays: Vec<Ray> = r
+        .chunks_exact(6)
+        .map(|c| Ray {
+            origin: Vec3::new(c[0], c[1], c[2]),
+            dir: Vec3::new(c[3], c[4], c[5]),
+        })
+        .collect();
+
+    let t0 = Instant::now();
+    let bvh = pool.install(|| Bvh::build_with(&tris, threads > 1));
+    let build_s = t0.elapsed().as_secs_f64();
+    let stats = bvh.stats();
+
+    let mut hits: Vec<(f32, i32)> = vec![(f32::INFINITY, -1); rays.len()];
+    let mut best = f64::INFINITY;
+    for _ in 0..repeats {
+        let t0 = Instant::now();
+        pool.install(|| {
+            hits.par_chunks_mut(CHUNK)
+                .zip(rays.par_chunks(CHUNK))
+                .for_each(|(h, r)| {
+                    for (h, ray) in h.iter_mut().zip(r) {
+                        *h = bvh
+                            .intersect(ray, f32::INFINITY)
+                            .map_or((f32::INFINITY, -1), |x| (x.t, x.prim as i32));
+                    }
+                })
+        });
+        best = best.min(t0.elapsed().as_secs_f64());
+    }
+    let mut out = Vec::with_capacity(rays.len() * 8);
+    for (t, p) in &hits {
+        out.extend_from_slice(&t.to_le_bytes());
+        out.extend_from_slice(&p.to_le_bytes());
+    }
+    std::fs::write(&args[5], out).unwrap_or_else(|e| panic!("{}: {e}", args[5]));
+    println!(
+        "threads={threads} triangles={} rays={} build_s={build_s:.3} trace_s={best:.4} mrays_per_s={:.3} \
+         nodes={} leaves={} depth={} sah={:.1} memory_mb={:.1}",
+        tris.len(),
+        rays.len(),
+        rays.len() as f64 / best / 1e6,
+        stats.nodes,
+        stats.leaves,
+        stats.depth,
+        stats.sah_cost,
+        stats.memory_bytes as f64 / 1e6
+    );
+}
