@@ -18,6 +18,9 @@ on the calling thread, so "1 thread" is one call; "2 threads" splits the rays ov
 threads, which only scales if the wrapper releases the GIL (the script reports what it measured).
 The Embree BVH build uses Embree's TBB pool (all cores).
 
+Timing: each program reports the best of --repeats passes, both as wall-clock throughput and as
+rays per CPU-second of the process (less sensitive to other jobs on a shared machine).
+
 Usage: python benches/bvh_vs_embree.py [--tris 1000000] [--rays 1000000] [--repeats 3]
 Requires: numpy, embreex (pip install numpy embreex), cargo.
 """
@@ -177,11 +180,12 @@ def main():
         for tag, path in (("babinet", exe), ("embree", native)):
             info, h = run_native(path, paths, threads, args.repeats, tag)
             results[(tag, threads)] = float(info["mrays_per_s"])
+            results[(tag + "_cpu", threads)] = float(info["mrays_per_cpu_s"])
             hits[(tag, threads)] = h
             extra = f"  ({line_stats(info)})" if tag == "babinet" else " (native rtcIntersect1)"
             print(
                 f"{tag:8s} {threads} thread(s): build {float(info['build_s']):.3f} s, "
-                f"{float(info['mrays_per_s']):.3f} Mrays/s{extra}"
+                f"{float(info['mrays_per_s']):.3f} Mrays/s wall, {float(info['mrays_per_cpu_s']):.3f} per CPU-s{extra}"
             )
     for threads in (1, 2):
         build, trace, res = run_embree(verts, idx, o, d, args.repeats, threads)
@@ -202,8 +206,9 @@ def main():
     for threads in (1, 2):
         b = results[("babinet", threads)]
         print(
-            f"ratio babinet/embree, {threads} thread(s): {b / results[('embree', threads)]:.3f} (native), "
-            f"{b / results[('embreex', threads)]:.3f} (embreex)"
+            f"ratio babinet/embree, {threads} thread(s): {b / results[('embree', threads)]:.3f} (native, wall), "
+            f"{results[('babinet_cpu', threads)] / results[('embree_cpu', threads)]:.3f} (native, per CPU-s), "
+            f"{b / results[('embreex', threads)]:.3f} (embreex, wall)"
         )
     if min(frac, frac_x) < MIN_AGREEMENT:
         print("FAIL: agreement below 99.9 %", file=sys.stderr)

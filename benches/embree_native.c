@@ -6,12 +6,14 @@
  * Usage: embree_native VERTICES INDICES RAYS THREADS OUT [REPEATS]
  * THREADS sets both Embree's build threads ("threads=N" device config) and the tracing pthreads.
  * Output format and printed line match the Rust example bvh_throughput. */
+#define _POSIX_C_SOURCE 199309L
 #include <math.h>
 #include <pthread.h>
 #include <stdint.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
+
 #include <time.h>
 
 typedef void *RTCDevice, *RTCScene, *RTCGeometry;
@@ -47,7 +49,9 @@ static void *slurp(const char *p, size_t *n) {
     fclose(f);
     return b;
 }
-static double now(void) { struct timespec t; clock_gettime(CLOCK_MONOTONIC, &t); return t.tv_sec + 1e-9 * t.tv_nsec; }
+static double clk(clockid_t c) { struct timespec t; clock_gettime(c, &t); return t.tv_sec + 1e-9 * t.tv_nsec; }
+static double now(void) { return clk(CLOCK_MONOTONIC); }
+static double cpu(void) { return clk(CLOCK_PROCESS_CPUTIME_ID); }
 
 typedef struct { RTCScene s; const float *r; float *t; int32_t *p; size_t a, b; } Job;
 static void *trace(void *arg) {
@@ -86,21 +90,23 @@ int main(int argc, char **argv) {
     double build = now() - t0;
     float *t = malloc(nr * 4); int32_t *p = malloc(nr * 4);
     pthread_t th[64]; Job jobs[64];
-    double best = 1e300;
+    double best = 1e300, best_cpu = 1e300;
     for (int k = 0; k < repeats; k++) {
         t0 = now();
+        double c0 = cpu();
         for (int i = 0; i < threads; i++) {
             jobs[i] = (Job){sc, r, t, p, nr * i / threads, nr * (i + 1) / threads};
             pthread_create(&th[i], NULL, trace, &jobs[i]);
         }
         for (int i = 0; i < threads; i++) pthread_join(th[i], NULL);
-        double dt = now() - t0;
+        double dt = now() - t0, dc = cpu() - c0;
         if (dt < best) best = dt;
+        if (dc < best_cpu) best_cpu = dc;
     }
     FILE *f = fopen(argv[5], "wb");
     for (size_t i = 0; i < nr; i++) { fwrite(&t[i], 4, 1, f); fwrite(&p[i], 4, 1, f); }
     fclose(f);
-    printf("threads=%d triangles=%zu rays=%zu build_s=%.3f trace_s=%.4f mrays_per_s=%.3f\n", threads, ni, nr, build,
-           best, nr / best / 1e6);
+    printf("threads=%d triangles=%zu rays=%zu build_s=%.3f trace_s=%.4f mrays_per_s=%.3f mrays_per_cpu_s=%.3f\n",
+           threads, ni, nr, build, best, nr / best / 1e6, nr / best_cpu / 1e6);
     return 0;
 }

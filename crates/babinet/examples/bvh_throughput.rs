@@ -17,6 +17,31 @@ use std::time::Instant;
 /// Rays per rayon task: large enough to amortise scheduling, small enough to balance 2 threads.
 const CHUNK: usize = 4096;
 
+/// CPU seconds used by this process (all threads). The benchmark machines are shared, so besides
+/// the best wall time we report rays per CPU-second, which load on other cores barely affects.
+#[cfg(target_os = "linux")]
+fn cpu_seconds() -> f64 {
+    #[repr(C)]
+    struct Timespec {
+        sec: i64,
+        nsec: i64,
+    }
+    extern "C" {
+        fn clock_gettime(clock: i32, ts: *mut Timespec) -> i32;
+    }
+    /// CLOCK_PROCESS_CPUTIME_ID in <time.h> on Linux.
+    const CLOCK_PROCESS_CPUTIME_ID: i32 = 2;
+    let mut ts = Timespec { sec: 0, nsec: 0 };
+    // SAFETY: clock_gettime writes one timespec (two longs on 64-bit Linux) through the pointer.
+    unsafe { clock_gettime(CLOCK_PROCESS_CPUTIME_ID, &mut ts) };
+    ts.sec as f64 + 1e-9 * ts.nsec as f64
+}
+
+#[cfg(not(target_os = "linux"))]
+fn cpu_seconds() -> f64 {
+    f64::NAN
+}
+
 fn read_f32(path: &str) -> Vec<f32> {
     let b = std::fs::read(path).unwrap_or_else(|e| panic!("{path}: {e}"));
     b.chunks_exact(4)
@@ -69,8 +94,10 @@ fn main() {
 
     let mut hits: Vec<(f32, i32)> = vec![(f32::INFINITY, -1); rays.len()];
     let mut best = f64::INFINITY;
+    let mut best_cpu = f64::INFINITY;
     for _ in 0..repeats {
         let t0 = Instant::now();
+        let c0 = cpu_seconds();
         pool.install(|| {
             hits.par_chunks_mut(CHUNK)
                 .zip(rays.par_chunks(CHUNK))
@@ -83,6 +110,7 @@ fn main() {
                 })
         });
         best = best.min(t0.elapsed().as_secs_f64());
+        best_cpu = best_cpu.min(cpu_seconds() - c0);
     }
     let mut out = Vec::with_capacity(rays.len() * 8);
     for (t, p) in &hits {
@@ -92,10 +120,12 @@ fn main() {
     std::fs::write(&args[5], out).unwrap_or_else(|e| panic!("{}: {e}", args[5]));
     println!(
         "threads={threads} triangles={} rays={} build_s={build_s:.3} trace_s={best:.4} mrays_per_s={:.3} \
+         mrays_per_cpu_s={:.3} \
          nodes={} leaves={} depth={} sah={:.1} memory_mb={:.1}",
         tris.len(),
         rays.len(),
         rays.len() as f64 / best / 1e6,
+        rays.len() as f64 / best_cpu / 1e6,
         stats.nodes,
         stats.leaves,
         stats.depth,

@@ -1,12 +1,13 @@
-//! Axis-aligned bounding boxes used by the builder.
+//! Axis-aligned bounding boxes used by the builder (SIMD `Vec3A`: binning is dominated by box
+//! unions).
 
-use glam::Vec3;
+use glam::{Vec3, Vec3A};
 
 /// Closed box `[lo, hi]`; the empty box has `lo = +∞`, `hi = −∞` so that unions need no special case.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct Aabb {
-    pub lo: Vec3,
-    pub hi: Vec3,
+    pub lo: Vec3A,
+    pub hi: Vec3A,
 }
 
 impl Default for Aabb {
@@ -17,15 +18,13 @@ impl Default for Aabb {
 
 impl Aabb {
     pub const EMPTY: Aabb = Aabb {
-        lo: Vec3::splat(f32::INFINITY),
-        hi: Vec3::splat(f32::NEG_INFINITY),
+        lo: Vec3A::splat(f32::INFINITY),
+        hi: Vec3A::splat(f32::NEG_INFINITY),
     };
 
     pub fn of_triangle(t: &[Vec3; 3]) -> Aabb {
-        Aabb {
-            lo: t[0].min(t[1]).min(t[2]),
-            hi: t[0].max(t[1]).max(t[2]),
-        }
+        let (a, b, c) = (Vec3A::from(t[0]), Vec3A::from(t[1]), Vec3A::from(t[2]));
+        Aabb { lo: a.min(b).min(c), hi: a.max(b).max(c) }
     }
 
     pub fn is_empty(&self) -> bool {
@@ -39,7 +38,7 @@ impl Aabb {
         }
     }
 
-    pub fn grow(&mut self, p: Vec3) {
+    pub fn grow(&mut self, p: Vec3A) {
         self.lo = self.lo.min(p);
         self.hi = self.hi.max(p);
     }

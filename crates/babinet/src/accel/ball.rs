@@ -10,7 +10,7 @@ use super::bvh::Bvh;
 use super::packet::{LANES, NO_PRIM};
 use super::simd::F4;
 use super::triangle::triangle_meets_ball;
-use super::wide::STACK_SIZE;
+use super::stack::Stack;
 use glam::Vec3;
 
 /// Relative widening of r² in the f32 box test: the computed squared box distance has a relative
@@ -31,11 +31,9 @@ impl Bvh {
         let c4 = [F4::splat(c[0]), F4::splat(c[1]), F4::splat(c[2])];
         let r2 = F4::splat(radius * radius * (1.0 + BOX_SLACK) + BOX_SLACK_ABS);
         let zero = F4::splat(0.0);
-        let mut stack = [(0u32, 0u32); STACK_SIZE];
-        let mut sp = 1;
-        while sp > 0 {
-            sp -= 1;
-            let (child, count) = stack[sp];
+        let mut stack = Stack::new();
+        stack.push((0u32, 0u32));
+        while let Some((child, count)) = stack.pop() {
             if count > 0 {
                 let start = child as usize;
                 for pk in &self.packets[start..start + count as usize] {
@@ -62,8 +60,7 @@ impl Bvh {
             while mask != 0 {
                 let i = mask.trailing_zeros() as usize;
                 mask &= mask - 1;
-                stack[sp] = (n.child[i], n.count[i]);
-                sp += 1;
+                stack.push((n.child[i], n.count[i]));
             }
         }
     }

@@ -8,15 +8,18 @@
 //! `MAX_SAH_DEPTH + log2(n)` whatever the input.
 
 use super::aabb::Aabb;
-use glam::Vec3;
+use glam::{UVec3, Vec3A};
 use rayon::prelude::*;
 
 /// Number of SAH bins per axis. Wald 2007 §3 finds 16 bins within a few percent of a full sweep.
 pub const BIN_COUNT: usize = 16;
-/// SAH cost of one node traversal step relative to one triangle test. Tuned on the 1 M-triangle
-/// benchmark scene (benches/bvh_vs_embree.py): 1.0 gave the best throughput of {0.5, 1, 2}.
-pub const TRAVERSAL_COST: f32 = 1.0;
-/// Largest leaf the SAH may choose; leaves are only forced larger when centroids coincide.
+/// SAH cost of one node traversal step relative to one leaf packet test (four triangles at
+/// once, so triangle counts enter the SAH rounded up to packets, as in Embree's block SAH).
+/// Tuned on the 1 M-triangle scene of benches/bvh_vs_embree.py (rays per CPU-second, 1 thread):
+/// 0.5 → 1.6, 1 → 1.8, 2 → 1.9–2.0 Mrays/s; 3 builds the same tree as 2 (leaves capped below).
+pub const TRAVERSAL_COST: f32 = 2.0;
+/// Largest leaf the SAH may choose (two packets); leaves are only forced larger when centroids
+/// coincide. 16 was no faster on the benchmark scene and builds coarser trees.
 pub const MAX_LEAF_SIZE: usize = 8;
 /// Beyond this many binary levels only median splits are made (see module docs); together with
 /// log2(2³²) ≤ 32 median levels it bounds the depth by 80, which sizes the traversal stacks.
@@ -30,7 +33,7 @@ const PARALLEL_BINNING: usize = 1 << 16;
 #[derive(Debug, Clone, Copy)]
 pub struct PrimRef {
     pub bounds: Aabb,
-    pub centroid: Vec3,
+    pub centroid: Vec3A,
     pub id: u32,
 }
 
@@ -87,8 +90,8 @@ type Bins = [[Bin; BIN_COUNT]; 3];
 /// overflow. Degenerate axes (zero or non-finite extent) get scale 0: everything lands in bin 0.
 #[derive(Clone, Copy)]
 struct Binner {
-    lo_half: Vec3,
-    scale: Vec3,
+    lo_half: Vec3A,
+    scale: Vec3A,
 }
 
 impl Binner {
@@ -105,23 +108,28 @@ impl Binner {
         };
         Binner {
             lo_half,
-            scale: Vec3::new(s(ext.x), s(ext.y), s(ext.z)),
+            scale: Vec3A::new(s(ext.x), s(ext.y), s(ext.z)),
         }
     }
 
+    /// Bin of `c` along each axis; `as` saturates and maps NaN to 0.
     #[inline]
-    fn bin(&self, c: Vec3, axis: usize) -> usize {
-        let k = (c[axis] * 0.5 - self.lo_half[axis]) * self.scale[axis];
-        // `as usize` saturates and maps NaN to 0.
-        (k as usize).min(BIN_COUNT - 1)
+    fn bins(&self, c: Vec3A) -> UVec3 {
+        ((c * 0.5 - self.lo_half) * self.scale).as_uvec3().min(UVec3::splat(BIN_COUNT as u32 - 1))
+    }
+
+    #[inline]
+    fn bin(&self, c: Vec3A, axis: usize) -> usize {
+        self.bins(c)[axis] as usize
     }
 }
 
 fn bin_prims(prims: &[PrimRef], b: &Binner) -> Bins {
     let mut bins = [[EMPTY_BIN; BIN_COUNT]; 3];
     for p in prims {
+        let ks = b.bins(p.centroid);
         for (axis, row) in bins.iter_mut().enumerate() {
-            let k = b.bin(p.centroid, axis);
+            let k = ks[axis] as usize;
             row[k].count += 1;
             row[k].bounds = row[k].bounds.union(p.bounds);
         }
@@ -172,7 +180,7 @@ fn best_split(bins: &Bins) -> Option<(f32, usize, usize)> {
             right_cost[k] = if n == 0 {
                 f32::NAN
             } else {
-                acc.half_area() * n as f32
+                acc.half_area() * blocks(n)
             };
         }
         let mut acc = Aabb::EMPTY;
@@ -183,7 +191,7 @@ fn best_split(bins: &Bins) -> Option<(f32, usize, usize)> {
             if n == 0 {
                 continue;
             }
-            let cost = acc.half_area() * n as f32 + right_cost[k];
+            let cost = acc.half_area() * blocks(n) + right_cost[k];
             // NaN (an empty side or overflowing areas) never wins.
             if cost < best.map_or(f32::INFINITY, |b| b.0) {
                 best = Some((cost, axis, k));
@@ -191,6 +199,12 @@ fn best_split(bins: &Bins) -> Option<(f32, usize, usize)> {
         }
     }
     best
+}
+
+/// Packets of four needed for `n` triangles.
+#[inline]
+fn blocks(n: u32) -> f32 {
+    n.div_ceil(super::packet::LANES as u32) as f32
 }
 
 fn leaf(bounds: Aabb, offset: usize, n: usize) -> BuildNode {
@@ -226,7 +240,7 @@ fn build_rec(prims: &mut [PrimRef], offset: usize, depth: u32, parallel: bool) -
         if let Some((cost, axis, split)) = best_split(&bins) {
             let area = bounds.half_area();
             let split_cost = TRAVERSAL_COST + cost / area;
-            if n <= MAX_LEAF_SIZE && (n as f32) <= split_cost {
+            if n <= MAX_LEAF_SIZE && blocks(n as u32) <= split_cost {
                 return leaf(bounds, offset, n);
             }
             let m = partition(prims, |p| binner.bin(p.centroid, axis) < split);
@@ -256,7 +270,7 @@ fn build_rec(prims: &mut [PrimRef], offset: usize, depth: u32, parallel: bool) -
 }
 
 /// Object median along the widest centroid axis; always splits `n ≥ 2` into two non-empty halves.
-fn median_split(prims: &mut [PrimRef], ext: &Vec3) -> usize {
+fn median_split(prims: &mut [PrimRef], ext: &Vec3A) -> usize {
     let axis = if ext.x >= ext.y && ext.x >= ext.z {
         0
     } else if ext.y >= ext.z {

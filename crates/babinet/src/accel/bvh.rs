@@ -5,7 +5,7 @@ use super::aabb::Aabb;
 use super::build::{self, BuildNode, PrimRef};
 use super::packet::{TriPacket, LANES};
 use super::wide::{self, Node4};
-use glam::Vec3;
+use glam::{Vec3, Vec3A};
 use rayon::prelude::*;
 
 /// Triangle BVH: 4-wide SoA nodes over a binned-SAH binary tree (see wide.rs for the choice of
@@ -92,7 +92,7 @@ impl Bvh {
 
     /// Bounds of all (finite) triangles; empty (`lo > hi`) for an empty BVH.
     pub fn bounds(&self) -> (Vec3, Vec3) {
-        (self.bounds.lo, self.bounds.hi)
+        (self.bounds.lo.into(), self.bounds.hi.into())
     }
 
     pub fn is_empty(&self) -> bool {
@@ -125,8 +125,8 @@ impl Bvh {
                     continue;
                 }
                 let b = Aabb {
-                    lo: Vec3::new(node.lo[0][i], node.lo[1][i], node.lo[2][i]),
-                    hi: Vec3::new(node.hi[0][i], node.hi[1][i], node.hi[2][i]),
+                    lo: Vec3A::new(node.lo[0][i], node.lo[1][i], node.lo[2][i]),
+                    hi: Vec3A::new(node.hi[0][i], node.hi[1][i], node.hi[2][i]),
                 };
                 if node.count[i] > 0 {
                     s.leaves += 1;

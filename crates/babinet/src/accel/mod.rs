@@ -19,6 +19,7 @@ mod build;
 mod bvh;
 mod packet;
 mod simd;
+mod stack;
 mod traverse;
 pub mod triangle;
 mod wide;

@@ -9,8 +9,9 @@
 use super::bvh::Bvh;
 use super::packet::PacketRay;
 use super::simd::F4;
+use super::stack::Stack;
 use super::triangle::WatertightRay;
-use super::wide::{Node4, STACK_SIZE};
+use super::wide::Node4;
 use super::{Hit, Ray};
 
 /// 1 + 2γ₃ with γ₃ = 3ε/(1−3ε), ε = 2⁻²⁴ (Ize 2013, Eq. 8), rounded up.
@@ -73,11 +74,6 @@ struct Entry {
     t: f32,
 }
 
-const EMPTY_ENTRY: Entry = Entry {
-    child: 0,
-    count: 0,
-    t: 0.0,
-};
 
 impl Bvh {
     /// Closest hit with `t ∈ (0, t_max)`; `None` for an empty BVH, a zero or non-finite ray.
@@ -89,16 +85,9 @@ impl Bvh {
         let br = BoxRay::new(ray);
         let mut best_t = t_max;
         let mut best: Option<(u32, f32, f32)> = None;
-        let mut stack = [EMPTY_ENTRY; STACK_SIZE];
-        stack[0] = Entry {
-            child: 0,
-            count: 0,
-            t: 0.0,
-        };
-        let mut sp = 1;
-        while sp > 0 {
-            sp -= 1;
-            let e = stack[sp];
+        let mut stack = Stack::new();
+        stack.push(Entry { child: 0, count: 0, t: 0.0 });
+        while let Some(e) = stack.pop() {
             if e.t > best_t {
                 continue;
             }
@@ -122,22 +111,12 @@ impl Bvh {
             let node = &self.nodes[e.child as usize];
             let (tn, mut mask) = br.test(node, best_t);
             // Push far-to-near so that the nearest child is popped first (insertion by distance).
-            let base = sp;
+            let base = stack.len();
             while mask != 0 {
                 let i = mask.trailing_zeros() as usize;
                 mask &= mask - 1;
-                let new = Entry {
-                    child: node.child[i],
-                    count: node.count[i],
-                    t: tn[i],
-                };
-                let mut j = sp;
-                while j > base && stack[j - 1].t < new.t {
-                    stack[j] = stack[j - 1];
-                    j -= 1;
-                }
-                stack[j] = new;
-                sp += 1;
+                let new = Entry { child: node.child[i], count: node.count[i], t: tn[i] };
+                stack.push_ordered(base, new, |e, v| e.t < v.t);
             }
         }
         best.map(|(prim, u, v)| Hit {
@@ -158,11 +137,9 @@ impl Bvh {
         };
         let pr = PacketRay::new(&wr);
         let br = BoxRay::new(ray);
-        let mut stack = [(0u32, 0u32); STACK_SIZE];
-        let mut sp = 1;
-        while sp > 0 {
-            sp -= 1;
-            let (child, count) = stack[sp];
+        let mut stack = Stack::new();
+        stack.push((0u32, 0u32));
+        while let Some((child, count)) = stack.pop() {
             if count > 0 {
                 let start = child as usize;
                 if self.packets[start..start + count as usize]
@@ -178,8 +155,7 @@ impl Bvh {
             while mask != 0 {
                 let i = mask.trailing_zeros() as usize;
                 mask &= mask - 1;
-                stack[sp] = (node.child[i], node.count[i]);
-                sp += 1;
+                stack.push((node.child[i], node.count[i]));
             }
         }
         false
