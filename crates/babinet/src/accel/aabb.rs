@@ -24,7 +24,10 @@ impl Aabb {
 
     pub fn of_triangle(t: &[Vec3; 3]) -> Aabb {
         let (a, b, c) = (Vec3A::from(t[0]), Vec3A::from(t[1]), Vec3A::from(t[2]));
-        Aabb { lo: a.min(b).min(c), hi: a.max(b).max(c) }
+        Aabb {
+            lo: a.min(b).min(c),
+            hi: a.max(b).max(c),
+        }
     }
 
     pub fn is_empty(&self) -> bool {

@@ -9,8 +9,8 @@
 use super::bvh::Bvh;
 use super::packet::{LANES, NO_PRIM};
 use super::simd::F4;
-use super::triangle::triangle_meets_ball;
 use super::stack::Stack;
+use super::triangle::triangle_meets_ball;
 use glam::Vec3;
 
 /// Relative widening of r² in the f32 box test: the computed squared box distance has a relative
@@ -24,7 +24,7 @@ impl Bvh {
     /// Appends to `out` the id of every triangle whose closest point to `center` is at distance
     /// ≤ `radius` (in no particular order, each once). Negative or NaN radii select nothing.
     pub fn ball_query(&self, center: Vec3, radius: f32, out: &mut Vec<u32>) {
-        if self.nodes.is_empty() || !(radius >= 0.0) || !center.is_finite() {
+        if self.nodes.is_empty() || radius.is_nan() || radius < 0.0 || !center.is_finite() {
             return;
         }
         let c = center.to_array();
@@ -49,10 +49,10 @@ impl Bvh {
             }
             let n = &self.nodes[child as usize];
             let mut d2 = zero;
-            for a in 0..3 {
+            for ((lo, hi), c) in n.lo.iter().zip(&n.hi).zip(&c4) {
                 // Per-axis gap to the slab, 0 inside; +∞ for empty lanes.
-                let below = F4::load(&n.lo[a]).sub(c4[a]);
-                let above = c4[a].sub(F4::load(&n.hi[a]));
+                let below = F4::load(lo).sub(*c);
+                let above = c.sub(F4::load(hi));
                 let gap = F4::max_keep(F4::max_keep(below, above), zero);
                 d2 = d2.add(gap.mul(gap));
             }

@@ -115,7 +115,9 @@ impl Binner {
     /// Bin of `c` along each axis; `as` saturates and maps NaN to 0.
     #[inline]
     fn bins(&self, c: Vec3A) -> UVec3 {
-        ((c * 0.5 - self.lo_half) * self.scale).as_uvec3().min(UVec3::splat(BIN_COUNT as u32 - 1))
+        ((c * 0.5 - self.lo_half) * self.scale)
+            .as_uvec3()
+            .min(UVec3::splat(BIN_COUNT as u32 - 1))
     }
 
     #[inline]
@@ -222,7 +224,8 @@ fn build_rec(prims: &mut [PrimRef], offset: usize, depth: u32, parallel: bool) -
         return leaf(bounds, offset, n);
     }
     let ext = cbounds.hi * 0.5 - cbounds.lo * 0.5;
-    let all_coincide = !(ext.max_element() > 0.0);
+    // NaN extents (non-finite centroids cannot occur, but be safe) count as coincident.
+    let all_coincide = ext.max_element().is_nan() || ext.max_element() <= 0.0;
     if all_coincide && n <= MAX_LEAF_SIZE {
         return leaf(bounds, offset, n);
     }

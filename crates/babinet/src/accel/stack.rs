@@ -13,7 +13,10 @@ pub struct Stack<T: Copy> {
 impl<T: Copy> Stack<T> {
     #[inline(always)]
     pub fn new() -> Self {
-        Stack { items: [const { MaybeUninit::uninit() }; STACK_SIZE], len: 0 }
+        Stack {
+            items: [const { MaybeUninit::uninit() }; STACK_SIZE],
+            len: 0,
+        }
     }
 
     #[inline(always)]

@@ -74,11 +74,10 @@ struct Entry {
     t: f32,
 }
 
-
 impl Bvh {
     /// Closest hit with `t ∈ (0, t_max)`; `None` for an empty BVH, a zero or non-finite ray.
     pub fn intersect(&self, ray: &Ray, t_max: f32) -> Option<Hit> {
-        if self.nodes.is_empty() || !(t_max > 0.0) {
+        if self.nodes.is_empty() || t_max.is_nan() || t_max <= 0.0 {
             return None;
         }
         let pr = PacketRay::new(&WatertightRay::new(ray)?);
@@ -86,7 +85,11 @@ impl Bvh {
         let mut best_t = t_max;
         let mut best: Option<(u32, f32, f32)> = None;
         let mut stack = Stack::new();
-        stack.push(Entry { child: 0, count: 0, t: 0.0 });
+        stack.push(Entry {
+            child: 0,
+            count: 0,
+            t: 0.0,
+        });
         while let Some(e) = stack.pop() {
             if e.t > best_t {
                 continue;
@@ -115,7 +118,11 @@ impl Bvh {
             while mask != 0 {
                 let i = mask.trailing_zeros() as usize;
                 mask &= mask - 1;
-                let new = Entry { child: node.child[i], count: node.count[i], t: tn[i] };
+                let new = Entry {
+                    child: node.child[i],
+                    count: node.count[i],
+                    t: tn[i],
+                };
                 stack.push_ordered(base, new, |e, v| e.t < v.t);
             }
         }
@@ -129,7 +136,7 @@ impl Bvh {
 
     /// Whether anything is hit with `t ∈ (0, t_max)`; returns at the first hit found.
     pub fn occluded(&self, ray: &Ray, t_max: f32) -> bool {
-        if self.nodes.is_empty() || !(t_max > 0.0) {
+        if self.nodes.is_empty() || t_max.is_nan() || t_max <= 0.0 {
             return false;
         }
         let Some(wr) = WatertightRay::new(ray) else {

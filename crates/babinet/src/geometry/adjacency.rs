@@ -203,7 +203,7 @@ fn weld_vertices(positions: &[glam::Vec3], relative_tolerance: f64) -> (Vec<u32>
             .map(|c| if c == 0.0 { 0u32 } else { c.to_bits() })
     };
     let mut weld = Vec::with_capacity(positions.len());
-    if !(relative_tolerance > 0.0) {
+    if relative_tolerance.is_nan() || relative_tolerance <= 0.0 {
         let mut map: HashMap<[u32; 3], u32> = HashMap::with_capacity(positions.len());
         for p in positions {
             let n = map.len() as u32;

@@ -43,7 +43,7 @@ pub fn brute_intersect(tris: &[[Vec3; 3]], ray: &Ray, t_max: f32) -> Option<Hit>
     let w = WatertightRay::new(ray)?;
     let mut best: Option<Hit> = None;
     let mut tm = t_max;
-    if !(t_max > 0.0) {
+    if t_max.is_nan() || t_max <= 0.0 {
         return None;
     }
     for (i, t) in tris.iter().enumerate() {
@@ -64,7 +64,7 @@ pub fn brute_intersect(tris: &[[Vec3; 3]], ray: &Ray, t_max: f32) -> Option<Hit>
 }
 
 pub fn brute_ball(tris: &[[Vec3; 3]], c: Vec3, r: f32) -> Vec<u32> {
-    if !(r >= 0.0) || !c.is_finite() {
+    if r.is_nan() || r < 0.0 || !c.is_finite() {
         return vec![];
     }
     (0..tris.len() as u32)
