@@ -182,11 +182,19 @@ def main():
             results[(tag, threads)] = float(info["mrays_per_s"])
             results[(tag + "_cpu", threads)] = float(info["mrays_per_cpu_s"])
             hits[(tag, threads)] = h
+            if tag == "babinet" and threads == 1:
+                info_1 = info
             extra = f"  ({line_stats(info)})" if tag == "babinet" else " (native rtcIntersect1)"
             print(
                 f"{tag:8s} {threads} thread(s): build {float(info['build_s']):.3f} s, "
                 f"{float(info['mrays_per_s']):.3f} Mrays/s wall, {float(info['mrays_per_cpu_s']):.3f} per CPU-s{extra}"
             )
+    bi = info_1
+    print(
+        f"babinet ball queries (r = 2e-3, 1 thread): {float(bi['ball_mq_per_s']):.3f} Mqueries/s at hit points "
+        f"({float(bi['ball_found']):.2f} triangles each), {float(bi['ball_off_mq_per_s']):.3f} Mqueries/s 10 r off "
+        f"the surface ({float(bi['ball_off_found']):.3f} triangles each)"
+    )
     for threads in (1, 2):
         build, trace, res = run_embree(verts, idx, o, d, args.repeats, threads)
         results[("embreex", threads)] = len(o) / trace / 1e6

@@ -14,6 +14,28 @@ use glam::Vec3;
 use rayon::prelude::*;
 use std::time::Instant;
 
+/// Ball-query radius, in mesh units (the benchmark mesh has radius ~1 and ~5·10⁻³ edges).
+const BALL_RADIUS: f32 = 2e-3;
+/// Offset of the "empty" ball centres from the surface (along +x), ten radii.
+const BALL_OFFSET: f32 = 10.0 * BALL_RADIUS;
+
+/// Single-threaded ball queries at `centres + offset·x̂`: (Mqueries/s, mean triangles found).
+fn time_balls(bvh: &Bvh, centres: &[Vec3], offset: f32) -> (f64, f64) {
+    let mut out = Vec::new();
+    let mut found = 0usize;
+    let t0 = Instant::now();
+    for c in centres {
+        out.clear();
+        bvh.ball_query(*c + Vec3::X * offset, BALL_RADIUS, &mut out);
+        found += out.len();
+    }
+    let dt = t0.elapsed().as_secs_f64();
+    (
+        centres.len() as f64 / dt / 1e6,
+        found as f64 / centres.len().max(1) as f64,
+    )
+}
+
 /// Rays per rayon task: large enough to amortise scheduling, small enough to balance 2 threads.
 const CHUNK: usize = 4096;
 
@@ -112,6 +134,17 @@ fn main() {
         best = best.min(t0.elapsed().as_secs_f64());
         best_cpu = best_cpu.min(cpu_seconds() - c0);
     }
+    // Ball queries at the hit points (the FSD BSDF's use: "which triangles are near this hit"),
+    // and at points BALL_OFFSET off the surface, where the answer is usually "none".
+    let centres: Vec<Vec3> = rays
+        .iter()
+        .zip(&hits)
+        .filter(|(_, h)| h.1 >= 0)
+        .map(|(r, h)| r.origin + r.dir * h.0)
+        .collect();
+    let (ball_hit, found_hit) = time_balls(&bvh, &centres, 0.0);
+    let (ball_off, found_off) = time_balls(&bvh, &centres, BALL_OFFSET);
+
     let mut out = Vec::with_capacity(rays.len() * 8);
     for (t, p) in &hits {
         out.extend_from_slice(&t.to_le_bytes());
@@ -121,7 +154,9 @@ fn main() {
     println!(
         "threads={threads} triangles={} rays={} build_s={build_s:.3} trace_s={best:.4} mrays_per_s={:.3} \
          mrays_per_cpu_s={:.3} \
-         nodes={} leaves={} depth={} sah={:.1} memory_mb={:.1}",
+         nodes={} leaves={} depth={} sah={:.1} memory_mb={:.1} \
+         ball_mq_per_s={ball_hit:.3} ball_found={found_hit:.2} ball_off_mq_per_s={ball_off:.3} \
+         ball_off_found={found_off:.3}",
         tris.len(),
         rays.len(),
         rays.len() as f64 / best / 1e6,

@@ -1,13 +1,13 @@
 //! Ball (sphere) query: every triangle meeting a closed ball.
 //!
 //! Traversal prunes by the squared distance from the centre to each child box (Arvo 1990, "A
-//! simple method for box-sphere intersection testing", Graphics Gems), then applies the exact
-//! closest-point test of triangle.rs. The box test runs in f32 and the exact test in f64, so the
+//! simple method for box-sphere intersection testing", Graphics Gems), then prunes each leaf
+//! lane by its triangle's box (4-wide) and applies the exact closest-point test of triangle.rs. The box test runs in f32 and the exact test in f64, so the
 //! box radius is widened by [`BOX_SLACK`] to stay conservative: a box can only be culled when
 //! its triangles are provably outside. The only allocation is growth of `out`.
 
 use super::bvh::Bvh;
-use super::packet::{LANES, NO_PRIM};
+use super::packet::NO_PRIM;
 use super::simd::F4;
 use super::stack::Stack;
 use super::triangle::triangle_meets_ball;
@@ -37,7 +37,24 @@ impl Bvh {
             if count > 0 {
                 let start = child as usize;
                 for pk in &self.packets[start..start + count as usize] {
-                    for lane in 0..LANES {
+                    // Per-lane triangle boxes first (cheap, 4-wide), the exact f64 test only for
+                    // lanes whose box meets the ball. Unused (NaN) lanes fail the comparison.
+                    let mut d2 = zero;
+                    for (a, c) in c4.iter().enumerate() {
+                        let (p0, p1, p2) = (
+                            F4::load(&pk.p[0][a]),
+                            F4::load(&pk.p[1][a]),
+                            F4::load(&pk.p[2][a]),
+                        );
+                        let lo = F4::min_keep(p0, F4::min_keep(p1, p2));
+                        let hi = F4::max_keep(p0, F4::max_keep(p1, p2));
+                        let gap = F4::max_keep(F4::max_keep(lo.sub(*c), c.sub(hi)), zero);
+                        d2 = d2.add(gap.mul(gap));
+                    }
+                    let mut mask = d2.le_mask(r2);
+                    while mask != 0 {
+                        let lane = mask.trailing_zeros() as usize;
+                        mask &= mask - 1;
                         if pk.id[lane] != NO_PRIM
                             && triangle_meets_ball(center, radius, &pk.triangle(lane))
                         {
