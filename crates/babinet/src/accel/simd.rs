@@ -145,6 +145,27 @@ mod imp {
 
 pub use imp::F4;
 
+/// Cache-line size assumed by [`prefetch`] (x86_64 and most AArch64 cores).
+const CACHE_LINE: usize = 64;
+
+/// Hints the cache to fetch the first `lines` cache lines of `*r` (no-op off x86_64). The
+/// traversal is bound by node and packet load latency (perf: ~45 % of closest-hit cycles on the
+/// two loads), so children are prefetched when they are pushed.
+#[inline(always)]
+pub fn prefetch<T>(r: &T, lines: usize) {
+    #[cfg(target_arch = "x86_64")]
+    {
+        use std::arch::x86_64::{_mm_prefetch, _MM_HINT_T0};
+        let p = r as *const T as *const i8;
+        for l in 0..lines {
+            // SAFETY: prefetch never faults, even past the end of an allocation; SSE is baseline.
+            unsafe { _mm_prefetch::<_MM_HINT_T0>(p.wrapping_add(l * CACHE_LINE)) };
+        }
+    }
+    #[cfg(not(target_arch = "x86_64"))]
+    let _ = (r, lines, CACHE_LINE);
+}
+
 #[cfg(test)]
 mod tests {
     use super::F4;

@@ -8,7 +8,7 @@
 
 use super::bvh::Bvh;
 use super::packet::PacketRay;
-use super::simd::F4;
+use super::simd::{prefetch, F4};
 use super::stack::Stack;
 use super::triangle::WatertightRay;
 use super::wide::Node4;
@@ -75,6 +75,18 @@ struct Entry {
 }
 
 impl Bvh {
+    /// Prefetches a pushed child: both lines of a node, or the first packet of a leaf.
+    #[inline(always)]
+    fn prefetch_child(&self, child: u32, count: u32) {
+        if count > 0 {
+            if let Some(p) = self.packets.get(child as usize) {
+                prefetch(p, 3);
+            }
+        } else if let Some(n) = self.nodes.get(child as usize) {
+            prefetch(n, 2);
+        }
+    }
+
     /// Closest hit with `t ∈ (0, t_max)`; `None` for an empty BVH, a zero or non-finite ray.
     pub fn intersect(&self, ray: &Ray, t_max: f32) -> Option<Hit> {
         if self.nodes.is_empty() || t_max.is_nan() || t_max <= 0.0 {
@@ -123,6 +135,7 @@ impl Bvh {
                     count: node.count[i],
                     t: tn[i],
                 };
+                self.prefetch_child(new.child, new.count);
                 stack.push_ordered(base, new, |e, v| e.t < v.t);
             }
         }
