@@ -77,6 +77,7 @@ impl Bvh {
             while mask != 0 {
                 let i = mask.trailing_zeros() as usize;
                 mask &= mask - 1;
+                self.prefetch_child(n.child[i], n.count[i]);
                 stack.push((n.child[i], n.count[i]));
             }
         }

@@ -77,7 +77,7 @@ struct Entry {
 impl Bvh {
     /// Prefetches a pushed child: both lines of a node, or the first packet of a leaf.
     #[inline(always)]
-    fn prefetch_child(&self, child: u32, count: u32) {
+    pub(super) fn prefetch_child(&self, child: u32, count: u32) {
         if count > 0 {
             if let Some(p) = self.packets.get(child as usize) {
                 prefetch(p, 3);
@@ -175,6 +175,7 @@ impl Bvh {
             while mask != 0 {
                 let i = mask.trailing_zeros() as usize;
                 mask &= mask - 1;
+                self.prefetch_child(node.child[i], node.count[i]);
                 stack.push((node.child[i], node.count[i]));
             }
         }
