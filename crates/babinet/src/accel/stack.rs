@@ -1,5 +1,5 @@
-//! Fixed-capacity traversal stack on the call stack, left uninitialised: zeroing a 3 KB array
-//! per query cost ~10 % of incoherent-ray throughput. Capacity is `STACK_SIZE` (bounded by the
+//! Fixed-capacity traversal stack on the call stack, left uninitialised so that a query does not
+//! zero a 3 KB array (incoherent rays cost only ~0.5 µs each). Capacity is `STACK_SIZE` (bounded by the
 //! tree depth, see wide.rs); exceeding it panics through the slice bounds check.
 
 use super::wide::STACK_SIZE;
