@@ -8,6 +8,14 @@ use babinet::geometry::adjacency::{EdgeAdjacency, NO_EDGE};
 use babinet::geometry::TriangleMesh;
 use glam::Vec3;
 use proptest::prelude::*;
+
+/// Case count: `default`, or PROPTEST_CASES when set (for longer stress runs).
+fn cases(default: u32) -> u32 {
+    std::env::var("PROPTEST_CASES")
+        .ok()
+        .and_then(|s| s.parse().ok())
+        .unwrap_or(default)
+}
 use std::collections::{BTreeMap, BTreeSet};
 
 fn mesh(pos: Vec<Vec3>, idx: Vec<[u32; 3]>) -> TriangleMesh {
@@ -87,7 +95,7 @@ fn check_against_brute(m: &TriangleMesh) -> Result<(), TestCaseError> {
 }
 
 proptest! {
-    #![proptest_config(ProptestConfig::with_cases(128))]
+    #![proptest_config(ProptestConfig::with_cases(cases(128)))]
 
     /// Random meshes on a coarse lattice (so vertices coincide often), duplicated vertices,
     /// degenerate and non-manifold triangles included.

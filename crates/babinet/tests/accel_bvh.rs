@@ -8,6 +8,14 @@ use babinet::accel::{Bvh, Ray};
 use glam::Vec3;
 use proptest::prelude::*;
 
+/// Case count: `default`, or PROPTEST_CASES when set (for longer stress runs).
+fn cases(default: u32) -> u32 {
+    std::env::var("PROPTEST_CASES")
+        .ok()
+        .and_then(|s| s.parse().ok())
+        .unwrap_or(default)
+}
+
 /// One random triangle of a soup; kinds cover the degenerate cases the builder must survive.
 fn triangle() -> impl Strategy<Value = [Vec3; 3]> {
     let v = || (-2.0f32..2.0, -2.0f32..2.0, -2.0f32..2.0).prop_map(|(x, y, z)| Vec3::new(x, y, z));
@@ -30,6 +38,14 @@ fn triangle() -> impl Strategy<Value = [Vec3; 3]> {
         // Zero area: collinear and point triangles.
         (v(), v(), 0.0f32..1.0).prop_map(|(a, b, s)| [a, b, a + (b - a) * s]),
         v().prop_map(|a| [a, a, a]),
+        // Large triangles far away (|coordinates| up to ~10⁶): f32 rounding at large magnitudes.
+        (v(), v(), v(), 0usize..3, -1e6f32..1e6).prop_map(|(a, b, c, axis, off)| {
+            let mut t = [a * 1e5, b * 1e5, c * 1e5];
+            for p in &mut t {
+                p[axis] += off;
+            }
+            t
+        }),
         // Huge triangles spanning the whole scene.
         (v(), v(), v()).prop_map(|(a, b, c)| [a * 1e4, b * 1e4, c * 1e4]),
     ]
@@ -90,7 +106,7 @@ fn check_closest(
 }
 
 proptest! {
-    #![proptest_config(ProptestConfig::with_cases(256))]
+    #![proptest_config(ProptestConfig::with_cases(cases(256)))]
 
     #[test]
     fn closest_and_any_hit_match_brute_force(

@@ -7,6 +7,12 @@
 //! 8-wide would need AVX, which the default x86_64 target does not enable. The collapse follows
 //! the greedy rule of Wald, Benthin, Boulos 2008 ("Getting Rid of Packets", RT'08): open the child
 //! with the largest surface area until four children are collected.
+//!
+//! Why our own BVH rather than the `obvhs` crate (8-wide, compressed): the engine needs kernels
+//! obvhs does not have in this form (the watertight packet test, the exact ball query, later cone
+//! queries) and tests that compare every query bit for bit with brute force; owning the layout
+//! keeps those simple. On the 1 M-triangle benchmark this design reaches 0.6× Embree 4's
+//! single-ray throughput (docs/performance.md); obvhs was not benchmarked.
 
 use super::aabb::Aabb;
 use super::build::{BuildNode, MAX_SAH_DEPTH};
