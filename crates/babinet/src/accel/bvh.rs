@@ -12,7 +12,7 @@ use rayon::prelude::*;
 /// layout), triangles stored in leaf order next to their original ids.
 ///
 /// Non-finite triangles (any NaN/∞ coordinate) are left out: they can never be hit or queried.
-#[derive(Debug, Clone, Default)]
+#[derive(Clone, Default)]
 pub struct Bvh {
     pub(super) nodes: Vec<Node4>,
     /// Leaf triangles, four per packet; each leaf owns whole packets.
@@ -20,6 +20,18 @@ pub struct Bvh {
     /// Number of (finite) triangles stored.
     triangles: usize,
     bounds: Aabb,
+}
+
+/// Summarises instead of dumping every node (a 1 M-triangle BVH is ~50 MB).
+impl std::fmt::Debug for Bvh {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.debug_struct("Bvh")
+            .field("triangles", &self.triangles)
+            .field("nodes", &self.nodes.len())
+            .field("packets", &self.packets.len())
+            .field("bounds", &self.bounds)
+            .finish()
+    }
 }
 
 /// Size and shape of a built BVH.

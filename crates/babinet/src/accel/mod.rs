@@ -7,6 +7,17 @@
 //! - `occluded(&Ray, t_max)` → any hit in (0, t_max);
 //! - `ball_query(center, radius, &mut out)` → every triangle intersecting the closed ball.
 //!
+//! Beyond the contract: `Bvh::build_with(tris, parallel)` (serial or rayon build), `stats()`
+//! ([`BvhStats`]: nodes, leaves, depth, SAH cost, memory), `bounds()`, `is_empty()`, and the
+//! reference per-triangle tests in [`triangle`] (`WatertightRay`, `distance_sq_point_triangle`,
+//! `triangle_meets_ball`). Guarantees: closest hits are bit-identical to a brute-force loop over
+//! `triangle::WatertightRay::intersect` (same t, u, v; on exact ties either triangle); shared
+//! edges and vertices of a closed mesh never let a ray through; `ball_query` returns exactly the
+//! triangles with `distance_sq_point_triangle ≤ r²` (computed in f64); queries allocate nothing
+//! (the traversal stack lives on the call stack) except growth of the caller's `out`.
+//! Triangles with a non-finite coordinate are ignored. Rays with a zero or non-finite direction
+//! hit nothing.
+//!
 //! Layout: `build` (binned SAH, rayon) → `wide` (collapse to 4-wide SoA nodes, leaves as
 //! `packet`s of four triangles) → queries in `traverse` (rays) and `ball` (spheres); the exact
 //! per-triangle reference tests are in `triangle`
