@@ -195,6 +195,10 @@ def main():
         f"({float(bi['ball_found']):.2f} triangles each), {float(bi['ball_off_mq_per_s']):.3f} Mqueries/s 10 r off "
         f"the surface ({float(bi['ball_off_found']):.3f} triangles each)"
     )
+    print(
+        f"babinet edge adjacency (weld + edge table, 1 thread): {float(bi['adjacency_s']):.3f} s, "
+        f"{bi['edges']} edges, {bi['boundary_edges']} boundary"
+    )
     for threads in (1, 2):
         build, trace, res = run_embree(verts, idx, o, d, args.repeats, threads)
         results[("embreex", threads)] = len(o) / trace / 1e6

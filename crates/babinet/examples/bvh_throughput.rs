@@ -10,6 +10,7 @@
 //! Prints one line of `key=value` pairs.
 
 use babinet::accel::{Bvh, Ray};
+use babinet::geometry::{EdgeAdjacency, TriangleMesh};
 use glam::Vec3;
 use rayon::prelude::*;
 use std::time::Instant;
@@ -145,6 +146,16 @@ fn main() {
     let (ball_hit, found_hit) = time_balls(&bvh, &centres, 0.0);
     let (ball_off, found_off) = time_balls(&bvh, &centres, BALL_OFFSET);
 
+    // Edge adjacency of the same mesh (welding + edge table), built once per mesh by the engine.
+    let mesh = TriangleMesh {
+        positions: verts.clone(),
+        indices: idx.chunks_exact(3).map(|t| [t[0], t[1], t[2]]).collect(),
+        ..Default::default()
+    };
+    let t0 = Instant::now();
+    let adjacency = EdgeAdjacency::new(&mesh);
+    let adjacency_s = t0.elapsed().as_secs_f64();
+
     let mut out = Vec::with_capacity(rays.len() * 8);
     for (t, p) in &hits {
         out.extend_from_slice(&t.to_le_bytes());
@@ -156,7 +167,7 @@ fn main() {
          mrays_per_cpu_s={:.3} \
          nodes={} leaves={} depth={} sah={:.1} memory_mb={:.1} \
          ball_mq_per_s={ball_hit:.3} ball_found={found_hit:.2} ball_off_mq_per_s={ball_off:.3} \
-         ball_off_found={found_off:.3}",
+         ball_off_found={found_off:.3} adjacency_s={adjacency_s:.3} edges={} boundary_edges={}",
         tris.len(),
         rays.len(),
         rays.len() as f64 / best / 1e6,
@@ -165,6 +176,8 @@ fn main() {
         stats.leaves,
         stats.depth,
         stats.sah_cost,
-        stats.memory_bytes as f64 / 1e6
+        stats.memory_bytes as f64 / 1e6,
+        adjacency.edge_count(),
+        adjacency.boundary_edges().count(),
     );
 }

@@ -142,7 +142,9 @@ proptest! {
             out.clear();
             bvh.ball_query(c, radius, &mut out);
             out.sort_unstable();
-            prop_assert_eq!(&out, &brute_ball(&tris, c, radius), "centre {:?} r {}", c, radius);
+            let want = brute_ball(&tris, c, radius);
+            prop_assert_eq!(&out, &want, "centre {:?} r {}", c, radius);
+            prop_assert_eq!(bvh.ball_intersects_any(c, radius), !want.is_empty());
         }
     }
 }

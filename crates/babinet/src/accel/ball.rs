@@ -24,8 +24,24 @@ impl Bvh {
     /// Appends to `out` the id of every triangle whose closest point to `center` is at distance
     /// ≤ `radius` (in no particular order, each once). Negative or NaN radii select nothing.
     pub fn ball_query(&self, center: Vec3, radius: f32, out: &mut Vec<u32>) {
+        self.ball_visit(center, radius, |id| {
+            out.push(id);
+            false
+        });
+    }
+
+    /// Whether any triangle meets the closed ball; stops at the first one found. The cheap
+    /// "nothing near this hit" test (same predicate as [`Bvh::ball_query`]).
+    pub fn ball_intersects_any(&self, center: Vec3, radius: f32) -> bool {
+        self.ball_visit(center, radius, |_| true)
+    }
+
+    /// Calls `found(id)` for each triangle meeting the ball until it returns true; returns
+    /// whether it did.
+    #[inline(always)]
+    fn ball_visit(&self, center: Vec3, radius: f32, mut found: impl FnMut(u32) -> bool) -> bool {
         if self.nodes.is_empty() || radius.is_nan() || radius < 0.0 || !center.is_finite() {
-            return;
+            return false;
         }
         let c = center.to_array();
         let c4 = [F4::splat(c[0]), F4::splat(c[1]), F4::splat(c[2])];
@@ -57,8 +73,9 @@ impl Bvh {
                         mask &= mask - 1;
                         if pk.id[lane] != NO_PRIM
                             && triangle_meets_ball(center, radius, &pk.triangle(lane))
+                            && found(pk.id[lane])
                         {
-                            out.push(pk.id[lane]);
+                            return true;
                         }
                     }
                 }
@@ -81,5 +98,6 @@ impl Bvh {
                 stack.push((n.child[i], n.count[i]));
             }
         }
+        false
     }
 }
