@@ -11,6 +11,7 @@ use super::packet::NO_PRIM;
 use super::simd::F4;
 use super::stack::Stack;
 use super::triangle::triangle_meets_ball;
+use super::wide::{GROUP, GROUPS};
 use glam::Vec3;
 
 /// Relative widening of r² in the f32 box test: the computed squared box distance has a relative
@@ -82,15 +83,18 @@ impl Bvh {
                 continue;
             }
             let n = &self.nodes[child as usize];
-            let mut d2 = zero;
-            for ((lo, hi), c) in n.lo.iter().zip(&n.hi).zip(&c4) {
-                // Per-axis gap to the slab, 0 inside; +∞ for empty lanes.
-                let below = F4::load(lo).sub(*c);
-                let above = c.sub(F4::load(hi));
-                let gap = F4::max_keep(F4::max_keep(below, above), zero);
-                d2 = d2.add(gap.mul(gap));
+            let mut mask = 0;
+            for g in 0..GROUPS {
+                let mut d2 = zero;
+                for ((lo, hi), c) in n.lo.iter().zip(&n.hi).zip(&c4) {
+                    // Per-axis gap to the slab, 0 inside; +∞ for empty lanes.
+                    let below = F4::load(&lo[g]).sub(*c);
+                    let above = c.sub(F4::load(&hi[g]));
+                    let gap = F4::max_keep(F4::max_keep(below, above), zero);
+                    d2 = d2.add(gap.mul(gap));
+                }
+                mask |= d2.le_mask(r2) << (g * GROUP);
             }
-            let mut mask = d2.le_mask(r2);
             while mask != 0 {
                 let i = mask.trailing_zeros() as usize;
                 mask &= mask - 1;

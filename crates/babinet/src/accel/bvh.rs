@@ -4,17 +4,17 @@
 use super::aabb::Aabb;
 use super::build::{self, BuildNode, PrimRef};
 use super::packet::{TriPacket, LANES};
-use super::wide::{self, Node4};
-use glam::{Vec3, Vec3A};
+use super::wide::{self, WideNode};
+use glam::Vec3;
 use rayon::prelude::*;
 
-/// Triangle BVH: 4-wide SoA nodes over a binned-SAH binary tree (see wide.rs for the choice of
+/// Triangle BVH: 8-wide SoA nodes over a binned-SAH binary tree (see wide.rs for the choice of
 /// layout), triangles stored in leaf order next to their original ids.
 ///
 /// Non-finite triangles (any NaN/∞ coordinate) are left out: they can never be hit or queried.
 #[derive(Clone, Default)]
 pub struct Bvh {
-    pub(super) nodes: Vec<Node4>,
+    pub(super) nodes: Vec<WideNode>,
     /// Leaf triangles, four per packet; each leaf owns whole packets.
     pub(super) packets: Vec<TriPacket>,
     /// Number of (finite) triangles stored.
@@ -39,15 +39,15 @@ impl std::fmt::Debug for Bvh {
 pub struct BvhStats {
     /// Triangles in the tree (non-finite ones are dropped).
     pub triangles: usize,
-    /// 4-wide nodes.
+    /// Wide (8-child) nodes.
     pub nodes: usize,
     /// Leaves (one per occupied leaf lane).
     pub leaves: usize,
-    /// Deepest leaf, in 4-wide levels (root = 1).
+    /// Deepest leaf, in wide-node levels (root = 1).
     pub depth: usize,
     /// Bytes of node and triangle storage.
     pub memory_bytes: usize,
-    /// SAH cost of the 4-wide tree: expected node visits + packet tests of a random ray that hits
+    /// SAH cost of the wide tree: expected node visits + packet tests of a random ray that hits
     /// the root box (Goldsmith & Salmon 1987 / MacDonald & Booth 1990).
     pub sah_cost: f64,
 }
@@ -117,7 +117,7 @@ impl Bvh {
             nodes: self.nodes.len(),
             leaves: 0,
             depth: 0,
-            memory_bytes: self.nodes.len() * std::mem::size_of::<Node4>()
+            memory_bytes: self.nodes.len() * std::mem::size_of::<WideNode>()
                 + self.packets.len() * std::mem::size_of::<TriPacket>(),
             sah_cost: 0.0,
         };
@@ -133,13 +133,10 @@ impl Bvh {
             }
             let node = &self.nodes[n as usize];
             for i in 0..wide::WIDTH {
-                if node.lo[0][i] > node.hi[0][i] {
+                let b = node.lane_box(i);
+                if b.is_empty() {
                     continue;
                 }
-                let b = Aabb {
-                    lo: Vec3A::new(node.lo[0][i], node.lo[1][i], node.lo[2][i]),
-                    hi: Vec3A::new(node.hi[0][i], node.hi[1][i], node.hi[2][i]),
-                };
                 if node.count[i] > 0 {
                     s.leaves += 1;
                     if root_area > 0.0 {

@@ -18,7 +18,7 @@
 //! Triangles with a non-finite coordinate are ignored. Rays with a zero or non-finite direction
 //! hit nothing.
 //!
-//! Layout: `build` (binned SAH, rayon) → `wide` (collapse to 4-wide SoA nodes, leaves as
+//! Layout: `build` (binned SAH, rayon) → `wide` (collapse to 8-wide SoA nodes, leaves as
 //! `packet`s of four triangles) → queries in `traverse` (rays) and `ball` (spheres); the exact
 //! per-triangle reference tests are in `triangle`
 //! (watertight ray test, closest point) and are public so that tests and other modules can use

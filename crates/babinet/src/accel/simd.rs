@@ -1,4 +1,4 @@
-//! Four-lane f32 operations for the 4-wide node tests: SSE2 on x86_64 (always available there),
+//! Four-lane f32 operations for the node and packet tests: SSE2 on x86_64 (always available there),
 //! plain arrays elsewhere. Only the handful of operations the traversal kernels need.
 //!
 //! `max_keep(x, acc)` / `min_keep(x, acc)` return `acc` in lanes where `x` is NaN. The slab test

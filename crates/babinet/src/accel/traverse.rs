@@ -1,4 +1,4 @@
-//! Ray traversal of the 4-wide BVH: ordered closest hit and early-out any hit.
+//! Ray traversal of the wide BVH: ordered closest hit and early-out any hit.
 //!
 //! Box test: slabs with the near/far planes picked per ray from the direction signs (so no per-lane
 //! min/max of the two slab distances), `t_far` widened by `1 + 2γ₃` so that rounding never culls a
@@ -11,7 +11,7 @@ use super::packet::PacketRay;
 use super::simd::{prefetch, F4};
 use super::stack::Stack;
 use super::triangle::WatertightRay;
-use super::wide::Node4;
+use super::wide::{WideNode, GROUP, GROUPS, WIDTH};
 use super::{Hit, Ray};
 
 /// 1 + 2γ₃ with γ₃ = 3ε/(1−3ε), ε = 2⁻²⁴ (Ize 2013, Eq. 8), rounded up.
@@ -46,24 +46,30 @@ impl BoxRay {
         }
     }
 
-    /// Entry distances of the four lanes and the mask of lanes hit within `[0, t_max]`.
+    /// Entry distances of the node's lanes and the mask of lanes hit within `[0, t_max]`.
     #[inline(always)]
-    fn test(&self, n: &Node4, t_max: f32) -> ([f32; 4], u32) {
-        let mut t_near = F4::splat(0.0);
-        let mut t_far = F4::splat(f32::INFINITY);
-        for a in 0..3 {
-            let (near, far) = if self.neg[a] {
-                (&n.hi[a], &n.lo[a])
-            } else {
-                (&n.lo[a], &n.hi[a])
-            };
-            let tn = F4::load(near).sub(self.o[a]).mul(self.inv[a]);
-            let tf = F4::load(far).sub(self.o[a]).mul(self.inv[a]);
-            t_near = F4::max_keep(tn, t_near);
-            t_far = F4::min_keep(tf, t_far);
+    fn test(&self, n: &WideNode, t_max: f32) -> ([f32; WIDTH], u32) {
+        let mut t_entry = [0.0f32; WIDTH];
+        let mut mask = 0;
+        for g in 0..GROUPS {
+            let mut t_near = F4::splat(0.0);
+            let mut t_far = F4::splat(f32::INFINITY);
+            for a in 0..3 {
+                let (near, far) = if self.neg[a] {
+                    (&n.hi[a][g], &n.lo[a][g])
+                } else {
+                    (&n.lo[a][g], &n.hi[a][g])
+                };
+                let tn = F4::load(near).sub(self.o[a]).mul(self.inv[a]);
+                let tf = F4::load(far).sub(self.o[a]).mul(self.inv[a]);
+                t_near = F4::max_keep(tn, t_near);
+                t_far = F4::min_keep(tf, t_far);
+            }
+            let t_far = F4::min_keep(t_far.mul(F4::splat(FAR_SCALE)), F4::splat(t_max));
+            t_entry[g * GROUP..(g + 1) * GROUP].copy_from_slice(&t_near.to_array());
+            mask |= t_near.le_mask(t_far) << (g * GROUP);
         }
-        let t_far = F4::min_keep(t_far.mul(F4::splat(FAR_SCALE)), F4::splat(t_max));
-        (t_near.to_array(), t_near.le_mask(t_far))
+        (t_entry, mask)
     }
 }
 
@@ -83,7 +89,7 @@ impl Bvh {
                 prefetch(p, 3);
             }
         } else if let Some(n) = self.nodes.get(child as usize) {
-            prefetch(n, 2);
+            prefetch(n, std::mem::size_of::<WideNode>().div_ceil(64));
         }
     }
 

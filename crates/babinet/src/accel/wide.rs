@@ -1,12 +1,15 @@
-//! The 4-wide BVH the queries traverse, collapsed from the binary SAH tree.
+//! The wide BVH the queries traverse, collapsed from the binary SAH tree.
 //!
-//! Why 4-wide SoA: one node holds the boxes of four children as `[axis][lane]` arrays, so a ray (or
-//! a ball) is tested against all four with a few SSE instructions and one 128-byte, cache-line
-//! aligned load; the tree has about half the levels of the binary one. This is the layout Embree's
-//! BVH4 uses (Wald et al. 2014, "Embree: A Kernel Framework for Efficient CPU Ray Tracing", §4);
-//! 8-wide would need AVX, which the default x86_64 target does not enable. The collapse follows
-//! the greedy rule of Wald, Benthin, Boulos 2008 ("Getting Rid of Packets", RT'08): open the child
-//! with the largest surface area until four children are collected.
+//! Why 8-wide SoA in groups of 4: one node holds the boxes of up to [`WIDTH`] = 8 children as
+//! `[axis][group][lane]` arrays; a ray (or a ball) tests each group of four with a few SSE
+//! instructions (SSE2 is the x86_64 baseline; AVX is not enabled by the default target). The
+//! traversal is bound by the latency of dependent node loads (perf: ~45 % of closest-hit cycles
+//! on the node and packet loads), and 8-wide nodes halve the depth (14 → 9 levels on the 1 M
+//! benchmark mesh) at the same arithmetic per child: in interleaved runs 8-wide gave ~5–10 % more
+//! rays per CPU-second than 4-wide (noisy, shared machine). This is the layout idea of Embree's
+//! BVH4/BVH8 (Wald et al. 2014, "Embree: A Kernel Framework for Efficient CPU Ray Tracing", §4).
+//! The collapse follows the greedy rule of Wald, Benthin, Boulos 2008 ("Getting Rid of Packets",
+//! RT'08): open the child with the largest surface area until `WIDTH` children are collected.
 //!
 //! Why our own BVH rather than the `obvhs` crate (8-wide, compressed): the engine needs kernels
 //! obvhs does not have in this form (the watertight packet test, the exact ball query, later cone
@@ -17,47 +20,62 @@
 use super::aabb::Aabb;
 use super::build::{BuildNode, MAX_SAH_DEPTH};
 
-/// Lanes per node.
-pub const WIDTH: usize = 4;
-/// Binary depth ≤ MAX_SAH_DEPTH + 32 (see build.rs); a 4-wide node pushes at most WIDTH−1
-/// entries per level on top of the one being processed.
+/// Children per node: a multiple of the SIMD width [`GROUP`], tested one group at a time
+/// (8: see the module docs; 4 also works and was ~5–10 % slower).
+pub const WIDTH: usize = 8;
+/// Lanes of one SIMD box test.
+pub const GROUP: usize = 4;
+/// SIMD groups per node.
+pub const GROUPS: usize = WIDTH / GROUP;
+/// Binary depth ≤ MAX_SAH_DEPTH + 32 (see build.rs); a node pushes at most WIDTH−1 entries per
+/// level on top of the one being processed.
 pub const STACK_SIZE: usize = (WIDTH - 1) * (MAX_SAH_DEPTH as usize + 32) + 1;
 
-/// Four child boxes in SoA layout. Empty lanes have `lo = +∞`, `hi = −∞`: every test misses them.
+/// Child boxes in SoA layout, `lo[axis][group][lane]`. Empty lanes have `lo = +∞`, `hi = −∞`:
+/// every test misses them.
 #[derive(Debug, Clone, Copy)]
 #[repr(C, align(64))]
-pub struct Node4 {
-    pub lo: [[f32; WIDTH]; 3],
-    pub hi: [[f32; WIDTH]; 3],
+pub struct WideNode {
+    pub lo: [[[f32; GROUP]; GROUPS]; 3],
+    pub hi: [[[f32; GROUP]; GROUPS]; 3],
     /// Inner child: index into the node array. Leaf: first triangle packet of its range.
     pub child: [u32; WIDTH],
     /// 0 for an inner child (or empty lane), else the leaf's packet count.
     pub count: [u32; WIDTH],
 }
 
-impl Node4 {
-    const EMPTY: Node4 = Node4 {
-        lo: [[f32::INFINITY; WIDTH]; 3],
-        hi: [[f32::NEG_INFINITY; WIDTH]; 3],
+impl WideNode {
+    const EMPTY: WideNode = WideNode {
+        lo: [[[f32::INFINITY; GROUP]; GROUPS]; 3],
+        hi: [[[f32::NEG_INFINITY; GROUP]; GROUPS]; 3],
         child: [u32::MAX; WIDTH],
         count: [0; WIDTH],
     };
 
     fn set_lane(&mut self, i: usize, b: &Aabb, child: u32, count: u32) {
         for a in 0..3 {
-            self.lo[a][i] = b.lo[a];
-            self.hi[a][i] = b.hi[a];
+            self.lo[a][i / GROUP][i % GROUP] = b.lo[a];
+            self.hi[a][i / GROUP][i % GROUP] = b.hi[a];
         }
         self.child[i] = child;
         self.count[i] = count;
     }
+
+    /// Box of lane `i` (empty for an unused lane).
+    pub fn lane_box(&self, i: usize) -> Aabb {
+        let (g, l) = (i / GROUP, i % GROUP);
+        Aabb {
+            lo: glam::Vec3A::new(self.lo[0][g][l], self.lo[1][g][l], self.lo[2][g][l]),
+            hi: glam::Vec3A::new(self.hi[0][g][l], self.hi[1][g][l], self.hi[2][g][l]),
+        }
+    }
 }
 
-/// Collapses a binary tree into 4-wide nodes (depth-first order, root at index 0). A root leaf
+/// Collapses a binary tree into wide nodes (depth-first order, root at index 0). A root leaf
 /// becomes a node with one occupied lane, so traversal always starts at an inner node.
 /// `leaf(start, count)` stores the triangles of a binary leaf and returns the lane's
 /// `(child, count)` (first packet, packet count).
-pub fn collapse(root: &BuildNode, leaf: &mut impl FnMut(u32, u32) -> (u32, u32)) -> Vec<Node4> {
+pub fn collapse(root: &BuildNode, leaf: &mut impl FnMut(u32, u32) -> (u32, u32)) -> Vec<WideNode> {
     let mut nodes = Vec::new();
     match root {
         BuildNode::Leaf {
@@ -65,7 +83,7 @@ pub fn collapse(root: &BuildNode, leaf: &mut impl FnMut(u32, u32) -> (u32, u32))
             start,
             count,
         } => {
-            let mut n = Node4::EMPTY;
+            let mut n = WideNode::EMPTY;
             let (c, k) = leaf(*start, *count);
             n.set_lane(0, bounds, c, k);
             nodes.push(n);
@@ -77,10 +95,10 @@ pub fn collapse(root: &BuildNode, leaf: &mut impl FnMut(u32, u32) -> (u32, u32))
     nodes
 }
 
-/// Writes the 4-wide node for binary inner node `b`, returns its index.
+/// Writes the wide node for binary inner node `b`, returns its index.
 fn emit(
     b: &BuildNode,
-    nodes: &mut Vec<Node4>,
+    nodes: &mut Vec<WideNode>,
     leaf: &mut impl FnMut(u32, u32) -> (u32, u32),
 ) -> u32 {
     let mut kids: Vec<&BuildNode> = match b {
@@ -106,7 +124,7 @@ fn emit(
         kids.push(&children[1]);
     }
     let index = nodes.len();
-    nodes.push(Node4::EMPTY);
+    nodes.push(WideNode::EMPTY);
     for (lane, k) in kids.iter().enumerate() {
         let (child, count) = match k {
             BuildNode::Leaf { start, count, .. } => leaf(*start, *count),
