@@ -19,7 +19,9 @@ threads, which only scales if the wrapper releases the GIL (the script reports w
 The Embree BVH build uses Embree's TBB pool (all cores).
 
 Timing: each program reports the best of --repeats passes, both as wall-clock throughput and as
-rays per CPU-second of the process (less sensitive to other jobs on a shared machine).
+rays per CPU-second of the process (less sensitive to other jobs on a shared machine); the two
+programs run alternately --rounds times and the best round of each is reported (build time: of
+the best round).
 
 Usage: python benches/bvh_vs_embree.py [--tris 1000000] [--rays 1000000] [--repeats 3]
 Requires: numpy, embreex (pip install numpy embreex), cargo.
@@ -153,7 +155,8 @@ def main():
     ap = argparse.ArgumentParser()
     ap.add_argument("--tris", type=int, default=1_000_000)
     ap.add_argument("--rays", type=int, default=1_000_000)
-    ap.add_argument("--repeats", type=int, default=3)
+    ap.add_argument("--repeats", type=int, default=3, help="timed passes per program run")
+    ap.add_argument("--rounds", type=int, default=3, help="interleaved runs of both programs")
     ap.add_argument("--skip-build", action="store_true", help="use the already built example")
     args = ap.parse_args()
     os.makedirs(DATA, exist_ok=True)
@@ -176,19 +179,30 @@ def main():
 
     results = {}
     hits = {}
+    infos = {}
+    # Rounds interleave the two programs so that both see the same machine load; the best round
+    # of each (program, threads) is reported.
+    for _ in range(args.rounds):
+        for threads in (1, 2):
+            for tag, path in (("babinet", exe), ("embree", native)):
+                info, h = run_native(path, paths, threads, args.repeats, tag)
+                key = (tag, threads)
+                hits[key] = h
+                if key not in infos or float(info["mrays_per_s"]) > float(infos[key]["mrays_per_s"]):
+                    infos[key] = info
+                cpu = (tag + "_cpu", threads)
+                results[cpu] = max(results.get(cpu, 0.0), float(info["mrays_per_cpu_s"]))
     for threads in (1, 2):
-        for tag, path in (("babinet", exe), ("embree", native)):
-            info, h = run_native(path, paths, threads, args.repeats, tag)
+        for tag in ("babinet", "embree"):
+            info = infos[(tag, threads)]
             results[(tag, threads)] = float(info["mrays_per_s"])
-            results[(tag + "_cpu", threads)] = float(info["mrays_per_cpu_s"])
-            hits[(tag, threads)] = h
-            if tag == "babinet" and threads == 1:
-                info_1 = info
             extra = f"  ({line_stats(info)})" if tag == "babinet" else " (native rtcIntersect1)"
             print(
                 f"{tag:8s} {threads} thread(s): build {float(info['build_s']):.3f} s, "
-                f"{float(info['mrays_per_s']):.3f} Mrays/s wall, {float(info['mrays_per_cpu_s']):.3f} per CPU-s{extra}"
+                f"{float(info['mrays_per_s']):.3f} Mrays/s wall, "
+                f"{results[(tag + '_cpu', threads)]:.3f} per CPU-s{extra}"
             )
+    info_1 = infos[("babinet", 1)]
     bi = info_1
     print(
         f"babinet ball queries (r = 2e-3, 1 thread): {float(bi['ball_mq_per_s']):.3f} Mqueries/s at hit points "
