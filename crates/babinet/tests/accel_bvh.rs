@@ -106,7 +106,7 @@ fn check_closest(
 }
 
 proptest! {
-    #![proptest_config(ProptestConfig::with_cases(cases(256)))]
+    #![proptest_config(ProptestConfig::with_cases(cases(1024)))]
 
     #[test]
     fn closest_and_any_hit_match_brute_force(
