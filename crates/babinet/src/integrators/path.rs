@@ -15,6 +15,11 @@ use glam::{DVec2, DVec3};
 /// certain to continue, which bounds path length with unbounded `max_depth`.
 const RR_MAX_SURVIVAL: f64 = 0.95;
 
+/// Relative shortening of shadow rays toward points on emitters, so the f32 traversal cannot hit
+/// the emitter itself: its t carries relative errors of ~1e-5 at oblique incidence. Mitsuba 3 uses
+/// the same order (ShadowEpsilon = 10 · RayEpsilon ≈ 8.9e-4 in single precision).
+const SHADOW_EPSILON: f64 = 1e-3;
+
 /// Veach's power heuristic with β = 2.
 #[inline]
 fn power_heuristic(pdf_a: f64, pdf_b: f64) -> f64 {
@@ -163,7 +168,7 @@ impl PathIntegrator {
                     if f > 0.0 && es.value > 0.0 {
                         let o = scene.spawn_origin(sp.p, sp.ng, es.wi);
                         let dist = if es.dist.is_finite() {
-                            (es.p - o).length() * (1.0 - 1e-6) - scene.ray_offset(es.p)
+                            (es.p - o).length() * (1.0 - SHADOW_EPSILON)
                         } else {
                             f64::INFINITY
                         };
