@@ -24,9 +24,9 @@ import mitsuba as mi
 mi.set_variant("scalar_spectral")
 
 HERE = Path(__file__).resolve().parent
-RES = 48
+RES = 32
 BLOCK = 8
-SPP = 256
+SPP = 1024
 BLOCK_TOL = 0.06
 MEAN_TOL = 0.02
 BRIGHT_FRACTION = 0.10

@@ -1,6 +1,8 @@
 <?xml version="1.0"?>
 <!-- Parity scene: conductor (named gold, and eta/k spectra), smooth dielectric (named IOR),
-     a PLY quad-faced pyramid, spectrum-valued reflectance, spot light, fov along y, matrix. -->
+     a PLY pyramid, spectrum-valued reflectance, spot light, fov along y, matrix. Boxes float
+     above the floor: coincident faces (a glass box standing on the floor) are ill-posed and each
+     renderer resolves them differently. -->
 <scene version="3.0.0">
     <default name="spp" value="64"/>
     <default name="resx" value="64"/>
@@ -31,12 +33,12 @@
     </shape>
     <shape type="cube">
         <transform name="to_world">
-            <matrix value="0.5 0 0 1.2  0 0.5 0 0.5  0 0 0.5 0.3  0 0 0 1"/>
+            <matrix value="0.5 0 0 1.2  0 0.5 0 0.6  0 0 0.5 0.3  0 0 0 1"/>
         </transform>
         <bsdf type="dielectric"><string name="int_ior" value="bk7"/></bsdf>
     </shape>
     <shape type="cube">
-        <transform name="to_world"><scale value="0.4"/><rotate y="1" angle="30"/><translate x="0" y="0.4" z="-0.8"/></transform>
+        <transform name="to_world"><scale value="0.4"/><rotate y="1" angle="30"/><translate x="0" y="0.45" z="-0.8"/></transform>
         <bsdf type="conductor">
             <spectrum name="eta" value="400:1.5, 700:0.3"/>
             <spectrum name="k" value="400:2.0, 700:4.0"/>

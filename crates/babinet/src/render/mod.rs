@@ -14,6 +14,21 @@ use rayon::prelude::*;
 use std::sync::atomic::{AtomicBool, AtomicU64, Ordering};
 use std::time::Instant;
 
+/// 1/φ: the golden-ratio (Kronecker) sequence {s/φ} is evenly spread for every prefix length.
+const GOLDEN_RATIO_CONJUGATE: f64 = 0.618_033_988_749_894_8;
+
+/// The wavelength variate of sample `s` of a pixel: a randomly rotated golden-ratio sequence over
+/// the pixel's samples (Cranley–Patterson rotation), so a pixel's wavelengths cover the spectrum
+/// evenly and colour noise falls faster than with independent draws. Still a pure function of
+/// (seed, pixel, s), and each sample's variate is uniform on [0, 1).
+fn stratified_wavelength_u(seed: u64, pixel: u64, s: u64) -> f64 {
+    let rotation = crate::rng::to_unit_f64(crate::rng::hash3(seed, pixel, WAVELENGTH_STREAM));
+    (rotation + (s as f64) * GOLDEN_RATIO_CONJUGATE).fract()
+}
+
+/// Key of the per-pixel wavelength rotation (distinct from every sample index in practice).
+const WAVELENGTH_STREAM: u64 = u64::MAX;
+
 /// Number of progressive passes a render is split into (finer passes react faster to Ctrl-C and
 /// give smoother progress; each pass renders every pixel).
 const TARGET_PASSES: u32 = 32;
@@ -105,7 +120,7 @@ pub fn render(
                     let acc = &mut sums[x * channels..(x + 1) * channels];
                     for s in first..first + count as u64 {
                         let mut rng = SampleStream::new(seed, pixel, s);
-                        let wl = wavelengths.sample(rng.next_f64());
+                        let wl = wavelengths.sample(stratified_wavelength_u(seed, pixel, s));
                         let jitter = rng.next_2d();
                         let ray = camera.ray(glam::DVec2::new(x as f64 + jitter.x, y as f64 + jitter.y));
                         let vertex = PathVertex::new(wl.lambda);
