@@ -72,7 +72,8 @@ pub fn run(args: RenderArgs) -> Result<ExitCode> {
             t_load.elapsed().as_secs_f64()
         );
     }
-    std::fs::create_dir_all(&args.output).with_context(|| format!("creating {}", args.output.display()))?;
+    std::fs::create_dir_all(&args.output)
+        .with_context(|| format!("creating {}", args.output.display()))?;
 
     let cancel = Arc::new(AtomicBool::new(false));
     {
@@ -80,21 +81,40 @@ pub fn run(args: RenderArgs) -> Result<ExitCode> {
         // A second Ctrl-C while writing is ignored: the first one already asked to stop.
         let _ = ctrlc::set_handler(move || cancel.store(true, Ordering::SeqCst));
     }
-    let stem = args.scene.file_stem().and_then(|s| s.to_str()).unwrap_or("render").to_string();
-    let options = RenderOptions { spp: args.spp, seed: args.seed, threads: args.threads, first_sample: 0 };
+    let stem = args
+        .scene
+        .file_stem()
+        .and_then(|s| s.to_str())
+        .unwrap_or("render")
+        .to_string();
+    let options = RenderOptions {
+        spp: args.spp,
+        seed: args.seed,
+        threads: args.threads,
+        first_sample: 0,
+    };
 
     let mut interrupted = false;
     for (i, sensor) in scene.sensors.iter().enumerate() {
         let name = if scene.sensors.len() == 1 {
             stem.clone()
         } else {
-            format!("{stem}_{}", sensor.id.clone().unwrap_or_else(|| i.to_string()))
+            format!(
+                "{stem}_{}",
+                sensor.id.clone().unwrap_or_else(|| i.to_string())
+            )
         };
-        let bar = if args.quiet { ProgressBar::hidden() } else { ProgressBar::with_draw_target(None, ProgressDrawTarget::stderr()) };
+        let bar = if args.quiet {
+            ProgressBar::hidden()
+        } else {
+            ProgressBar::with_draw_target(None, ProgressDrawTarget::stderr())
+        };
         bar.set_style(
-            ProgressStyle::with_template("{prefix} [{bar:40}] {percent:>3}% {elapsed_precise} ETA {eta_precise} {msg}")
-                .expect("static template")
-                .progress_chars("=> "),
+            ProgressStyle::with_template(
+                "{prefix} [{bar:40}] {percent:>3}% {elapsed_precise} ETA {eta_precise} {msg}",
+            )
+            .expect("static template")
+            .progress_chars("=> "),
         );
         bar.set_prefix(name.clone());
         let out = render(&scene, i, &options, &cancel, &|done, total| {
@@ -102,7 +122,13 @@ pub fn run(args: RenderArgs) -> Result<ExitCode> {
             bar.set_position(done);
         })?;
         bar.finish_and_clear();
-        write_outputs(&args.output, &name, &out, args.exposure.as_deref(), sensor.measure)?;
+        write_outputs(
+            &args.output,
+            &name,
+            &out,
+            args.exposure.as_deref(),
+            sensor.measure,
+        )?;
         let s = out.stats;
         if !args.quiet || out.interrupted {
             eprintln!(
@@ -121,10 +147,20 @@ pub fn run(args: RenderArgs) -> Result<ExitCode> {
             break;
         }
     }
-    Ok(if interrupted { ExitCode::from(EXIT_INTERRUPTED) } else { ExitCode::SUCCESS })
+    Ok(if interrupted {
+        ExitCode::from(EXIT_INTERRUPTED)
+    } else {
+        ExitCode::SUCCESS
+    })
 }
 
-fn write_outputs(dir: &Path, name: &str, out: &RenderOutput, exposure: Option<&str>, measure: babinet::sensors::Measure) -> Result<()> {
+fn write_outputs(
+    dir: &Path,
+    name: &str,
+    out: &RenderOutput,
+    exposure: Option<&str>,
+    measure: babinet::sensors::Measure,
+) -> Result<()> {
     let film = &out.film;
     let (w, h) = (film.width, film.height);
     let rgb = film.linear_rgb();
@@ -136,16 +172,34 @@ fn write_outputs(dir: &Path, name: &str, out: &RenderOutput, exposure: Option<&s
         write_exr_mono(&exr, w, h, &v.iter().map(|&x| x as f32).collect::<Vec<_>>())?;
         write_npy_f64(&npy, &[h as usize, w as usize], &v)?;
     } else {
-        write_exr_rgb(&exr, w, h, &rgb.iter().map(|p| p.map(|c| c as f32)).collect::<Vec<_>>())?;
-        write_npy_f64(&npy, &[h as usize, w as usize, 3], &rgb.iter().flatten().copied().collect::<Vec<_>>())?;
+        write_exr_rgb(
+            &exr,
+            w,
+            h,
+            &rgb.iter().map(|p| p.map(|c| c as f32)).collect::<Vec<_>>(),
+        )?;
+        write_npy_f64(
+            &npy,
+            &[h as usize, w as usize, 3],
+            &rgb.iter().flatten().copied().collect::<Vec<_>>(),
+        )?;
     }
     let ev = match exposure {
         Some("auto") => tonemap::auto_exposure(&rgb, AUTO_EXPOSURE_QUANTILE),
-        Some(v) => v.parse::<f64>().with_context(|| format!("--exposure expects a number of stops or 'auto', got '{v}'"))?,
-        None if mono || measure == babinet::sensors::Measure::Irradiance => tonemap::auto_exposure(&rgb, AUTO_EXPOSURE_QUANTILE),
+        Some(v) => v.parse::<f64>().with_context(|| {
+            format!("--exposure expects a number of stops or 'auto', got '{v}'")
+        })?,
+        None if mono || measure == babinet::sensors::Measure::Irradiance => {
+            tonemap::auto_exposure(&rgb, AUTO_EXPOSURE_QUANTILE)
+        }
         None => 0.0,
     };
-    write_png_rgb8(&dir.join(format!("{name}.png")), w, h, &tonemap::to_srgb8(&rgb, ev))?;
+    write_png_rgb8(
+        &dir.join(format!("{name}.png")),
+        w,
+        h,
+        &tonemap::to_srgb8(&rgb, ev),
+    )?;
     Ok(())
 }
 

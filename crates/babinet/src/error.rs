@@ -49,13 +49,22 @@ pub enum Error {
 
 impl Error {
     pub fn parse(location: Location, message: impl Into<String>) -> Self {
-        Error::Parse { location, message: message.into() }
+        Error::Parse {
+            location,
+            message: message.into(),
+        }
     }
     pub fn io(path: impl Into<PathBuf>, source: std::io::Error) -> Self {
-        Error::Io { path: path.into(), source }
+        Error::Io {
+            path: path.into(),
+            source,
+        }
     }
     pub fn invalid(what: impl Into<String>, message: impl Into<String>) -> Self {
-        Error::Invalid { what: what.into(), message: message.into() }
+        Error::Invalid {
+            what: what.into(),
+            message: message.into(),
+        }
     }
 }
 

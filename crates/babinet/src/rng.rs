@@ -20,8 +20,16 @@ fn mix64(mut z: u64) -> u64 {
 #[inline]
 pub fn hash3(a: u64, b: u64, c: u64) -> u64 {
     let h = mix64(a.wrapping_add(GOLDEN_GAMMA));
-    let h = mix64(h ^ b.wrapping_mul(GOLDEN_GAMMA).wrapping_add(0x632B_E59B_D9B4_E019));
-    mix64(h ^ c.wrapping_mul(0xD6E8_FEB8_6659_FD93).wrapping_add(GOLDEN_GAMMA))
+    let h = mix64(
+        h ^ b
+            .wrapping_mul(GOLDEN_GAMMA)
+            .wrapping_add(0x632B_E59B_D9B4_E019),
+    );
+    mix64(
+        h ^ c
+            .wrapping_mul(0xD6E8_FEB8_6659_FD93)
+            .wrapping_add(GOLDEN_GAMMA),
+    )
 }
 
 /// Uniform f64 in [0, 1) from the top 53 bits.
@@ -40,7 +48,10 @@ pub struct SampleStream {
 
 impl SampleStream {
     pub fn new(seed: u64, stream: u64, index: u64) -> Self {
-        SampleStream { key: hash3(seed, stream, index), dimension: 0 }
+        SampleStream {
+            key: hash3(seed, stream, index),
+            dimension: 0,
+        }
     }
 
     /// Next uniform number in [0, 1).

@@ -16,7 +16,12 @@ use std::sync::atomic::AtomicBool;
 const MONO_500NM: SensorResponse = SensorResponse::Monochrome { wavelength: 500e-9 };
 
 fn run(scene: &Scene, spp: u32, threads: usize, seed: u64) -> babinet::render::RenderOutput {
-    let opts = RenderOptions { spp: Some(spp), seed: Some(seed), threads, first_sample: 0 };
+    let opts = RenderOptions {
+        spp: Some(spp),
+        seed: Some(seed),
+        threads,
+        first_sample: 0,
+    };
     render(scene, 0, &opts, &AtomicBool::new(false), &|_, _| {}).expect("render")
 }
 
@@ -27,7 +32,9 @@ fn furnace(albedo: f64, le: f64, response: SensorResponse) -> Scene {
     b.add_mesh(
         "enclosure",
         sphere,
-        Bsdf::Diffuse { reflectance: Spectrum::uniform(albedo).unwrap() },
+        Bsdf::Diffuse {
+            reflectance: Spectrum::uniform(albedo).unwrap(),
+        },
         Some(Spectrum::uniform(le).unwrap()),
     );
     b.add_perspective(
@@ -38,9 +45,16 @@ fn furnace(albedo: f64, le: f64, response: SensorResponse) -> Scene {
         (16, 16),
         response,
         Measure::Radiance,
-        SamplerDesc { sample_count: 64, seed: 0 },
+        SamplerDesc {
+            sample_count: 64,
+            seed: 0,
+        },
     );
-    b.integrator(IntegratorDesc { max_depth: -1, rr_depth: 5, hide_emitters: false });
+    b.integrator(IntegratorDesc {
+        max_depth: -1,
+        rr_depth: 5,
+        hide_emitters: false,
+    });
     Scene::new(b.build()).unwrap()
 }
 
@@ -61,7 +75,10 @@ fn furnace_closed_diffuse_sphere() {
         let (m, sem) = mean_and_sem(&out.film.means());
         let expected = le / (1.0 - albedo);
         let rel = (m - expected).abs() / expected;
-        assert!(rel < 0.01 && (m - expected).abs() < 4.0 * sem + 1e-12, "ρ={albedo}: {m} ± {sem} vs {expected}");
+        assert!(
+            rel < 0.01 && (m - expected).abs() < 4.0 * sem + 1e-12,
+            "ρ={albedo}: {m} ± {sem} vs {expected}"
+        );
     }
 }
 
@@ -74,7 +91,10 @@ fn furnace_rgb_film_luminance() {
     let y: Vec<f64> = out.film.means().chunks(3).map(|c| c[1]).collect();
     let (m, sem) = mean_and_sem(&y);
     let expected = le / (1.0 - albedo);
-    assert!((m - expected).abs() / expected < 0.01, "Y = {m} ± {sem}, expected {expected}");
+    assert!(
+        (m - expected).abs() / expected < 0.01,
+        "Y = {m} ± {sem}, expected {expected}"
+    );
 }
 
 #[test]
@@ -83,14 +103,26 @@ fn point_light_irradiance_on_plane() {
     let light = DVec3::new(0.3, -0.2, h);
     let mut b = SceneBuilder::new();
     b.add_mesh("floor", common::rectangle(50.0, 0.0), Bsdf::default(), None);
-    b.add_emitter(Emitter::Point { position: light, intensity: Spectrum::uniform(intensity).unwrap() });
+    b.add_emitter(Emitter::Point {
+        position: light,
+        intensity: Spectrum::uniform(intensity).unwrap(),
+    });
     let cam = DVec3::new(0.0, 0.0, 1.0);
     let fov = 60.0;
     let res = 48u32;
-    b.add_perspective(cam, DVec3::ZERO, DVec3::Y, fov, (res, res), MONO_500NM, Measure::Irradiance, SamplerDesc {
-        sample_count: 4,
-        seed: 0,
-    });
+    b.add_perspective(
+        cam,
+        DVec3::ZERO,
+        DVec3::Y,
+        fov,
+        (res, res),
+        MONO_500NM,
+        Measure::Irradiance,
+        SamplerDesc {
+            sample_count: 4,
+            seed: 0,
+        },
+    );
     let scene = Scene::new(b.build()).unwrap();
     let out = run(&scene, 32, 0, 3);
     let img = out.film.means();
@@ -122,19 +154,37 @@ fn disk_light_on_axis_irradiance() {
     let mut b = SceneBuilder::new();
     b.add_mesh("floor", common::rectangle(0.05, 0.0), Bsdf::default(), None);
     let n = 256;
-    b.add_mesh("light", common::disk_facing_down(a, h, n), Bsdf::default(), Some(Spectrum::uniform(radiance).unwrap()));
-    b.add_perspective(DVec3::new(0.0, 0.0, 0.5), DVec3::ZERO, DVec3::Y, 2.0, (4, 4), MONO_500NM, Measure::Irradiance, SamplerDesc {
-        sample_count: 1,
-        seed: 0,
-    });
+    b.add_mesh(
+        "light",
+        common::disk_facing_down(a, h, n),
+        Bsdf::default(),
+        Some(Spectrum::uniform(radiance).unwrap()),
+    );
+    b.add_perspective(
+        DVec3::new(0.0, 0.0, 0.5),
+        DVec3::ZERO,
+        DVec3::Y,
+        2.0,
+        (4, 4),
+        MONO_500NM,
+        Measure::Irradiance,
+        SamplerDesc {
+            sample_count: 1,
+            seed: 0,
+        },
+    );
     let scene = Scene::new(b.build()).unwrap();
     let out = run(&scene, 4096, 0, 4);
     let (m, sem) = mean_and_sem(&out.film.means());
     // The inscribed n-gon has area (n/2)·a²·sin(2π/n) instead of π a².
-    let polygon_area = 0.5 * n as f64 * (a as f64).powi(2) * (std::f64::consts::TAU / n as f64).sin();
+    let polygon_area =
+        0.5 * n as f64 * (a as f64).powi(2) * (std::f64::consts::TAU / n as f64).sin();
     let a_eff2 = polygon_area / std::f64::consts::PI;
     let expected = std::f64::consts::PI * radiance * a_eff2 / (h as f64 * h as f64 + a_eff2);
-    assert!((m - expected).abs() / expected < 0.01, "E = {m} ± {sem}, expected {expected}");
+    assert!(
+        (m - expected).abs() / expected < 0.01,
+        "E = {m} ± {sem}, expected {expected}"
+    );
 }
 
 #[test]
@@ -142,18 +192,42 @@ fn identical_for_one_and_two_threads() {
     let scene = furnace(0.7, 1.0, SensorResponse::Rgb);
     let a = run(&scene, 8, 1, 11);
     let b = run(&scene, 8, 2, 11);
-    assert_eq!(a.film.sums().iter().map(|v| v.to_bits()).collect::<Vec<_>>(), b.film.sums().iter().map(|v| v.to_bits()).collect::<Vec<_>>());
+    assert_eq!(
+        a.film
+            .sums()
+            .iter()
+            .map(|v| v.to_bits())
+            .collect::<Vec<_>>(),
+        b.film
+            .sums()
+            .iter()
+            .map(|v| v.to_bits())
+            .collect::<Vec<_>>()
+    );
     let c = run(&scene, 8, 2, 12);
-    assert_ne!(a.film.sums(), c.film.sums(), "a different seed must change the image");
+    assert_ne!(
+        a.film.sums(),
+        c.film.sums(),
+        "a different seed must change the image"
+    );
 }
 
 #[test]
 fn sample_ranges_merge_to_the_full_render() {
     let scene = furnace(0.5, 1.0, MONO_500NM);
     let full = run(&scene, 8, 2, 5);
-    let opts = |first| RenderOptions { spp: Some(4), seed: Some(5), threads: 2, first_sample: first };
-    let mut a = render(&scene, 0, &opts(0), &AtomicBool::new(false), &|_, _| {}).unwrap().film;
-    let b = render(&scene, 0, &opts(4), &AtomicBool::new(false), &|_, _| {}).unwrap().film;
+    let opts = |first| RenderOptions {
+        spp: Some(4),
+        seed: Some(5),
+        threads: 2,
+        first_sample: first,
+    };
+    let mut a = render(&scene, 0, &opts(0), &AtomicBool::new(false), &|_, _| {})
+        .unwrap()
+        .film;
+    let b = render(&scene, 0, &opts(4), &AtomicBool::new(false), &|_, _| {})
+        .unwrap()
+        .film;
     a.merge(&b);
     for (x, y) in a.means().iter().zip(full.film.means()) {
         assert!((x - y).abs() <= 1e-12 * y.abs().max(1.0));
@@ -164,7 +238,17 @@ fn sample_ranges_merge_to_the_full_render() {
 fn cancelled_render_keeps_what_it_has() {
     let scene = furnace(0.5, 1.0, MONO_500NM);
     let cancel = AtomicBool::new(true);
-    let out = render(&scene, 0, &RenderOptions { spp: Some(4), ..Default::default() }, &cancel, &|_, _| {}).unwrap();
+    let out = render(
+        &scene,
+        0,
+        &RenderOptions {
+            spp: Some(4),
+            ..Default::default()
+        },
+        &cancel,
+        &|_, _| {},
+    )
+    .unwrap();
     assert!(out.interrupted);
     assert_eq!(out.film.min_samples(), 0);
 }

@@ -16,7 +16,13 @@ pub struct Film {
 impl Film {
     pub fn new(width: u32, height: u32, response: SensorResponse) -> Self {
         let n = width as usize * height as usize;
-        Film { width, height, response, sums: vec![0.0; n * Self::channels_for(response)], counts: vec![0; n] }
+        Film {
+            width,
+            height,
+            response,
+            sums: vec![0.0; n * Self::channels_for(response)],
+            counts: vec![0; n],
+        }
     }
 
     fn channels_for(response: SensorResponse) -> usize {
@@ -35,9 +41,17 @@ impl Film {
     }
 
     /// Mutable (sums, counts) of row `y`, for disjoint parallel accumulation.
-    pub fn rows_mut(&mut self) -> (std::slice::ChunksMut<'_, f64>, std::slice::ChunksMut<'_, u32>) {
+    pub fn rows_mut(
+        &mut self,
+    ) -> (
+        std::slice::ChunksMut<'_, f64>,
+        std::slice::ChunksMut<'_, u32>,
+    ) {
         let c = self.channels() * self.width as usize;
-        (self.sums.chunks_mut(c), self.counts.chunks_mut(self.width as usize))
+        (
+            self.sums.chunks_mut(c),
+            self.counts.chunks_mut(self.width as usize),
+        )
     }
 
     pub fn sums(&self) -> &[f64] {
@@ -49,7 +63,10 @@ impl Film {
 
     /// Adds another film's sums and counts (e.g. a partial render of other samples).
     pub fn merge(&mut self, other: &Film) {
-        assert_eq!((self.width, self.height, self.channels()), (other.width, other.height, other.channels()));
+        assert_eq!(
+            (self.width, self.height, self.channels()),
+            (other.width, other.height, other.channels())
+        );
         for (a, b) in self.sums.iter_mut().zip(&other.sums) {
             *a += b;
         }
@@ -76,7 +93,10 @@ impl Film {
     pub fn linear_rgb(&self) -> Vec<[f64; 3]> {
         let m = self.means();
         match self.response {
-            SensorResponse::Rgb => m.chunks(3).map(|x| xyz_to_linear_srgb([x[0], x[1], x[2]])).collect(),
+            SensorResponse::Rgb => m
+                .chunks(3)
+                .map(|x| xyz_to_linear_srgb([x[0], x[1], x[2]]))
+                .collect(),
             SensorResponse::Monochrome { .. } => m.iter().map(|&v| [v, v, v]).collect(),
         }
     }

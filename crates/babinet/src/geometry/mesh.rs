@@ -64,7 +64,9 @@ impl TriangleMesh {
         };
         let uv = match &self.uvs {
             Some(t) => {
-                t[idx[0] as usize].as_dvec2() * b0 + t[idx[1] as usize].as_dvec2() * b1 + t[idx[2] as usize].as_dvec2() * b2
+                t[idx[0] as usize].as_dvec2() * b0
+                    + t[idx[1] as usize].as_dvec2() * b1
+                    + t[idx[2] as usize].as_dvec2() * b2
             }
             None => DVec2::new(b1, b2),
         };
@@ -88,24 +90,42 @@ impl TriangleMesh {
     pub fn validate(&self, what: &str) -> Result<()> {
         let n = self.positions.len();
         if let Some(i) = self.positions.iter().position(|p| !p.is_finite()) {
-            return Err(Error::invalid(what, format!("vertex {i} has a non-finite position {:?}", self.positions[i])));
+            return Err(Error::invalid(
+                what,
+                format!(
+                    "vertex {i} has a non-finite position {:?}",
+                    self.positions[i]
+                ),
+            ));
         }
         if let Some(nrm) = &self.normals {
             if nrm.len() != n {
-                return Err(Error::invalid(what, format!("{} normals for {n} vertices", nrm.len())));
+                return Err(Error::invalid(
+                    what,
+                    format!("{} normals for {n} vertices", nrm.len()),
+                ));
             }
             if let Some(i) = nrm.iter().position(|p| !p.is_finite()) {
-                return Err(Error::invalid(what, format!("vertex {i} has a non-finite normal")));
+                return Err(Error::invalid(
+                    what,
+                    format!("vertex {i} has a non-finite normal"),
+                ));
             }
         }
         if let Some(uv) = &self.uvs {
             if uv.len() != n {
-                return Err(Error::invalid(what, format!("{} uvs for {n} vertices", uv.len())));
+                return Err(Error::invalid(
+                    what,
+                    format!("{} uvs for {n} vertices", uv.len()),
+                ));
             }
         }
         for (t, tri) in self.indices.iter().enumerate() {
             if let Some(v) = tri.iter().find(|&&v| v as usize >= n) {
-                return Err(Error::invalid(what, format!("triangle {t} references vertex {v} but there are {n}")));
+                return Err(Error::invalid(
+                    what,
+                    format!("triangle {t} references vertex {v} but there are {n}"),
+                ));
             }
         }
         Ok(())

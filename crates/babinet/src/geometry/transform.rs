@@ -15,7 +15,10 @@ impl Default for Transform {
 }
 
 impl Transform {
-    pub const IDENTITY: Transform = Transform { matrix: DMat4::IDENTITY, inverse: DMat4::IDENTITY };
+    pub const IDENTITY: Transform = Transform {
+        matrix: DMat4::IDENTITY,
+        inverse: DMat4::IDENTITY,
+    };
 
     /// From a matrix; `None` if it is singular or not finite.
     pub fn from_matrix(m: DMat4) -> Option<Self> {
@@ -23,11 +26,17 @@ impl Transform {
         if !det.is_finite() || det.abs() < 1e-300 {
             return None;
         }
-        Some(Transform { matrix: m, inverse: m.inverse() })
+        Some(Transform {
+            matrix: m,
+            inverse: m.inverse(),
+        })
     }
 
     pub fn translate(v: DVec3) -> Self {
-        Transform { matrix: DMat4::from_translation(v), inverse: DMat4::from_translation(-v) }
+        Transform {
+            matrix: DMat4::from_translation(v),
+            inverse: DMat4::from_translation(-v),
+        }
     }
 
     /// Non-uniform scale; `None` if a factor is zero.
@@ -39,7 +48,10 @@ impl Transform {
     pub fn rotate(axis: DVec3, angle_deg: f64) -> Option<Self> {
         let a = axis.try_normalize()?;
         let m = DMat4::from_axis_angle(a, angle_deg.to_radians());
-        Some(Transform { matrix: m, inverse: m.transpose() })
+        Some(Transform {
+            matrix: m,
+            inverse: m.transpose(),
+        })
     }
 
     /// Mitsuba's `<lookat>`: local +z toward `target`, local +y toward `up`, local +x = up × dir
@@ -48,13 +60,21 @@ impl Transform {
         let dir = (target - origin).try_normalize()?;
         let left = up.cross(dir).try_normalize()?;
         let new_up = dir.cross(left);
-        let m = DMat4::from_cols(left.extend(0.0), new_up.extend(0.0), dir.extend(0.0), origin.extend(1.0));
+        let m = DMat4::from_cols(
+            left.extend(0.0),
+            new_up.extend(0.0),
+            dir.extend(0.0),
+            origin.extend(1.0),
+        );
         Self::from_matrix(m)
     }
 
     /// `self ∘ other`: apply `other` first, then `self`.
     pub fn then_after(&self, other: &Transform) -> Transform {
-        Transform { matrix: self.matrix * other.matrix, inverse: other.inverse * self.inverse }
+        Transform {
+            matrix: self.matrix * other.matrix,
+            inverse: other.inverse * self.inverse,
+        }
     }
 
     /// `other ∘ self`: apply `self` first, then `other` (how nested XML transform ops accumulate).

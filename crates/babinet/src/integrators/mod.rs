@@ -26,6 +26,9 @@ pub struct PathVertex {
 
 impl PathVertex {
     pub fn new(wavelength: f64) -> Self {
-        PathVertex { wavelength, footprint: Footprint::FixedSigma(DEFAULT_FOOTPRINT_SIGMA_WAVELENGTHS * wavelength) }
+        PathVertex {
+            wavelength,
+            footprint: Footprint::FixedSigma(DEFAULT_FOOTPRINT_SIGMA_WAVELENGTHS * wavelength),
+        }
     }
 }

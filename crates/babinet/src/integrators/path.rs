@@ -65,7 +65,12 @@ impl Interaction<'_> {
                 let wi = crate::math::warp::square_to_cosine_hemisphere(u);
                 let pdf = crate::math::warp::cosine_hemisphere_pdf(wi.z);
                 // f·cos/pdf = cos θ / (cos θ/π) = π.
-                (pdf > 0.0).then_some(BsdfSample { wi, weight: std::f64::consts::PI, pdf, delta: false })
+                (pdf > 0.0).then_some(BsdfSample {
+                    wi,
+                    weight: std::f64::consts::PI,
+                    pdf,
+                    delta: false,
+                })
             }
         }
     }
@@ -108,7 +113,11 @@ impl PathIntegrator {
     ) -> f64 {
         let lambda = vertex.wavelength;
         let max_depth = self.max_depth();
-        let light_pmf = if scene.emitters.is_empty() { 0.0 } else { 1.0 / scene.emitters.len() as f64 };
+        let light_pmf = if scene.emitters.is_empty() {
+            0.0
+        } else {
+            1.0 / scene.emitters.len() as f64
+        };
         let mut radiance = 0.0;
         let mut beta = 1.0;
         let mut origin = camera_ray.origin + camera_ray.dir * camera_ray.t_min;
@@ -123,21 +132,29 @@ impl PathIntegrator {
         let mut depth: u32 = 0;
         while depth < max_depth {
             rays.0 += 1;
-            let Some(hit) = scene.intersect(origin, dir, t_max) else { break };
-            let SurfaceInteraction { shape, point: sp, .. } = hit;
+            let Some(hit) = scene.intersect(origin, dir, t_max) else {
+                break;
+            };
+            let SurfaceInteraction {
+                shape, point: sp, ..
+            } = hit;
             let shape = &scene.shapes[shape];
             let probe = depth == 0 && self.measure == Measure::Irradiance;
 
             // Emission seen at this hit (path of depth + 1 segments).
             if let Some(ei) = shape.emitter {
-                if !probe && !(depth == 0 && self.settings.hide_emitters) {
+                let hidden = depth == 0 && self.settings.hide_emitters;
+                if !probe && !hidden {
                     let emitter = &scene.emitters[ei];
                     let le = emitter.eval_area(lambda, measure, sp.ng, -dir);
                     if le > 0.0 {
                         let w = if prev_delta {
                             1.0
                         } else {
-                            power_heuristic(prev_pdf, light_pmf * emitter.pdf_direct(prev_p, sp.p, sp.ng))
+                            power_heuristic(
+                                prev_pdf,
+                                light_pmf * emitter.pdf_direct(prev_p, sp.p, sp.ng),
+                            )
                         };
                         radiance += beta * w * le;
                     }
@@ -152,7 +169,10 @@ impl PathIntegrator {
                 let n = if sp.ng.dot(dir) < 0.0 { sp.ng } else { -sp.ng };
                 (Interaction::IrradianceProbe, Frame::from_normal(n))
             } else {
-                (Interaction::Surface(&scene.bsdfs[shape.bsdf]), Frame::from_normal(sp.ns))
+                (
+                    Interaction::Surface(&scene.bsdfs[shape.bsdf]),
+                    Frame::from_normal(sp.ns),
+                )
             };
             let wo = frame.to_local(-dir);
 
@@ -160,7 +180,8 @@ impl PathIntegrator {
             if !interaction.is_delta() && light_pmf > 0.0 {
                 let u_light = rng.next_f64();
                 let u_pos = rng.next_2d();
-                let li = ((u_light * scene.emitters.len() as f64) as usize).min(scene.emitters.len() - 1);
+                let li = ((u_light * scene.emitters.len() as f64) as usize)
+                    .min(scene.emitters.len() - 1);
                 let emitter = &scene.emitters[li];
                 if let Some(es) = emitter.sample_direct(sp.p, lambda, measure, u_pos) {
                     let wi = frame.to_local(es.wi);
@@ -192,7 +213,9 @@ impl PathIntegrator {
             // Continue the path by sampling the interaction.
             let u_lobe = rng.next_f64();
             let u_dir = rng.next_2d();
-            let Some(bs) = interaction.sample(lambda, wo, u_lobe, u_dir) else { break };
+            let Some(bs) = interaction.sample(lambda, wo, u_lobe, u_dir) else {
+                break;
+            };
             if !(bs.weight > 0.0 && bs.weight.is_finite()) {
                 break;
             }

@@ -23,7 +23,9 @@ pub fn write_exr_rgb(path: &Path, width: u32, height: u32, rgb: &[[f32; 3]]) -> 
 pub fn write_exr_mono(path: &Path, width: u32, height: u32, values: &[f32]) -> Result<()> {
     assert_eq!(values.len(), width as usize * height as usize);
     let w = width as usize;
-    let channels = SpecificChannels::build().with_channel("Y").with_pixel_fn(|pos: Vec2<usize>| (values[pos.y() * w + pos.x()],));
+    let channels = SpecificChannels::build()
+        .with_channel("Y")
+        .with_pixel_fn(|pos: Vec2<usize>| (values[pos.y() * w + pos.x()],));
     let image = Image::from_channels((w, height as usize), channels);
     image.write().to_file(path).map_err(|e| exr_error(path, e))
 }

@@ -6,7 +6,11 @@ use std::path::Path;
 
 fn header(descr: &str, shape: &[usize]) -> Vec<u8> {
     let dims: Vec<String> = shape.iter().map(|d| d.to_string()).collect();
-    let shape_txt = if shape.len() == 1 { format!("({},)", dims[0]) } else { format!("({})", dims.join(", ")) };
+    let shape_txt = if shape.len() == 1 {
+        format!("({},)", dims[0])
+    } else {
+        format!("({})", dims.join(", "))
+    };
     let mut h = format!("{{'descr': '{descr}', 'fortran_order': False, 'shape': {shape_txt}, }}");
     // Magic (6) + version (2) + length (2) + header + '\n' padded to a multiple of 64 bytes.
     let total = 10 + h.len() + 1;
@@ -20,17 +24,27 @@ fn header(descr: &str, shape: &[usize]) -> Vec<u8> {
 
 fn write(path: &Path, head: Vec<u8>, body: Vec<u8>) -> Result<()> {
     let mut f = std::fs::File::create(path).map_err(|e| Error::io(path, e))?;
-    f.write_all(&head).and_then(|_| f.write_all(&body)).map_err(|e| Error::io(path, e))
+    f.write_all(&head)
+        .and_then(|_| f.write_all(&body))
+        .map_err(|e| Error::io(path, e))
 }
 
 pub fn write_npy_f64(path: &Path, shape: &[usize], data: &[f64]) -> Result<()> {
     assert_eq!(shape.iter().product::<usize>(), data.len());
-    write(path, header("<f8", shape), data.iter().flat_map(|v| v.to_le_bytes()).collect())
+    write(
+        path,
+        header("<f8", shape),
+        data.iter().flat_map(|v| v.to_le_bytes()).collect(),
+    )
 }
 
 pub fn write_npy_f32(path: &Path, shape: &[usize], data: &[f32]) -> Result<()> {
     assert_eq!(shape.iter().product::<usize>(), data.len());
-    write(path, header("<f4", shape), data.iter().flat_map(|v| v.to_le_bytes()).collect())
+    write(
+        path,
+        header("<f4", shape),
+        data.iter().flat_map(|v| v.to_le_bytes()).collect(),
+    )
 }
 
 #[cfg(test)]

@@ -6,14 +6,26 @@ use crate::spectrum::srgb_encode;
 pub fn to_srgb8(rgb: &[[f64; 3]], ev: f64) -> Vec<[u8; 3]> {
     let scale = ev.exp2();
     rgb.iter()
-        .map(|p| p.map(|c| if c.is_nan() { 0 } else { (srgb_encode((c * scale).clamp(0.0, 1.0)) * 255.0 + 0.5) as u8 }))
+        .map(|p| {
+            p.map(|c| {
+                if c.is_nan() {
+                    0
+                } else {
+                    (srgb_encode((c * scale).clamp(0.0, 1.0)) * 255.0 + 0.5) as u8
+                }
+            })
+        })
         .collect()
 }
 
 /// Exposure (EV) that maps the `quantile` of the per-pixel maximum channel to 1; for
 /// non-imaging (irradiance, monochrome radio) renders whose absolute scale is arbitrary.
 pub fn auto_exposure(rgb: &[[f64; 3]], quantile: f64) -> f64 {
-    let mut v: Vec<f64> = rgb.iter().map(|p| p[0].max(p[1]).max(p[2])).filter(|x| x.is_finite() && *x > 0.0).collect();
+    let mut v: Vec<f64> = rgb
+        .iter()
+        .map(|p| p[0].max(p[1]).max(p[2]))
+        .filter(|x| x.is_finite() && *x > 0.0)
+        .collect();
     if v.is_empty() {
         return 0.0;
     }

@@ -32,7 +32,11 @@ impl Distribution1D {
         }
         let pmf = weights.iter().map(|w| w / acc).collect();
         *cdf.last_mut().unwrap() = 1.0;
-        Some(Distribution1D { cdf, pmf, total: acc })
+        Some(Distribution1D {
+            cdf,
+            pmf,
+            total: acc,
+        })
     }
 
     pub fn len(&self) -> usize {
@@ -53,7 +57,11 @@ impl Distribution1D {
     pub fn sample(&self, u: f64) -> (usize, f64, f64) {
         // First index with cdf[i+1] > u, skipping zero-probability bins.
         let n = self.pmf.len();
-        let mut i = self.cdf.partition_point(|&c| c <= u).saturating_sub(1).min(n - 1);
+        let mut i = self
+            .cdf
+            .partition_point(|&c| c <= u)
+            .saturating_sub(1)
+            .min(n - 1);
         while self.pmf[i] == 0.0 && i + 1 < n {
             i += 1;
         }
@@ -61,7 +69,11 @@ impl Distribution1D {
             i -= 1;
         }
         let width = self.cdf[i + 1] - self.cdf[i];
-        let ur = if width > 0.0 { ((u - self.cdf[i]) / width).clamp(0.0, 1.0 - f64::EPSILON) } else { 0.0 };
+        let ur = if width > 0.0 {
+            ((u - self.cdf[i]) / width).clamp(0.0, 1.0 - f64::EPSILON)
+        } else {
+            0.0
+        };
         (i, self.pmf[i], ur)
     }
 }

@@ -12,7 +12,10 @@ pub fn square_to_disk_concentric(u: DVec2) -> DVec2 {
     let (r, theta) = if o.x.abs() > o.y.abs() {
         (o.x, std::f64::consts::FRAC_PI_4 * (o.y / o.x))
     } else {
-        (o.y, std::f64::consts::FRAC_PI_2 - std::f64::consts::FRAC_PI_4 * (o.x / o.y))
+        (
+            o.y,
+            std::f64::consts::FRAC_PI_2 - std::f64::consts::FRAC_PI_4 * (o.x / o.y),
+        )
     };
     r * DVec2::new(theta.cos(), theta.sin())
 }

@@ -76,10 +76,12 @@ pub fn render(
     cancel: &AtomicBool,
     progress: &ProgressFn<'_>,
 ) -> Result<RenderOutput> {
-    let desc = scene
-        .sensors
-        .get(sensor)
-        .ok_or_else(|| Error::invalid("sensor", format!("index {sensor}, the scene has {}", scene.sensors.len())))?;
+    let desc = scene.sensors.get(sensor).ok_or_else(|| {
+        Error::invalid(
+            "sensor",
+            format!("index {sensor}, the scene has {}", scene.sensors.len()),
+        )
+    })?;
     let camera = PerspectiveCamera::new(desc)?;
     let spp = options.spp.unwrap_or(desc.sampler.sample_count);
     let seed = options.seed.unwrap_or(desc.sampler.seed);
@@ -90,7 +92,11 @@ pub fn render(
     let mut film = Film::new(width, height, desc.film.response);
     let channels = film.channels();
 
-    let threads = if options.threads == 0 { rayon::current_num_threads().max(1) } else { options.threads };
+    let threads = if options.threads == 0 {
+        rayon::current_num_threads().max(1)
+    } else {
+        options.threads
+    };
     let pool = rayon::ThreadPoolBuilder::new()
         .num_threads(threads)
         .build()
@@ -109,37 +115,50 @@ pub fn render(
         let first = options.first_sample + next as u64;
         let (sum_rows, count_rows) = film.rows_mut();
         pool.install(|| {
-            sum_rows.zip(count_rows).enumerate().par_bridge().for_each(|(y, (sums, counts))| {
-                if cancel.load(Ordering::Relaxed) {
-                    return;
-                }
-                let mut ray_count = RayCount::default();
-                let mut bad = 0u64;
-                for x in 0..width as usize {
-                    let pixel = y as u64 * width as u64 + x as u64;
-                    let acc = &mut sums[x * channels..(x + 1) * channels];
-                    for s in first..first + count as u64 {
-                        let mut rng = SampleStream::new(seed, pixel, s);
-                        let wl = wavelengths.sample(stratified_wavelength_u(seed, pixel, s));
-                        let jitter = rng.next_2d();
-                        let ray = camera.ray(glam::DVec2::new(x as f64 + jitter.x, y as f64 + jitter.y));
-                        let vertex = PathVertex::new(wl.lambda);
-                        let value = integrator.estimate(scene, &ray, &vertex, wl.measure, &mut rng, &mut ray_count);
-                        if value.is_finite() {
-                            for (a, w) in acc.iter_mut().zip(wl.weight) {
-                                *a += w * value;
-                            }
-                        } else {
-                            bad += 1;
-                        }
+            sum_rows
+                .zip(count_rows)
+                .enumerate()
+                .par_bridge()
+                .for_each(|(y, (sums, counts))| {
+                    if cancel.load(Ordering::Relaxed) {
+                        return;
                     }
-                    counts[x] += count;
-                }
-                rays.fetch_add(ray_count.0, Ordering::Relaxed);
-                invalid.fetch_add(bad, Ordering::Relaxed);
-                let d = done.fetch_add(count as u64 * width as u64, Ordering::Relaxed) + count as u64 * width as u64;
-                progress(d, total);
-            });
+                    let mut ray_count = RayCount::default();
+                    let mut bad = 0u64;
+                    for x in 0..width as usize {
+                        let pixel = y as u64 * width as u64 + x as u64;
+                        let acc = &mut sums[x * channels..(x + 1) * channels];
+                        for s in first..first + count as u64 {
+                            let mut rng = SampleStream::new(seed, pixel, s);
+                            let wl = wavelengths.sample(stratified_wavelength_u(seed, pixel, s));
+                            let jitter = rng.next_2d();
+                            let ray = camera
+                                .ray(glam::DVec2::new(x as f64 + jitter.x, y as f64 + jitter.y));
+                            let vertex = PathVertex::new(wl.lambda);
+                            let value = integrator.estimate(
+                                scene,
+                                &ray,
+                                &vertex,
+                                wl.measure,
+                                &mut rng,
+                                &mut ray_count,
+                            );
+                            if value.is_finite() {
+                                for (a, w) in acc.iter_mut().zip(wl.weight) {
+                                    *a += w * value;
+                                }
+                            } else {
+                                bad += 1;
+                            }
+                        }
+                        counts[x] += count;
+                    }
+                    rays.fetch_add(ray_count.0, Ordering::Relaxed);
+                    invalid.fetch_add(bad, Ordering::Relaxed);
+                    let d = done.fetch_add(count as u64 * width as u64, Ordering::Relaxed)
+                        + count as u64 * width as u64;
+                    progress(d, total);
+                });
         });
         next += count;
     }
@@ -152,5 +171,9 @@ pub fn render(
         threads,
     };
     scene.count_rays(stats.rays);
-    Ok(RenderOutput { film, stats, interrupted: samples < total })
+    Ok(RenderOutput {
+        film,
+        stats,
+        interrupted: samples < total,
+    })
 }

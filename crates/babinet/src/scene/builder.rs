@@ -22,11 +22,19 @@ impl SceneBuilder {
 
     /// Adds a shape with its BSDF and, if `radiance` is given, an area emitter on it; returns the
     /// shape index.
-    pub fn add_mesh(&mut self, id: &str, mesh: TriangleMesh, bsdf: Bsdf, radiance: Option<Spectrum>) -> usize {
+    pub fn add_mesh(
+        &mut self,
+        id: &str,
+        mesh: TriangleMesh,
+        bsdf: Bsdf,
+        radiance: Option<Spectrum>,
+    ) -> usize {
         let index = self.desc.shapes.len();
         self.desc.bsdfs.push(NamedBsdf { id: None, bsdf });
         let emitter = radiance.map(|r| {
-            self.desc.emitters.push(Emitter::Area(AreaEmitter::new(index, &mesh, r)));
+            self.desc
+                .emitters
+                .push(Emitter::Area(AreaEmitter::new(index, &mesh, r)));
             self.desc.emitters.len() - 1
         });
         self.desc.shapes.push(Shape {
@@ -34,7 +42,10 @@ impl SceneBuilder {
             mesh,
             bsdf: self.desc.bsdfs.len() - 1,
             emitter,
-            source: Location { element: format!("SceneBuilder shape '{id}'"), ..Location::default() },
+            source: Location {
+                element: format!("SceneBuilder shape '{id}'"),
+                ..Location::default()
+            },
         });
         index
     }
@@ -57,7 +68,8 @@ impl SceneBuilder {
         measure: Measure,
         sampler: SamplerDesc,
     ) -> &mut Self {
-        let to_world = Transform::look_at(origin, target, up).expect("look_at: up parallel to the view direction");
+        let to_world = Transform::look_at(origin, target, up)
+            .expect("look_at: up parallel to the view direction");
         self.desc.sensors.push(SensorDesc {
             id: None,
             to_world,
@@ -65,7 +77,11 @@ impl SceneBuilder {
             fov_axis: FovAxis::X,
             near_clip: 1e-4,
             far_clip: 1e4,
-            film: FilmDesc { width, height, response },
+            film: FilmDesc {
+                width,
+                height,
+                response,
+            },
             sampler,
             measure,
         });

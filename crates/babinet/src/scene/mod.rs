@@ -44,7 +44,11 @@ pub struct IntegratorDesc {
 
 impl Default for IntegratorDesc {
     fn default() -> Self {
-        IntegratorDesc { max_depth: -1, rr_depth: 5, hide_emitters: false }
+        IntegratorDesc {
+            max_depth: -1,
+            rr_depth: 5,
+            hide_emitters: false,
+        }
     }
 }
 

@@ -49,19 +49,31 @@ impl Scene {
         let mut prim_start = Vec::with_capacity(desc.shapes.len() + 1);
         let (mut lo, mut hi) = (DVec3::splat(f64::INFINITY), DVec3::splat(f64::NEG_INFINITY));
         for shape in &desc.shapes {
-            shape.mesh.validate(&format!("shape '{}' ({})", shape.id, shape.source))?;
+            shape
+                .mesh
+                .validate(&format!("shape '{}' ({})", shape.id, shape.source))?;
             if shape.bsdf >= desc.bsdfs.len() {
-                return Err(Error::invalid("scene", format!("shape '{}' refers to a missing BSDF", shape.id)));
+                return Err(Error::invalid(
+                    "scene",
+                    format!("shape '{}' refers to a missing BSDF", shape.id),
+                ));
             }
             if let Some(e) = shape.emitter {
                 if e >= desc.emitters.len() {
-                    return Err(Error::invalid("scene", format!("shape '{}' refers to a missing emitter", shape.id)));
+                    return Err(Error::invalid(
+                        "scene",
+                        format!("shape '{}' refers to a missing emitter", shape.id),
+                    ));
                 }
             }
             prim_start.push(tris.len() as u32);
             let m = &shape.mesh;
             for t in &m.indices {
-                tris.push([m.positions[t[0] as usize], m.positions[t[1] as usize], m.positions[t[2] as usize]]);
+                tris.push([
+                    m.positions[t[0] as usize],
+                    m.positions[t[1] as usize],
+                    m.positions[t[2] as usize],
+                ]);
             }
             for p in &m.positions {
                 lo = lo.min(p.as_dvec3());
@@ -108,16 +120,31 @@ impl Scene {
 
     /// Closest hit along `origin + t·dir` (unit `dir`) for t in (0, t_max).
     pub fn intersect(&self, origin: DVec3, dir: DVec3, t_max: f64) -> Option<SurfaceInteraction> {
-        let ray = Ray { origin: origin.as_vec3(), dir: dir.as_vec3() };
-        let hit = self.bvh.intersect(&ray, t_max.min(f32::MAX as f64) as f32)?;
+        let ray = Ray {
+            origin: origin.as_vec3(),
+            dir: dir.as_vec3(),
+        };
+        let hit = self
+            .bvh
+            .intersect(&ray, t_max.min(f32::MAX as f64) as f32)?;
         let (shape, triangle) = self.locate(hit.prim);
-        let point = self.shapes[shape].mesh.surface_point(triangle, hit.u as f64, hit.v as f64);
-        Some(SurfaceInteraction { shape, triangle, t: hit.t as f64, point })
+        let point = self.shapes[shape]
+            .mesh
+            .surface_point(triangle, hit.u as f64, hit.v as f64);
+        Some(SurfaceInteraction {
+            shape,
+            triangle,
+            t: hit.t as f64,
+            point,
+        })
     }
 
     /// True if anything blocks `origin + t·dir` for t in (0, t_max).
     pub fn occluded(&self, origin: DVec3, dir: DVec3, t_max: f64) -> bool {
-        let ray = Ray { origin: origin.as_vec3(), dir: dir.as_vec3() };
+        let ray = Ray {
+            origin: origin.as_vec3(),
+            dir: dir.as_vec3(),
+        };
         self.bvh.occluded(&ray, t_max.min(f32::MAX as f64) as f32)
     }
 

@@ -30,15 +30,24 @@ impl PerspectiveCamera {
     pub fn new(desc: &SensorDesc) -> Result<Self> {
         let (w, h) = (desc.film.width, desc.film.height);
         if w == 0 || h == 0 {
-            return Err(Error::invalid("film", format!("size {w}×{h} must be at least 1×1")));
+            return Err(Error::invalid(
+                "film",
+                format!("size {w}×{h} must be at least 1×1"),
+            ));
         }
         if !(desc.fov_deg > 0.0 && desc.fov_deg < 180.0) {
-            return Err(Error::invalid("sensor", format!("fov {}° must lie in (0°, 180°)", desc.fov_deg)));
+            return Err(Error::invalid(
+                "sensor",
+                format!("fov {}° must lie in (0°, 180°)", desc.fov_deg),
+            ));
         }
         if !(desc.near_clip > 0.0 && desc.far_clip > desc.near_clip) {
             return Err(Error::invalid(
                 "sensor",
-                format!("clip planes near={} far={} need 0 < near < far", desc.near_clip, desc.far_clip),
+                format!(
+                    "clip planes near={} far={} need 0 < near < far",
+                    desc.near_clip, desc.far_clip
+                ),
             ));
         }
         let (wf, hf) = (w as f64, h as f64);
@@ -76,7 +85,11 @@ impl PerspectiveCamera {
     pub fn ray(&self, pos: DVec2) -> CameraRay {
         let fx = pos.x / self.width as f64;
         let fy = pos.y / self.height as f64;
-        let local = DVec3::new((1.0 - 2.0 * fx) * self.tan_half.x, (1.0 - 2.0 * fy) * self.tan_half.y, 1.0);
+        let local = DVec3::new(
+            (1.0 - 2.0 * fx) * self.tan_half.x,
+            (1.0 - 2.0 * fy) * self.tan_half.y,
+            1.0,
+        );
         let len = local.length();
         let dir = self.to_world.vector(local).normalize();
         // Clip planes are distances along local z; along the unit ray they scale by 1/cos.

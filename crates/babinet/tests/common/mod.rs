@@ -27,7 +27,11 @@ pub fn disk_facing_down(r: f32, z: f32, n: u32) -> TriangleMesh {
     }
     // Clockwise seen from above ⇒ normal −z.
     let indices = (0..n).map(|i| [0, 1 + (i + 1) % n, 1 + i]).collect();
-    TriangleMesh { positions, indices, ..Default::default() }
+    TriangleMesh {
+        positions,
+        indices,
+        ..Default::default()
+    }
 }
 
 /// Closed icosphere of radius `r` (outward normals), `levels` subdivisions.
@@ -51,9 +55,26 @@ pub fn icosphere(r: f32, levels: u32) -> TriangleMesh {
     .map(|&(x, y, z)| Vec3::new(x, y, z).normalize())
     .collect();
     let mut f: Vec<[u32; 3]> = vec![
-        [0, 11, 5], [0, 5, 1], [0, 1, 7], [0, 7, 10], [0, 10, 11], [1, 5, 9], [5, 11, 4], [11, 10, 2],
-        [10, 7, 6], [7, 1, 8], [3, 9, 4], [3, 4, 2], [3, 2, 6], [3, 6, 8], [3, 8, 9], [4, 9, 5],
-        [2, 4, 11], [6, 2, 10], [8, 6, 7], [9, 8, 1],
+        [0, 11, 5],
+        [0, 5, 1],
+        [0, 1, 7],
+        [0, 7, 10],
+        [0, 10, 11],
+        [1, 5, 9],
+        [5, 11, 4],
+        [11, 10, 2],
+        [10, 7, 6],
+        [7, 1, 8],
+        [3, 9, 4],
+        [3, 4, 2],
+        [3, 2, 6],
+        [3, 6, 8],
+        [3, 8, 9],
+        [4, 9, 5],
+        [2, 4, 11],
+        [6, 2, 10],
+        [8, 6, 7],
+        [9, 8, 1],
     ];
     for _ in 0..levels {
         let mut cache = std::collections::HashMap::new();
@@ -70,5 +91,9 @@ pub fn icosphere(r: f32, levels: u32) -> TriangleMesh {
         }
         f = nf;
     }
-    TriangleMesh { positions: p.into_iter().map(|v| v * r).collect(), indices: f, ..Default::default() }
+    TriangleMesh {
+        positions: p.into_iter().map(|v| v * r).collect(),
+        indices: f,
+        ..Default::default()
+    }
 }
