@@ -16,6 +16,13 @@ use std::time::Instant;
 /// Exit status after a render interrupted by Ctrl-C (128 + SIGINT, the shell convention).
 const EXIT_INTERRUPTED: u8 = 130;
 
+#[derive(clap::ValueEnum, Clone, Copy, Debug, PartialEq, Eq)]
+pub enum OutputFormat {
+    Png,
+    Exr,
+    Npy,
+}
+
 #[derive(Args, Debug)]
 pub struct RenderArgs {
     /// Scene file (Mitsuba 3 XML).
@@ -39,6 +46,10 @@ pub struct RenderArgs {
     /// radiance, auto for irradiance and monochrome films).
     #[arg(long)]
     pub exposure: Option<String>,
+    /// Files to write, comma separated: png (tonemapped sRGB), exr (linear float32), npy (linear
+    /// float64, [H, W, 3] or [H, W] for monochrome films).
+    #[arg(long, value_delimiter = ',', default_value = "png,exr,npy")]
+    pub formats: Vec<OutputFormat>,
     /// No progress bar.
     #[arg(short, long)]
     pub quiet: bool,
