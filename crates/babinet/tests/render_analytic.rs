@@ -27,7 +27,7 @@ fn run(scene: &Scene, spp: u32, threads: usize, seed: u64) -> babinet::render::R
 
 fn furnace(albedo: f64, le: f64, response: SensorResponse) -> Scene {
     let mut b = SceneBuilder::new();
-    let mut sphere = common::icosphere(1.0, 3);
+    let mut sphere = common::sphere(1.0, 32);
     sphere.flip(); // normals inward: the inside is the emitting, reflecting side
     b.add_mesh(
         "enclosure",
@@ -150,7 +150,7 @@ fn point_light_irradiance_on_plane() {
 #[test]
 fn disk_light_on_axis_irradiance() {
     // E = π L a² / (h² + a²) for a uniform Lambertian disk of radius a at height h (on axis).
-    let (radiance, a, h) = (2.0, 0.5f32, 1.0f32);
+    let (radiance, a, h) = (2.0, 0.5, 1.0);
     let mut b = SceneBuilder::new();
     b.add_mesh("floor", common::rectangle(0.05, 0.0), Bsdf::default(), None);
     let n = 256;
@@ -180,7 +180,7 @@ fn disk_light_on_axis_irradiance() {
     let polygon_area =
         0.5 * n as f64 * (a as f64).powi(2) * (std::f64::consts::TAU / n as f64).sin();
     let a_eff2 = polygon_area / std::f64::consts::PI;
-    let expected = std::f64::consts::PI * radiance * a_eff2 / (h as f64 * h as f64 + a_eff2);
+    let expected = std::f64::consts::PI * radiance * a_eff2 / (h * h + a_eff2);
     assert!(
         (m - expected).abs() / expected < 0.01,
         "E = {m} ± {sem}, expected {expected}"
