@@ -171,3 +171,65 @@ fn help_explains_the_commands() {
     let text = String::from_utf8_lossy(&o.stdout);
     assert!(o.status.success() && text.contains("render") && text.contains("Mitsuba"));
 }
+
+/// Reads a little-endian float64 `.npy` written by babinet (header length from the file).
+fn read_npy_f64(path: &Path) -> Vec<f64> {
+    let b = std::fs::read(path).unwrap();
+    let header = u16::from_le_bytes([b[8], b[9]]) as usize;
+    b[10 + header..]
+        .chunks_exact(8)
+        .map(|c| f64::from_le_bytes(c.try_into().unwrap()))
+        .collect()
+}
+
+/// End to end through XML: a monochrome irradiance sensor looking straight down at a plane lit by
+/// a point light records E = I·cosθ/r² (the pixel at the image centre sees the point below the
+/// camera; its footprint is 1/64 of the 1 m field, so the centre value holds to ~1e-4).
+#[test]
+fn irradiance_sensor_from_xml_matches_inverse_square_law() {
+    let dir = tmp("irradiance");
+    let scene = dir.join("plane.xml");
+    std::fs::write(
+        &scene,
+        r#"<scene version="3.0.0">
+    <sensor type="perspective">
+        <string name="measure" value="irradiance"/>
+        <float name="fov" value="53.13"/>
+        <transform name="to_world"><lookat origin="0, 0, 1" target="0, 0, 0" up="0, 1, 0"/></transform>
+        <sampler type="independent"><integer name="sample_count" value="16"/></sampler>
+        <film type="hdrfilm">
+            <integer name="width" value="63"/><integer name="height" value="63"/>
+            <string name="wavelength" value="500nm"/>
+        </film>
+    </sensor>
+    <shape type="rectangle"><transform name="to_world"><scale value="20"/></transform></shape>
+    <emitter type="point">
+        <point name="position" x="0.4" y="-0.3" z="1.2"/>
+        <spectrum name="intensity" type="uniform"><float name="value" value="2.5"/></spectrum>
+    </emitter>
+</scene>
+"#,
+    )
+    .unwrap();
+    let o = babinet()
+        .args([
+            "render",
+            scene.to_str().unwrap(),
+            "-o",
+            dir.to_str().unwrap(),
+            "--quiet",
+        ])
+        .output()
+        .unwrap();
+    assert!(o.status.success(), "{}", stderr(&o));
+    let img = read_npy_f64(&dir.join("plane.npy"));
+    assert_eq!(img.len(), 63 * 63);
+    let centre = img[31 * 63 + 31];
+    let (dx, dy, dz) = (0.4f64, -0.3f64, 1.2f64);
+    let r2 = dx * dx + dy * dy + dz * dz;
+    let expected = 2.5 * (dz / r2.sqrt()) / r2;
+    assert!(
+        (centre - expected).abs() / expected < 0.01,
+        "E = {centre}, expected {expected}"
+    );
+}

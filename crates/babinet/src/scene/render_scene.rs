@@ -6,10 +6,12 @@ use crate::accel::{Bvh, Ray};
 use crate::emitters::Emitter;
 use crate::error::{Error, Result};
 use crate::geometry::mesh::SurfacePoint;
+use crate::geometry::EdgeAdjacency;
 use crate::optics::bsdf::Bsdf;
 use crate::sensors::SensorDesc;
 use glam::{DVec3, Vec3};
 use std::sync::atomic::{AtomicU64, Ordering};
+use std::sync::OnceLock;
 
 /// Relative size of the ray-origin offset: many f32 ulps of the hit coordinates, so the BVH's f32
 /// arithmetic cannot re-hit the surface, yet orders of magnitude below optical wavelengths at the
@@ -41,6 +43,9 @@ pub struct Scene {
     pub bounds_min: DVec3,
     pub bounds_max: DVec3,
     rays_traced: AtomicU64,
+    /// Welded edge adjacency per shape, built on first use (free-space diffraction needs it;
+    /// plain path tracing does not pay for it).
+    adjacency: Vec<OnceLock<EdgeAdjacency>>,
 }
 
 impl Scene {
@@ -89,7 +94,9 @@ impl Scene {
             hi = DVec3::ZERO;
         }
         let bvh = Bvh::build(&tris);
+        let adjacency = desc.shapes.iter().map(|_| OnceLock::new()).collect();
         Ok(Scene {
+            adjacency,
             shapes: desc.shapes,
             bsdfs: desc.bsdfs.into_iter().map(|b| b.bsdf).collect(),
             emitters: desc.emitters,
@@ -161,6 +168,12 @@ impl Scene {
         } else {
             p - ng * eps
         }
+    }
+
+    /// Edge adjacency of shape `shape` (vertices welded where positions coincide exactly), built
+    /// once, on first request, thread-safely.
+    pub fn adjacency(&self, shape: usize) -> &EdgeAdjacency {
+        self.adjacency[shape].get_or_init(|| EdgeAdjacency::new(&self.shapes[shape].mesh))
     }
 
     /// Adds to the traced-ray counter (for statistics).
