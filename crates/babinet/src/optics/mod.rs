@@ -2,3 +2,4 @@
 //! polarization join here as the interaction set a hit point offers to the integrator.
 
 pub mod bsdf;
+pub mod fsd;

@@ -1,0 +1,12 @@
+//! Free-space diffraction (FSD) BSDF of Steinberg et al. 2024 ("A Free-Space Diffraction BSDF",
+//! §4–5, Alg. 1–3), in layers that are testable without a scene:
+//!
+//! - [`edge_field`]: the closed-form edge-diffracted wave ψ̄_j (Eq. 23–27).
+//!
+//! Where and why babinet departs from the paper is written down in docs/fsd.md.
+
+pub mod complex;
+pub mod edge_field;
+
+pub use complex::Complex;
+pub use edge_field::DiffractingEdge;
