@@ -2,11 +2,17 @@
 //! §4–5, Alg. 1–3), in layers that are testable without a scene:
 //!
 //! - [`edge_field`]: the closed-form edge-diffracted wave ψ̄_j (Eq. 23–27).
+//! - [`aperture`]: Alg. 1 from a given list of candidate triangles: boundary edges, P_Ā, ψ̄(0).
 //!
 //! Where and why babinet departs from the paper is written down in docs/fsd.md.
 
+pub mod aperture;
 pub mod complex;
 pub mod edge_field;
+pub mod screen;
+mod weld;
 
+pub use aperture::{has_diffracting_edge, Aperture, ApertureParams, CandidateTriangle};
 pub use complex::Complex;
 pub use edge_field::DiffractingEdge;
+pub use screen::ScreenFrame;

@@ -1,0 +1,460 @@
+//! Aperture construction (FSD Alg. 1) from a given list of candidate triangles around a hit.
+//!
+//! Steps: cull back-facing triangles (two-sided sheets are kept whichever way wound); project
+//! onto the virtual screen; weld vertices by position; boundary edges are the edges of exactly
+//! one front-facing triangle; tessellate them to at most `max_edge_length`; a_j, b_j from the
+//! Gaussian beam at the sub-vertices (Eq. 20, 24, depth phase per direction, see
+//! [`DiffractingEdge::field`]); m̂ points away from the edge's own triangle, which makes it
+//! independent of winding and right for open and closed meshes alike. The obstacle power P_Ā
+//! (Eq. 31) and ψ̄(0) (Eq. 34) are accumulated over the front-facing triangles, subdivided so the
+//! piecewise-linear beam is accurate (FSD supplemental Fig. 3: edges ≤ σ).
+
+use super::edge_field::DiffractingEdge;
+use super::screen::ScreenFrame;
+use super::weld::Welder;
+use glam::{DVec2, DVec3};
+use std::collections::HashMap;
+use std::f64::consts::PI;
+
+/// Beam σ in wavelengths (FSD §6: "σ = 25λ"; amplitude profile exp(−|q|²/2σ²), design.md).
+pub const DEFAULT_BEAM_SIGMA_WAVELENGTHS: f64 = 25.0;
+/// Search radius in beam σ (FSD §6: 3σ = 75λ).
+pub const DEFAULT_SEARCH_RADIUS_SIGMAS: f64 = 3.0;
+/// Weld tolerance in wavelengths: far below any diffraction scale, far above f64 rounding.
+pub const DEFAULT_WELD_TOLERANCE_WAVELENGTHS: f64 = 1e-3;
+/// Sub-edges whose beam amplitude is below this at both ends are dropped (intensity < 10⁻¹²
+/// of the beam's peak: invisible next to any edge within the beam).
+pub const AMPLITUDE_CUTOFF: f64 = 1e-6;
+/// Triangles farther than this many σ from O carry |φ|² < e⁻²⁵ ≈ 10⁻¹¹ and are skipped in P_Ā.
+const POWER_CUTOFF_SIGMAS: f64 = 5.0;
+/// Eq. 31 is exact for the piecewise-linear beam φ_PL, but φ_PL on triangles with edges ≤ σ
+/// underestimates ∫|φ|² of the Gaussian by ~3 % (measured: square of side 3.2σ). P_Ā normalises
+/// the BSDF, so triangles are subdivided to σ/4 for it (PL error ∝ h²: ~0.2 %).
+const POWER_SUBDIVISION: f64 = 4.0;
+/// Triangles whose projected doubled area is below this fraction of |e₁||e₂| are edge-on.
+const EDGE_ON_SINE: f64 = 1e-9;
+
+/// Parameters of one FSD aperture (lengths in scene units).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct ApertureParams {
+    pub wavelength: f64,
+    /// Amplitude standard deviation σ of the Gaussian beam on the screen.
+    pub beam_sigma: f64,
+    /// Tessellation bound on boundary edges and on triangles for Eq. 31 (FSD §4.2: ≤ σ).
+    pub max_edge_length: f64,
+    pub weld_tolerance: f64,
+}
+
+impl ApertureParams {
+    /// The paper's defaults for `wavelength`: σ = 25λ, edges ≤ σ.
+    pub fn new(wavelength: f64) -> Self {
+        let beam_sigma = DEFAULT_BEAM_SIGMA_WAVELENGTHS * wavelength;
+        ApertureParams {
+            wavelength,
+            beam_sigma,
+            max_edge_length: beam_sigma,
+            weld_tolerance: DEFAULT_WELD_TOLERANCE_WAVELENGTHS * wavelength,
+        }
+    }
+
+    pub fn wavenumber(&self) -> f64 {
+        2.0 * PI / self.wavelength
+    }
+
+    /// Default search radius 3σ for the ball query.
+    pub fn search_radius(&self) -> f64 {
+        DEFAULT_SEARCH_RADIUS_SIGMAS * self.beam_sigma
+    }
+
+    /// Beam amplitude φ(q) = exp(−|q|²/(2σ²)) on the screen.
+    #[inline]
+    pub fn beam(&self, q: DVec2) -> f64 {
+        (-q.length_squared() / (2.0 * self.beam_sigma * self.beam_sigma)).exp()
+    }
+}
+
+/// A world-space triangle near the hit. `two_sided` marks open sheets (no inside), which
+/// diffract whichever way they are wound; closed meshes cull back faces.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct CandidateTriangle {
+    pub vertices: [DVec3; 3],
+    pub two_sided: bool,
+}
+
+/// The constructed aperture: everything FSD evaluation and sampling need.
+#[derive(Debug, Clone)]
+pub struct Aperture {
+    pub frame: ScreenFrame,
+    pub params: ApertureParams,
+    pub edges: Vec<DiffractingEdge>,
+    /// P_Ā, the beam power intercepted by the obstacle (FSD Eq. 31).
+    pub obstacle_power: f64,
+    /// ψ̄(0) with R = 1 (FSD Eq. 34); real because the depth phase is 1 at ξ = 0.
+    pub field_at_zero: f64,
+}
+
+/// A front-facing triangle projected on the screen.
+#[derive(Debug, Clone, Copy)]
+struct ScreenTriangle {
+    q: [DVec2; 3],
+    z: [f64; 3],
+}
+
+fn project_front_facing(frame: &ScreenFrame, t: &CandidateTriangle) -> Option<ScreenTriangle> {
+    let n = (t.vertices[1] - t.vertices[0]).cross(t.vertices[2] - t.vertices[0]);
+    let facing = n.dot(frame.z);
+    let scale = (t.vertices[1] - t.vertices[0]).length() * (t.vertices[2] - t.vertices[0]).length();
+    if facing.abs() <= EDGE_ON_SINE * scale || !facing.is_finite() {
+        return None;
+    }
+    // Front-facing: the geometric normal faces the incoming ray (n·ẑ < 0).
+    if facing > 0.0 && !t.two_sided {
+        return None;
+    }
+    let p: [(DVec2, f64); 3] = t.vertices.map(|v| frame.project(v));
+    Some(ScreenTriangle {
+        q: [p[0].0, p[1].0, p[2].0],
+        z: [p[0].1, p[1].1, p[2].1],
+    })
+}
+
+/// ∇z on the screen of the plane through the triangle's vertices.
+fn depth_gradient(t: &ScreenTriangle) -> DVec2 {
+    let d1 = t.q[1] - t.q[0];
+    let d2 = t.q[2] - t.q[0];
+    let det = d1.perp_dot(d2);
+    let (z1, z2) = (t.z[1] - t.z[0], t.z[2] - t.z[0]);
+    // Solve [d1ᵀ; d2ᵀ] g = (z1, z2) by Cramer's rule.
+    DVec2::new(z1 * d2.y - z2 * d1.y, d1.x * z2 - d2.x * z1) / det
+}
+
+/// Distance from the origin to a screen triangle (0 if it contains the origin).
+fn distance_to_origin(q: &[DVec2; 3]) -> f64 {
+    let s = (q[1] - q[0]).perp_dot(q[2] - q[0]).signum();
+    let inside = (0..3).all(|i| s * (q[(i + 1) % 3] - q[i]).perp_dot(-q[i]) >= 0.0);
+    if inside {
+        return 0.0;
+    }
+    (0..3)
+        .map(|i| {
+            let (a, b) = (q[i], q[(i + 1) % 3]);
+            let e = b - a;
+            let t = (-a.dot(e) / e.length_squared()).clamp(0.0, 1.0);
+            (a + t * e).length()
+        })
+        .fold(f64::INFINITY, f64::min)
+}
+
+/// Adds ∫_T |φ_PL|² (Eq. 31, Σ_{j≤l}: |S|/12·(Σφ_j² + (Σφ_j)²)) and ∫_T φ_PL (Eq. 34: |S|/3·Σφ_j)
+/// over the triangle, subdivided 1→4 until its edges are ≤ max_edge_length/4 near the beam.
+fn accumulate_power(params: &ApertureParams, q: [DVec2; 3], power: &mut f64, integral: &mut f64) {
+    let cutoff = POWER_CUTOFF_SIGMAS * params.beam_sigma;
+    if distance_to_origin(&q) > cutoff {
+        return;
+    }
+    let longest = (0..3)
+        .map(|i| q[i].distance(q[(i + 1) % 3]))
+        .fold(0.0, f64::max);
+    if longest > params.max_edge_length / POWER_SUBDIVISION {
+        let m = [
+            (q[0] + q[1]) * 0.5,
+            (q[1] + q[2]) * 0.5,
+            (q[2] + q[0]) * 0.5,
+        ];
+        for sub in [
+            [q[0], m[0], m[2]],
+            [m[0], q[1], m[1]],
+            [m[2], m[1], q[2]],
+            m,
+        ] {
+            accumulate_power(params, sub, power, integral);
+        }
+        return;
+    }
+    let area = 0.5 * (q[1] - q[0]).perp_dot(q[2] - q[0]).abs();
+    let phi = q.map(|p| params.beam(p));
+    let sum = phi[0] + phi[1] + phi[2];
+    let sum_sq = phi[0] * phi[0] + phi[1] * phi[1] + phi[2] * phi[2];
+    *power += area / 12.0 * (sum_sq + sum * sum);
+    *integral += area / 3.0 * sum;
+}
+
+/// Appends the tessellated sub-edges of a boundary edge (qa→qb of triangle `t`, third vertex qc).
+fn push_boundary_edge(
+    params: &ApertureParams,
+    t: &ScreenTriangle,
+    i: usize,
+    gradient: DVec2,
+    edges: &mut Vec<DiffractingEdge>,
+) {
+    let (ia, ib, ic) = (i, (i + 1) % 3, (i + 2) % 3);
+    let (qa, qb) = (t.q[ia], t.q[ib]);
+    let e = qb - qa;
+    let len = e.length();
+    if len == 0.0 {
+        return;
+    }
+    let mut normal = e.perp() / len;
+    if normal.dot(t.q[ic] - qa) > 0.0 {
+        normal = -normal; // out of the obstacle: away from the triangle's own interior.
+    }
+    let n = (len / params.max_edge_length).ceil().max(1.0) as usize;
+    let step = e / n as f64;
+    let dz = (t.z[ib] - t.z[ia]) / n as f64;
+    for s in 0..n {
+        let a = qa + step * s as f64;
+        let b = a + step;
+        let (amp_a, amp_b) = (params.beam(a), params.beam(b));
+        if amp_a.max(amp_b) < AMPLITUDE_CUTOFF {
+            continue;
+        }
+        edges.push(DiffractingEdge {
+            mid: (a + b) * 0.5,
+            edge: step,
+            normal,
+            amp_a,
+            amp_b,
+            depth_mid: t.z[ia] + dz * (s as f64 + 0.5),
+            depth_gradient: gradient,
+        });
+    }
+}
+
+impl Aperture {
+    /// FSD Alg. 1 over the given candidates. Returns `None` when no diffracting edge is found.
+    pub fn build(
+        frame: ScreenFrame,
+        params: ApertureParams,
+        triangles: &[CandidateTriangle],
+    ) -> Option<Aperture> {
+        let mut welder = Welder::new(params.weld_tolerance);
+        let mut front: Vec<(ScreenTriangle, [u32; 3])> = Vec::with_capacity(triangles.len());
+        for t in triangles {
+            if let Some(st) = project_front_facing(&frame, t) {
+                let ids = t.vertices.map(|v| welder.id(v));
+                if ids[0] == ids[1] || ids[1] == ids[2] || ids[2] == ids[0] {
+                    continue; // collapsed by welding: degenerate
+                }
+                front.push((st, ids));
+            }
+        }
+        // Edge → (uses, triangle, local edge index).
+        let mut uses: HashMap<(u32, u32), (u32, usize, usize)> =
+            HashMap::with_capacity(3 * front.len());
+        for (ti, (_, ids)) in front.iter().enumerate() {
+            for i in 0..3 {
+                let (a, b) = (ids[i], ids[(i + 1) % 3]);
+                let key = (a.min(b), a.max(b));
+                uses.entry(key)
+                    .and_modify(|u| u.0 += 1)
+                    .or_insert((1, ti, i));
+            }
+        }
+        let mut boundary: Vec<(usize, usize)> = uses
+            .values()
+            .filter(|u| u.0 == 1)
+            .map(|u| (u.1, u.2))
+            .collect();
+        boundary.sort_unstable(); // deterministic edge order, whatever the hash order
+        let mut edges = Vec::new();
+        let mut gradients: Vec<Option<DVec2>> = vec![None; front.len()];
+        for (ti, i) in boundary {
+            let t = &front[ti].0;
+            let g = *gradients[ti].get_or_insert_with(|| depth_gradient(t));
+            push_boundary_edge(&params, t, i, g, &mut edges);
+        }
+        if edges.is_empty() {
+            return None;
+        }
+        let (mut power, mut integral) = (0.0, 0.0);
+        for (t, _) in &front {
+            accumulate_power(&params, t.q, &mut power, &mut integral);
+        }
+        let k = params.wavenumber();
+        Some(Aperture {
+            frame,
+            params,
+            edges,
+            obstacle_power: power,
+            field_at_zero: k / (2.0 * PI) * integral,
+        })
+    }
+
+    /// Longest diffracting (sub-)edge, e_max of FSD Eq. 35.
+    pub fn max_edge_length(&self) -> f64 {
+        self.edges.iter().map(|e| e.length()).fold(0.0, f64::max)
+    }
+
+    /// ψ̄(ξ) = Σ_j ψ̄_j(ξ) (FSD Eq. 22–23, R = 1) for direction sines |ξ| < 1.
+    pub fn field(&self, xi: DVec2) -> super::Complex {
+        let k = self.params.wavenumber();
+        let omc = super::edge_field::one_minus_cos_from_sin2(xi.length_squared());
+        let mut acc = super::Complex::ZERO;
+        for e in &self.edges {
+            acc += e.field(k, xi, omc);
+        }
+        acc
+    }
+}
+
+/// Early exit (issue 3 §4): does any front-facing candidate have an edge shared with no other
+/// front-facing candidate? O(n²) in the candidates and free of heap allocation; exact-position
+/// matching within the weld tolerance, like [`Aperture::build`].
+pub fn has_diffracting_edge(
+    frame: &ScreenFrame,
+    params: &ApertureParams,
+    triangles: &[CandidateTriangle],
+) -> bool {
+    let t2 = params.weld_tolerance * params.weld_tolerance;
+    let same = |a: DVec3, b: DVec3| a.distance_squared(b) <= t2;
+    for (ti, t) in triangles.iter().enumerate() {
+        if project_front_facing(frame, t).is_none() {
+            continue;
+        }
+        'edges: for i in 0..3 {
+            let (a, b) = (t.vertices[i], t.vertices[(i + 1) % 3]);
+            for (si, s) in triangles.iter().enumerate() {
+                if si == ti || project_front_facing(frame, s).is_none() {
+                    continue;
+                }
+                for j in 0..3 {
+                    let (c, d) = (s.vertices[j], s.vertices[(j + 1) % 3]);
+                    if (same(a, c) && same(b, d)) || (same(a, d) && same(b, c)) {
+                        continue 'edges;
+                    }
+                }
+            }
+            return true;
+        }
+    }
+    false
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn quad(c: [DVec3; 4], two_sided: bool) -> [CandidateTriangle; 2] {
+        [
+            CandidateTriangle {
+                vertices: [c[0], c[1], c[2]],
+                two_sided,
+            },
+            CandidateTriangle {
+                vertices: [c[0], c[2], c[3]],
+                two_sided,
+            },
+        ]
+    }
+
+    fn frame() -> ScreenFrame {
+        ScreenFrame::new(DVec3::ZERO, DVec3::Z, DVec3::Y)
+    }
+
+    /// A square sheet in z = 0 centred on O: four boundary sides, each tessellated to ≤ σ, with
+    /// m̂ pointing outward; P_Ā equals ∫|φ|² over the square to PL accuracy.
+    #[test]
+    fn square_sheet_boundary_normals_and_power() {
+        let params = ApertureParams::new(1.0);
+        let h = 40.0; // half side, 1.6 σ
+        let c = [
+            DVec3::new(-h, -h, 0.0),
+            DVec3::new(-h, h, 0.0),
+            DVec3::new(h, h, 0.0),
+            DVec3::new(h, -h, 0.0),
+        ];
+        for wound in [false, true] {
+            let mut tris = quad(c, true);
+            if wound {
+                for t in &mut tris {
+                    t.vertices.swap(1, 2);
+                }
+            }
+            let ap = Aperture::build(frame(), params, &tris).unwrap();
+            assert_eq!(ap.edges.len(), 4 * 4); // 80/25 → 4 pieces a side
+            for e in &ap.edges {
+                assert!(e.length() <= params.max_edge_length + 1e-12);
+                assert!(e.normal.dot(e.mid) > 0.0, "outward normal");
+                assert!(e.depth_gradient.length() < 1e-12);
+            }
+            // ∫_{[−h,h]²} e^{−|q|²/σ²} = π σ² erf(h/σ)²; erf(1.6) = 0.976348...
+            let erf = 0.976_348_383_344_644;
+            let exact = PI * 625.0 * erf * erf;
+            assert!(
+                (ap.obstacle_power / exact - 1.0).abs() < 3e-3,
+                "{} vs {exact}",
+                ap.obstacle_power
+            );
+        }
+    }
+
+    #[test]
+    fn back_faces_of_closed_meshes_are_culled() {
+        let params = ApertureParams::new(1.0);
+        let c = [
+            DVec3::new(-5.0, -5.0, 0.0),
+            DVec3::new(5.0, -5.0, 0.0),
+            DVec3::new(5.0, 5.0, 0.0),
+            DVec3::new(-5.0, 5.0, 0.0),
+        ];
+        // Counter-clockwise seen from +z: normal +z, facing along the ray → back-facing.
+        let back = quad(c, false);
+        assert!(Aperture::build(frame(), params, &back).is_none());
+        assert!(!has_diffracting_edge(&frame(), &params, &back));
+        assert!(has_diffracting_edge(&frame(), &params, &quad(c, true)));
+    }
+
+    /// Two meshes sharing an edge through duplicated (welded) vertices: the shared edge is interior.
+    #[test]
+    fn welded_duplicates_and_neighbouring_meshes_share_edges() {
+        let params = ApertureParams::new(1.0);
+        let eps = 1e-5;
+        let left = quad(
+            [
+                DVec3::new(-10.0, -5.0, 0.0),
+                DVec3::new(-10.0, 5.0, 0.0),
+                DVec3::new(0.0, 5.0, 0.0),
+                DVec3::new(0.0, -5.0, 0.0),
+            ],
+            true,
+        );
+        let right = quad(
+            [
+                DVec3::new(eps, -5.0, 0.0),
+                DVec3::new(eps, 5.0, 0.0),
+                DVec3::new(10.0, 5.0, 0.0),
+                DVec3::new(10.0, -5.0, 0.0),
+            ],
+            true,
+        );
+        let tris: Vec<_> = left.iter().chain(right.iter()).copied().collect();
+        let ap = Aperture::build(frame(), params, &tris).unwrap();
+        // Outer boundary of the 20×10 rectangle only: no edge lies on x = 0.
+        assert!(ap
+            .edges
+            .iter()
+            .all(|e| e.mid.x.abs() > 1.0 || e.edge.x.abs() > 1e-9));
+        let perimeter: f64 = ap.edges.iter().map(|e| e.length()).sum();
+        assert!((perimeter - 60.0).abs() < 1e-3);
+        // The early exit agrees that the outer boundary diffracts.
+        assert!(has_diffracting_edge(&frame(), &params, &tris));
+    }
+
+    /// A tilted sheet: depths and the triangle's depth gradient are those of the plane.
+    #[test]
+    fn depth_gradient_of_tilted_sheet() {
+        let params = ApertureParams::new(1.0);
+        let t = 30f64.to_radians().tan();
+        let c = [
+            DVec3::new(-10.0, -5.0, -10.0 * t),
+            DVec3::new(-10.0, 5.0, -10.0 * t),
+            DVec3::new(10.0, 5.0, 10.0 * t),
+            DVec3::new(10.0, -5.0, 10.0 * t),
+        ];
+        let ap = Aperture::build(frame(), params, &quad(c, true)).unwrap();
+        for e in &ap.edges {
+            assert!((e.depth_gradient - DVec2::new(t, 0.0)).length() < 1e-12);
+            assert!((e.depth_mid - t * e.mid.x).abs() < 1e-9);
+        }
+    }
+}
