@@ -3,16 +3,21 @@
 //!
 //! - [`edge_field`]: the closed-form edge-diffracted wave ψ̄_j (Eq. 23–27).
 //! - [`aperture`]: Alg. 1 from a given list of candidate triangles: boundary edges, P_Ā, ψ̄(0).
+//! - [`tables`]: inverse-CDF tables of the edge lobes and the constants 𝔍₁, 𝔍₂ (Eq. 33).
+//! - [`lobe`]: the BSDF: clamped diffracted term, exact sampling (Alg. 2–3), powers.
 //!
 //! Where and why babinet departs from the paper is written down in docs/fsd.md.
 
 pub mod aperture;
 pub mod complex;
 pub mod edge_field;
+pub mod lobe;
 pub mod screen;
+pub mod tables;
 mod weld;
 
 pub use aperture::{has_diffracting_edge, Aperture, ApertureParams, CandidateTriangle};
 pub use complex::Complex;
 pub use edge_field::DiffractingEdge;
+pub use lobe::{FsdLobe, FsdPowers, FsdSample};
 pub use screen::ScreenFrame;

@@ -1,0 +1,325 @@
+//! The FSD BSDF of one aperture: evaluation of the clamped diffracted term, exact importance
+//! sampling, and the power bookkeeping (FSD §4.2 "clamped diffracted term", §5, Alg. 2–3).
+//!
+//! Departures from the paper (docs/fsd.md §5–7):
+//! - **Central-lobe removal follows the beam.** ŵ(ξ) = (1 − χ_B(ξ))·|Σ_j ψ̄_j(ξ)|² with
+//!   χ_B(ξ) = χ(kσξ) (Eq. 29's Gaussian at the beam's scale, equal to the paper's per-edge χ for
+//!   an edge of the default tessellation length σ). The paper's per-edge χ(Ξ_j⁻ᵀξ) scales with
+//!   each edge length and wipes out the pattern of short edges (design.md: a 64-gon keeps 10 % of
+//!   the true intensity at 5°); this one leaves everything outside the beam's central lobe
+//!   (> ~2° for σ = 25λ) intact whatever the tessellation.
+//! - **Directions are direction sines** ξ = (ω·x̂, ω·ŷ), the exact Fourier variable of Eq. 1, so
+//!   d²ξ = cos θ dω and f(ω) = ŵ(ξ)/P_Ā (no 1/cos θ: Eq. 38 and its pdf Eq. 40 lack the
+//!   Jacobian). The pdf is a true density over solid angle: p_ω = p_ξ cos θ.
+//! - **The sampler is the paper's edge-lobe mixture (Alg. 3) restricted to the horizon |ξ| < 1
+//!   exactly** (per edge |ζ| < k e_j: a radial rescale of the table draw), plus a small
+//!   defensive mixture (uniform disc; log-uniform radius down to the beam scale) that bounds the
+//!   weight where the edge lobes are thin — short edges near the axis, zero lines of α₂ shifted
+//!   by depth. Eq. 42's cross term is absent here because a_j, b_j are real (the depth phase
+//!   enters through ξ_eff, see [`DiffractingEdge::field`]).
+
+use super::aperture::Aperture;
+use super::complex::Complex;
+use super::edge_field::{one_minus_cos_from_sin2, DiffractingEdge, SIGMA_ZETA};
+use super::tables::{tables, LobeTable, TABLE_RHO_MAX};
+use crate::math::Distribution1D;
+use glam::{DVec2, DVec3};
+use std::f64::consts::{FRAC_1_PI, PI};
+
+/// Probability of the uniform-disc defensive component (bounds the weight by π·max ŵ/(ε P_Ā)).
+pub const DEFENSIVE_UNIFORM: f64 = 0.02;
+/// Probability of the log-uniform-radius defensive component on r ∈ [1/(kσ), 1].
+pub const DEFENSIVE_LOG_RADIAL: f64 = 0.08;
+
+/// One sampling component: lobe `n` (0: (1−χ)α₁², 1: (1−χ)α₂²) of edge `edge`.
+#[derive(Debug, Clone, Copy)]
+struct Component {
+    edge: u32,
+    lobe: u8,
+    /// 1/(tabulated mass fraction inside the horizon |ζ| < k e_j).
+    inv_horizon_fraction: f64,
+}
+
+/// A sampled outgoing direction.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct FsdSample {
+    /// World direction.
+    pub direction: DVec3,
+    /// Its direction sines on the screen.
+    pub xi: DVec2,
+    /// Density with respect to solid angle.
+    pub pdf: f64,
+    /// f·cos θ/pdf; its expectation is the diffracted albedo ∫ŵ d²ξ / P_Ā.
+    pub weight: f64,
+}
+
+/// Power bookkeeping of one FSD interaction (scene units of the beam power, φ(0) = 1).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct FsdPowers {
+    /// P_obstacle = P_Ā (Eq. 31).
+    pub obstacle: f64,
+    /// P_diffracted = ∫ ŵ d²ξ over |ξ| < 1, the power the FSD lobe carries.
+    pub diffracted: f64,
+    /// P_central = P_obstacle − P_diffracted: intercepted power not diffracted by the lobe.
+    pub central: f64,
+    /// Fraction of the intercepted power left to the surface material, max(0, 1 − P_d/P_Ā).
+    pub surface_fraction: f64,
+}
+
+/// The FSD BSDF built from an aperture.
+#[derive(Debug, Clone)]
+pub struct FsdLobe {
+    aperture: Aperture,
+    k: f64,
+    /// kσ/σ_ζ: χ_B(ξ) = exp(−|ξ|²(kσ)²/(2σ_ζ²)).
+    chi_scale: f64,
+    components: Vec<Component>,
+    selection: Distribution1D,
+    /// Σ_j P̂_j (Eq. 32) with the table's 𝔍_n, over the whole ζ-plane.
+    edge_power_sum: f64,
+}
+
+fn table(lobe: u8) -> &'static LobeTable {
+    let t = tables();
+    if lobe == 0 {
+        &t.linear
+    } else {
+        &t.mean
+    }
+}
+
+impl FsdLobe {
+    /// Builds the BSDF (Alg. 1 lines 14–16 and the sampling mixture). Panics if an edge is
+    /// longer than the tables cover (TABLE_RHO_MAX/k); [`Aperture::build`] tessellates below it
+    /// when `max_edge_length` ≤ 318λ.
+    pub fn new(aperture: Aperture) -> Self {
+        let k = aperture.params.wavenumber();
+        let t = tables();
+        let (j1, j2) = (t.linear.total(), t.mean.total());
+        let mut components = Vec::with_capacity(2 * aperture.edges.len());
+        let mut weights = vec![DEFENSIVE_UNIFORM, DEFENSIVE_LOG_RADIAL];
+        let mut lobe_weights = Vec::with_capacity(2 * aperture.edges.len());
+        let mut edge_power_sum = 0.0;
+        for (j, e) in aperture.edges.iter().enumerate() {
+            let horizon = k * e.length();
+            assert!(
+                horizon <= TABLE_RHO_MAX,
+                "FSD edge of {} wavelengths exceeds the sampling tables",
+                e.length() / aperture.params.wavelength
+            );
+            let e2 = e.edge.length_squared();
+            // FSD Eq. 32 (cross term exactly 0: a_j, b_j are real here).
+            let p = [
+                e2 * (e.amp_a - e.amp_b).powi(2) * j1,
+                e2 * (0.5 * (e.amp_a + e.amp_b)).powi(2) * j2,
+            ];
+            edge_power_sum += p[0] + p[1];
+            for (lobe, &pw) in p.iter().enumerate() {
+                let frac = table(lobe as u8).mass_fraction_within(horizon);
+                if pw > 0.0 && frac > 0.0 {
+                    components.push(Component {
+                        edge: j as u32,
+                        lobe: lobe as u8,
+                        inv_horizon_fraction: 1.0 / frac,
+                    });
+                    // Select ∝ the power of the lobe inside the horizon.
+                    lobe_weights.push(pw * frac);
+                }
+            }
+        }
+        let lobe_total: f64 = lobe_weights.iter().sum();
+        let scale = (1.0 - DEFENSIVE_UNIFORM - DEFENSIVE_LOG_RADIAL) / lobe_total;
+        weights.extend(lobe_weights.iter().map(|w| w * scale));
+        let selection =
+            Distribution1D::new(&weights).expect("FSD aperture without diffracting power");
+        let chi_scale = k * aperture.params.beam_sigma / SIGMA_ZETA;
+        FsdLobe {
+            aperture,
+            k,
+            chi_scale,
+            components,
+            selection,
+            edge_power_sum,
+        }
+    }
+
+    pub fn aperture(&self) -> &Aperture {
+        &self.aperture
+    }
+
+    /// Σ_j P̂_j (FSD Eq. 32): the normaliser of the paper's proposal (not a physical power: it
+    /// grows as the tessellation is refined).
+    pub fn edge_power_sum(&self) -> f64 {
+        self.edge_power_sum
+    }
+
+    /// The beam-scale central-lobe Gaussian χ_B(ξ).
+    #[inline]
+    pub fn central_lobe_chi(&self, xi: DVec2) -> f64 {
+        (-0.5 * (self.chi_scale * self.chi_scale) * xi.length_squared()).exp()
+    }
+
+    /// ψ̄(ξ) = Σ_j ψ̄_j(ξ) at direction sines ξ (R = 1).
+    pub fn field(&self, xi: DVec2) -> Complex {
+        self.aperture.field(xi)
+    }
+
+    /// The clamped diffracted term ŵ(ξ) = (1 − χ_B(ξ))|ψ̄(ξ)|² (R = 1), 0 outside |ξ| < 1.
+    pub fn clamped_intensity(&self, xi: DVec2) -> f64 {
+        let s2 = xi.length_squared();
+        if s2 >= 1.0 || s2 == 0.0 {
+            return 0.0;
+        }
+        let one_minus_chi = -(-0.5 * self.chi_scale * self.chi_scale * s2).exp_m1();
+        one_minus_chi * self.field(xi).norm_sqr()
+    }
+
+    /// ŵ(ξ)/P_Ā: the BSDF's value per unit area of the ξ-plane (the CLI's lobe image).
+    pub fn normalised_intensity(&self, xi: DVec2) -> f64 {
+        self.clamped_intensity(xi) / self.aperture.obstacle_power
+    }
+
+    /// Evaluates ŵ(ξ)/P_Ā on the N×N grid ξ = −T + (i+½)·2T/N, row-major with rows along y.
+    pub fn intensity_grid(&self, extent: f64, n: usize) -> Vec<f64> {
+        let h = 2.0 * extent / n as f64;
+        let mut out = Vec::with_capacity(n * n);
+        for iy in 0..n {
+            for ix in 0..n {
+                let xi = DVec2::new(
+                    -extent + (ix as f64 + 0.5) * h,
+                    -extent + (iy as f64 + 0.5) * h,
+                );
+                out.push(self.normalised_intensity(xi));
+            }
+        }
+        out
+    }
+
+    /// BSDF value f(ω) = ŵ(ξ)/P_Ā for a world direction ω (the direction of incidence is
+    /// implicit in the screen, FSD §5); 0 behind the screen.
+    pub fn eval(&self, w: DVec3) -> f64 {
+        let (xi, c) = self.aperture.frame.to_sines(w);
+        if c <= 0.0 {
+            return 0.0;
+        }
+        self.normalised_intensity(xi)
+    }
+
+    /// Density of [`FsdLobe::sample`] per unit area of the ξ-plane (|ξ| < 1).
+    pub fn pdf_sines(&self, xi: DVec2) -> f64 {
+        let s2 = xi.length_squared();
+        if s2 >= 1.0 {
+            return 0.0;
+        }
+        let mut p = self.selection.pmf(0) * FRAC_1_PI;
+        let r = s2.sqrt();
+        let r_min = self.log_radial_min();
+        if r >= r_min {
+            p += self.selection.pmf(1) / (2.0 * PI * r * r * (1.0 / r_min).ln());
+        }
+        let edges = &self.aperture.edges;
+        for (c, comp) in self.components.iter().enumerate() {
+            let e: &DiffractingEdge = &edges[comp.edge as usize];
+            let s = self.k * e.length();
+            let zeta = e.zeta(self.k, xi);
+            p += self.selection.pmf(c + 2)
+                * table(comp.lobe).density(zeta)
+                * s
+                * s
+                * comp.inv_horizon_fraction;
+        }
+        p
+    }
+
+    /// Solid-angle density of [`FsdLobe::sample`] for a world direction: p_ξ·cos θ.
+    pub fn pdf(&self, w: DVec3) -> f64 {
+        let (xi, c) = self.aperture.frame.to_sines(w);
+        if c <= 0.0 {
+            return 0.0;
+        }
+        self.pdf_sines(xi) * c
+    }
+
+    fn log_radial_min(&self) -> f64 {
+        (1.0 / (self.k * self.aperture.params.beam_sigma)).min(0.5)
+    }
+
+    /// Importance-samples a direction (FSD Alg. 3, exact): component by the selection
+    /// distribution, then the table draw restricted to the horizon, mapped to ξ by Ξ_j
+    /// (a rotation to (ê_j, m̂_j) and a scale 1/(k e_j)). `u` ∈ [0,1)³. `None` only for the
+    /// measure-zero draw ξ = 0.
+    pub fn sample(&self, u: [f64; 3]) -> Option<FsdSample> {
+        let (c, _, u0) = self.selection.sample(u[0]);
+        let xi = match c {
+            0 => {
+                let r = u0.sqrt();
+                let a = 2.0 * PI * u[1];
+                DVec2::new(r * a.cos(), r * a.sin())
+            }
+            1 => {
+                let r_min = self.log_radial_min();
+                let r = r_min * (1.0 / r_min).powf(u0);
+                let a = 2.0 * PI * u[1];
+                DVec2::new(r * a.cos(), r * a.sin())
+            }
+            _ => {
+                let comp = self.components[c - 2];
+                let e = &self.aperture.edges[comp.edge as usize];
+                let s = self.k * e.length();
+                let zeta = table(comp.lobe).sample(s, [u0, u[1], u[2]]);
+                // ζ = k (ξ·e, e ξ·m̂) ⇒ ξ = (ζ_x ê + ζ_y m̂)/(k e).
+                (zeta.x * e.edge / e.length() + zeta.y * e.normal) / s
+            }
+        };
+        let s2 = xi.length_squared();
+        if s2 >= 1.0 || s2 == 0.0 {
+            return None;
+        }
+        let pdf_xi = self.pdf_sines(xi);
+        let cos = (1.0 - s2).sqrt();
+        let f = self.normalised_intensity(xi);
+        Some(FsdSample {
+            direction: self.aperture.frame.from_sines(xi),
+            xi,
+            pdf: pdf_xi * cos,
+            // f cos θ/p_ω = ŵ/(P_Ā p_ξ).
+            weight: if pdf_xi > 0.0 { f / pdf_xi } else { 0.0 },
+        })
+    }
+
+    /// Deterministic estimate of P_diffracted = ∫ŵ d²ξ: the sampler's estimator on the first
+    /// `n` points of the R₃ low-discrepancy sequence (Roberts 2018, generalised golden ratio).
+    /// Relative error ~ a few 10⁻³ at n = 4096 on the validation apertures (tests/fsd_*).
+    pub fn powers(&self, n: usize) -> FsdPowers {
+        // g: the real root of x⁴ = x + 1; α_i = g^{−i}.
+        const G: f64 = 1.220_744_084_605_759_5;
+        let alpha = [1.0 / G, 1.0 / (G * G), 1.0 / (G * G * G)];
+        let mut acc = 0.0;
+        for i in 0..n {
+            let u = alpha.map(|a| (0.5 + a * (i + 1) as f64).fract());
+            if let Some(s) = self.sample(u) {
+                acc += s.weight;
+            }
+        }
+        let obstacle = self.aperture.obstacle_power;
+        let diffracted = obstacle * acc / n as f64;
+        FsdPowers {
+            obstacle,
+            diffracted,
+            central: obstacle - diffracted,
+            surface_fraction: (1.0 - diffracted / obstacle).max(0.0),
+        }
+    }
+
+    /// The paper's central-lobe power estimate (FSD Eq. 35) for comparison: 2π(3/(√2 k e_max))²
+    /// |ψ̄(0)|² with ψ̄(0) from Eq. 34.
+    pub fn paper_central_lobe_power(&self) -> f64 {
+        let s = 3.0 / (std::f64::consts::SQRT_2 * self.k * self.aperture.max_edge_length());
+        2.0 * PI * s * s * self.aperture.field_at_zero.powi(2)
+    }
+
+    /// 1 − cos θ helper for callers evaluating edge fields directly.
+    pub fn one_minus_cos(xi: DVec2) -> f64 {
+        one_minus_cos_from_sin2(xi.length_squared())
+    }
+}
