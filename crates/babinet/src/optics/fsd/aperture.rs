@@ -285,13 +285,15 @@ impl Aperture {
         self.edges.iter().map(|e| e.length()).fold(0.0, f64::max)
     }
 
-    /// ψ̄(ξ) = Σ_j ψ̄_j(ξ) (FSD Eq. 22–23, R = 1) for direction sines |ξ| < 1.
-    pub fn field(&self, xi: DVec2) -> super::Complex {
+    /// ψ̄(ξ) = Σ_j ψ̄_j(ξ) (FSD Eq. 22–23, R = 1) for direction sines |ξ| < 1, with the
+    /// beam-gradient correction faded in by `gradient_fade` ∈ [0, 1] (0: the paper's Eq. 23).
+    pub fn field(&self, xi: DVec2, gradient_fade: f64) -> super::Complex {
         let k = self.params.wavenumber();
         let omc = super::edge_field::one_minus_cos_from_sin2(xi.length_squared());
+        let gw = gradient_fade / (self.params.beam_sigma * self.params.beam_sigma);
         let mut acc = super::Complex::ZERO;
         for e in &self.edges {
-            acc += e.field(k, xi, omc);
+            acc += e.field(k, xi, omc, gw);
         }
         acc
     }

@@ -118,7 +118,7 @@ impl DiffractingEdge {
     }
 
     /// ψ̄_j at transverse direction `xi` (R = 1), with `one_minus_cos` = 1 − cos θ_o of that
-    /// direction.
+    /// direction, and `gradient_weight` = w/σ² for the beam-gradient correction (0: Eq. 23).
     ///
     /// Depth (FSD Eq. 20/24, corrected; docs/fsd.md §3): over the edge's triangle the obstacle
     /// field is φ_PL(q)·e^{ikz(q)(1−cos θ_o)} with z linear, so the phase is exactly a shift of
@@ -126,18 +126,32 @@ impl DiffractingEdge {
     /// evaluated at ξ_eff; along the edge this integrates the depth phase exactly instead of
     /// interpolating per-vertex phases linearly, and for a planar tilted sheet it is the flat
     /// result in the sheet's own Fourier variable.
+    ///
+    /// Beam gradient (docs/fsd.md §4): Eq. 22 drops −∫_Ā ∇φ·V e^{−ikξ·q}, V = iξ/(kξ²), a relative
+    /// error O(1/(kσ|ξ|)). One more application of the divergence theorem moves it to the
+    /// boundary: the edge amplitude becomes φ − V·∇φ = φ(1 + i ξ·q/(kξ²σ²)) for the Gaussian beam,
+    /// leaving O(1/(kσ|ξ|)²). The caller fades it in with w = 1 − χ_B outside the central lobe,
+    /// where the series is valid.
     #[inline]
-    pub fn field(&self, k: f64, xi: DVec2, one_minus_cos: f64) -> Complex {
+    pub fn field(&self, k: f64, xi: DVec2, one_minus_cos: f64, gradient_weight: f64) -> Complex {
         let xi_eff = xi - one_minus_cos * self.depth_gradient;
         let zeta = self.zeta(k, xi_eff);
         let (a1, a2) = alpha(zeta);
         let e2 = self.edge.length_squared();
         let phase = k * (one_minus_cos * self.depth_mid - xi.dot(self.mid));
+        let x2 = xi_eff.length_squared();
+        let (a, b) = if gradient_weight != 0.0 && x2 > 0.0 {
+            let c = gradient_weight / (k * x2);
+            let (qa, qb) = (self.mid - 0.5 * self.edge, self.mid + 0.5 * self.edge);
+            (
+                Complex::new(self.amp_a, self.amp_a * c * xi_eff.dot(qa)),
+                Complex::new(self.amp_b, self.amp_b * c * xi_eff.dot(qb)),
+            )
+        } else {
+            (Complex::new(self.amp_a, 0.0), Complex::new(self.amp_b, 0.0))
+        };
         // FSD Eq. 23: e^{−ikξ·v}·k e²·[(a−b)α₁ + i(a+b)/2·α₂].
-        let bracket = Complex::new(
-            (self.amp_a - self.amp_b) * a1,
-            0.5 * (self.amp_a + self.amp_b) * a2,
-        );
+        let bracket = (a - b).scale(a1) + Complex::I * (a + b).scale(0.5 * a2);
         Complex::cis(phase) * bracket.scale(k * e2)
     }
 
@@ -247,9 +261,9 @@ mod tests {
         for i in 0..50 {
             let xi = DVec2::new(0.013 * i as f64 - 0.3, 0.021 * (i % 7) as f64 - 0.05);
             let omc = one_minus_cos_from_sin2(xi.length_squared());
-            let s = e.field(k, xi, omc) + o.field(k, xi, omc);
+            let s = e.field(k, xi, omc, 0.0) + o.field(k, xi, omc, 0.0);
             assert!(
-                s.abs() <= 1e-14 * e.field(k, xi, omc).abs().max(1e-300),
+                s.abs() <= 1e-14 * e.field(k, xi, omc, 0.0).abs().max(1e-300),
                 "i={i}"
             );
         }
@@ -279,7 +293,7 @@ mod tests {
                 acc += Complex::cis(k * (omc * z - xi.dot(q))).scale(amp * e.length() / n as f64);
             }
             let reference = pre * acc;
-            let got = e.field(k, xi, omc);
+            let got = e.field(k, xi, omc, 0.0);
             assert!(
                 (got - reference).abs() < 1e-6 * reference.abs(),
                 "{got:?} vs {reference:?}"

@@ -159,9 +159,10 @@ impl FsdLobe {
         (-0.5 * (self.chi_scale * self.chi_scale) * xi.length_squared()).exp()
     }
 
-    /// ψ̄(ξ) = Σ_j ψ̄_j(ξ) at direction sines ξ (R = 1).
+    /// ψ̄(ξ) = Σ_j ψ̄_j(ξ) at direction sines ξ (R = 1), with the beam-gradient correction faded
+    /// in by 1 − χ_B (see [`DiffractingEdge::field`]).
     pub fn field(&self, xi: DVec2) -> Complex {
-        self.aperture.field(xi)
+        self.aperture.field(xi, 1.0 - self.central_lobe_chi(xi))
     }
 
     /// The clamped diffracted term ŵ(ξ) = (1 − χ_B(ξ))|ψ̄(ξ)|² (R = 1), 0 outside |ξ| < 1.
@@ -171,7 +172,7 @@ impl FsdLobe {
             return 0.0;
         }
         let one_minus_chi = -(-0.5 * self.chi_scale * self.chi_scale * s2).exp_m1();
-        one_minus_chi * self.field(xi).norm_sqr()
+        one_minus_chi * self.aperture.field(xi, one_minus_chi).norm_sqr()
     }
 
     /// ŵ(ξ)/P_Ā: the BSDF's value per unit area of the ξ-plane (the CLI's lobe image).
