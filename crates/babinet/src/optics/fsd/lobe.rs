@@ -31,6 +31,19 @@ pub const DEFENSIVE_UNIFORM: f64 = 0.02;
 /// Probability of the log-uniform-radius defensive component on r ∈ [1/(kσ), 1].
 pub const DEFENSIVE_LOG_RADIAL: f64 = 0.08;
 
+/// Share of an edge's proposal weight moved to the log-radial component: 1 − e/σ, clamped.
+///
+/// The edge lobes remove each edge's own central lobe, |ξ| ≲ √3/(k e), while the target only
+/// loses the beam's, |ξ| ≲ √3/(kσ); for e < σ the edge lobe misses the region between, where a
+/// curve of short edges (a polygonal circle) puts most of its pattern. The log-radial component
+/// (density ∝ 1/|ξ|² above 1/(kσ)) covers it; an edge of length σ keeps all its weight.
+fn short_edge_transfer(length: f64, sigma: f64) -> f64 {
+    (1.0 - length / sigma).clamp(0.0, 1.0)
+}
+
+/// Key of the fixed Cranley–Patterson rotations of [`FsdLobe::powers`].
+const POWERS_SEED: u64 = 0x5EED_F5D0;
+
 /// One sampling component: lobe `n` (0: (1−χ)α₁², 1: (1−χ)α₂²) of edge `edge`.
 #[derive(Debug, Clone, Copy)]
 struct Component {
@@ -123,13 +136,17 @@ impl FsdLobe {
                         inv_horizon_fraction: 1.0 / frac,
                     });
                     // Select ∝ the power of the lobe inside the horizon.
-                    lobe_weights.push(pw * frac);
+                    lobe_weights.push((
+                        pw * frac,
+                        short_edge_transfer(e.length(), aperture.params.beam_sigma),
+                    ));
                 }
             }
         }
-        let lobe_total: f64 = lobe_weights.iter().sum();
+        let lobe_total: f64 = lobe_weights.iter().map(|w| w.0).sum();
         let scale = (1.0 - DEFENSIVE_UNIFORM - DEFENSIVE_LOG_RADIAL) / lobe_total;
-        weights.extend(lobe_weights.iter().map(|w| w * scale));
+        weights[1] += scale * lobe_weights.iter().map(|(w, t)| w * t).sum::<f64>();
+        weights.extend(lobe_weights.iter().map(|(w, t)| w * (1.0 - t) * scale));
         let selection =
             Distribution1D::new(&weights).expect("FSD aperture without diffracting power");
         let chi_scale = k * aperture.params.beam_sigma / SIGMA_ZETA;
@@ -251,27 +268,7 @@ impl FsdLobe {
     /// measure-zero draw ξ = 0.
     pub fn sample(&self, u: [f64; 3]) -> Option<FsdSample> {
         let (c, _, u0) = self.selection.sample(u[0]);
-        let xi = match c {
-            0 => {
-                let r = u0.sqrt();
-                let a = 2.0 * PI * u[1];
-                DVec2::new(r * a.cos(), r * a.sin())
-            }
-            1 => {
-                let r_min = self.log_radial_min();
-                let r = r_min * (1.0 / r_min).powf(u0);
-                let a = 2.0 * PI * u[1];
-                DVec2::new(r * a.cos(), r * a.sin())
-            }
-            _ => {
-                let comp = self.components[c - 2];
-                let e = &self.aperture.edges[comp.edge as usize];
-                let s = self.k * e.length();
-                let zeta = table(comp.lobe).sample(s, [u0, u[1], u[2]]);
-                // ζ = k (ξ·e, e ξ·m̂) ⇒ ξ = (ζ_x ê + ζ_y m̂)/(k e).
-                (zeta.x * e.edge / e.length() + zeta.y * e.normal) / s
-            }
-        };
+        let xi = self.sample_component(c, [u0, u[1], u[2]]);
         let s2 = xi.length_squared();
         if s2 >= 1.0 || s2 == 0.0 {
             return None;
@@ -288,22 +285,63 @@ impl FsdLobe {
         })
     }
 
-    /// Deterministic estimate of P_diffracted = ∫ŵ d²ξ: the sampler's estimator on the first
-    /// `n` points of the R₃ low-discrepancy sequence (Roberts 2018, generalised golden ratio).
-    /// Relative error ~ a few 10⁻³ at n = 4096 on the validation apertures (tests/fsd_*).
+    /// Draws ξ from mixture component `c` (0: uniform disc, 1: log-uniform radius, 2..: edge
+    /// lobes) with `u` ∈ [0,1)³.
+    fn sample_component(&self, c: usize, u: [f64; 3]) -> DVec2 {
+        match c {
+            0 => u[0].sqrt() * DVec2::from_angle(2.0 * PI * u[1]),
+            1 => {
+                let r_min = self.log_radial_min();
+                r_min * (1.0 / r_min).powf(u[0]) * DVec2::from_angle(2.0 * PI * u[1])
+            }
+            _ => {
+                let comp = self.components[c - 2];
+                let e = &self.aperture.edges[comp.edge as usize];
+                let s = self.k * e.length();
+                let zeta = table(comp.lobe).sample(s, u);
+                // ζ = k (ξ·e, e ξ·m̂) ⇒ ξ = (ζ_x ê + ζ_y m̂)/(k e).
+                (zeta.x * e.edge / e.length() + zeta.y * e.normal) / s
+            }
+        }
+    }
+
+    /// Deterministic estimate of P_diffracted = ∫ŵ d²ξ by the mixture identity
+    /// ∫ŵ = Σ_c π_c E_{q_c}[ŵ/q]: each component c gets max(1, ⌊nπ_c⌉) points of the R₃
+    /// low-discrepancy sequence (Roberts 2018) in its own sampling space — stratified by
+    /// component, so no lattice coordinate is reused after rescaling, each component's points
+    /// rotated by a fixed hash (deterministic). Measured 0.3–2.2 % from quadrature at n = 4096
+    /// on the validation apertures (tests/fsd_sampling.rs); cost n evaluations of ŵ and pdf.
     pub fn powers(&self, n: usize) -> FsdPowers {
         // g: the real root of x⁴ = x + 1; α_i = g^{−i}.
         const G: f64 = 1.220_744_084_605_759_5;
         let alpha = [1.0 / G, 1.0 / (G * G), 1.0 / (G * G * G)];
         let mut acc = 0.0;
-        for i in 0..n {
-            let u = alpha.map(|a| (0.5 + a * (i + 1) as f64).fract());
-            if let Some(s) = self.sample(u) {
-                acc += s.weight;
+        for c in 0..self.selection.len() {
+            let pc = self.selection.pmf(c);
+            if pc == 0.0 {
+                continue;
             }
+            let m = ((n as f64 * pc).round() as usize).max(1);
+            // Cranley–Patterson rotation per component: components with few points must not
+            // all see the same first lattice points.
+            let shift = [0u64, 1, 2]
+                .map(|d| crate::rng::to_unit_f64(crate::rng::hash3(POWERS_SEED, c as u64, d)));
+            let mut sum = 0.0;
+            for i in 0..m {
+                let u = [0, 1, 2].map(|d| (shift[d] + alpha[d] * (i + 1) as f64).fract());
+                let xi = self.sample_component(c, u);
+                let s2 = xi.length_squared();
+                if s2 < 1.0 && s2 > 0.0 {
+                    let p = self.pdf_sines(xi);
+                    if p > 0.0 {
+                        sum += self.normalised_intensity(xi) / p;
+                    }
+                }
+            }
+            acc += pc * sum / m as f64;
         }
         let obstacle = self.aperture.obstacle_power;
-        let diffracted = obstacle * acc / n as f64;
+        let diffracted = obstacle * acc;
         FsdPowers {
             obstacle,
             diffracted,
