@@ -43,7 +43,7 @@ fn compare_at<F: Fn(f64) -> Vec<(f64, f64)>>(
 ) -> f64 {
     let lobe = lobe(&sheet(tris, flat), params);
     let closed: Vec<f64> = xis.iter().map(|&x| lobe.clamped_intensity(x)).collect();
-    let reference: Vec<f64> = brute.fields(&xis).iter().map(|c| c.norm_sqr()).collect();
+    let reference: Vec<f64> = brute.fields(xis).iter().map(|c| c.norm_sqr()).collect();
     let err = rel_l1(&closed, &reference);
     println!(
         "{name}: relative L1 = {err:.4} over {} directions, {} edges",

@@ -11,6 +11,7 @@
 
 use super::edge_field::DiffractingEdge;
 use super::screen::ScreenFrame;
+use super::tables::TABLE_RHO_MAX;
 use super::weld::Welder;
 use glam::{DVec2, DVec3};
 use std::collections::HashMap;
@@ -198,7 +199,11 @@ fn push_boundary_edge(
     if normal.dot(t.q[ic] - qa) > 0.0 {
         normal = -normal; // out of the obstacle: away from the triangle's own interior.
     }
-    let n = (len / params.max_edge_length).ceil().max(1.0) as usize;
+    // The sampling tables cover edges up to TABLE_RHO_MAX/k (318λ): never tessellate coarser.
+    let max_len = params
+        .max_edge_length
+        .min(TABLE_RHO_MAX / params.wavenumber());
+    let n = (len / max_len).ceil().max(1.0) as usize;
     let step = e / n as f64;
     let dz = (t.z[ib] - t.z[ia]) / n as f64;
     for s in 0..n {

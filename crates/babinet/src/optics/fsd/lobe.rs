@@ -26,6 +26,9 @@ use crate::math::Distribution1D;
 use glam::{DVec2, DVec3};
 use std::f64::consts::{FRAC_1_PI, PI};
 
+/// The ξ ↔ direction map, for reports (the CLI's JSON "direction_map").
+pub const DIRECTION_MAP: &str = "sine";
+
 /// Probability of the uniform-disc defensive component (bounds the weight by π·max ŵ/(ε P_Ā)).
 pub const DEFENSIVE_UNIFORM: f64 = 0.02;
 /// Probability of the log-uniform-radius defensive component on r ∈ [1/(kσ), 1].
@@ -103,8 +106,8 @@ fn table(lobe: u8) -> &'static LobeTable {
 
 impl FsdLobe {
     /// Builds the BSDF (Alg. 1 lines 14–16 and the sampling mixture). Panics if an edge is
-    /// longer than the tables cover (TABLE_RHO_MAX/k); [`Aperture::build`] tessellates below it
-    /// when `max_edge_length` ≤ 318λ.
+    /// longer than the tables cover (TABLE_RHO_MAX/k = 318λ), which [`Aperture::build`] never
+    /// produces.
     pub fn new(aperture: Aperture) -> Self {
         let k = aperture.params.wavenumber();
         let t = tables();

@@ -19,5 +19,5 @@ mod weld;
 pub use aperture::{has_diffracting_edge, Aperture, ApertureParams, CandidateTriangle};
 pub use complex::Complex;
 pub use edge_field::DiffractingEdge;
-pub use lobe::{FsdLobe, FsdPowers, FsdSample};
+pub use lobe::{FsdLobe, FsdPowers, FsdSample, DIRECTION_MAP};
 pub use screen::ScreenFrame;
