@@ -96,12 +96,15 @@ pub struct Aperture {
 
 /// A front-facing triangle projected on the screen.
 #[derive(Debug, Clone, Copy)]
-struct ScreenTriangle {
+pub(super) struct ScreenTriangle {
     q: [DVec2; 3],
     z: [f64; 3],
 }
 
-fn project_front_facing(frame: &ScreenFrame, t: &CandidateTriangle) -> Option<ScreenTriangle> {
+pub(super) fn project_front_facing(
+    frame: &ScreenFrame,
+    t: &CandidateTriangle,
+) -> Option<ScreenTriangle> {
     let n = (t.vertices[1] - t.vertices[0]).cross(t.vertices[2] - t.vertices[0]);
     let facing = n.dot(frame.z);
     let scale = (t.vertices[1] - t.vertices[0]).length() * (t.vertices[2] - t.vertices[0]).length();

@@ -5,11 +5,13 @@
 //! - [`aperture`]: Alg. 1 from a given list of candidate triangles: boundary edges, P_Ā, ψ̄(0).
 //! - [`tables`]: inverse-CDF tables of the edge lobes and the constants 𝔍₁, 𝔍₂ (Eq. 33).
 //! - [`lobe`]: the BSDF: clamped diffracted term, exact sampling (Alg. 2–3), powers.
+//! - [`construct`]: at a hit: ball query, allocation-free early exit, Alg. 1, BSDF.
 //!
 //! Where and why babinet departs from the paper is written down in docs/fsd.md.
 
 pub mod aperture;
 pub mod complex;
+pub mod construct;
 pub mod edge_field;
 pub mod lobe;
 pub mod screen;
@@ -18,6 +20,7 @@ mod weld;
 
 pub use aperture::{has_diffracting_edge, Aperture, ApertureParams, CandidateTriangle};
 pub use complex::Complex;
+pub use construct::{construct_at_hit, FsdScratch};
 pub use edge_field::DiffractingEdge;
 pub use lobe::{FsdLobe, FsdPowers, FsdSample, DIRECTION_MAP};
 pub use screen::ScreenFrame;
