@@ -34,6 +34,7 @@ fn tilted_sheet_matches_exact_scalar_integral() {
     let projected = |p: DVec2| DVec3::new(p.x * beta.cos(), p.y, 0.0);
     let brute = BruteSheet {
         tilt: beta,
+        tilt_pos: beta,
         rows: |_t| minus_slit(15.0, 25.0),
         breaks: vec![],
     };
@@ -102,4 +103,50 @@ fn complementary_screens_give_the_same_pattern() {
     assert!(worst < 1e-9, "{worst}");
     // The obstacle powers differ (one intercepts the beam's centre, the other a ring).
     assert!(a.aperture().obstacle_power > 2.0 * b.aperture().obstacle_power);
+}
+
+/// A non-planar aperture (cf. FSD Fig. 9): a sheet folded along the line through the hit,
+/// flat for s < 0 and tilted by 30° for s > 0, with a slit 15–25λ out on the tilted side. The
+/// fold is an interior edge between front-facing triangles of different slope; babinet keeps it
+/// as an edge pair so the depth phase stays exact per triangle.
+#[test]
+fn folded_sheet_matches_exact_scalar_integral() {
+    let beta = 30f64.to_radians();
+    let m = MESH_HALF / beta.cos();
+    let mut tris = rect(-MESH_HALF, 0.0, -MESH_HALF, MESH_HALF);
+    tris.extend(rect(0.0, 15.0, -MESH_HALF, MESH_HALF));
+    tris.extend(rect(25.0, m, -MESH_HALF, MESH_HALF));
+    let folded = |p: DVec2| {
+        if p.x < 0.0 {
+            DVec3::new(p.x, p.y, 0.0)
+        } else {
+            DVec3::new(p.x * beta.cos(), p.y, p.x * beta.sin())
+        }
+    };
+    let brute = BruteSheet {
+        tilt: 0.0,
+        tilt_pos: beta,
+        rows: |_t| minus_slit(15.0, 25.0),
+        breaks: vec![],
+    };
+    let mut xis = in_tilt_plane();
+    xis.extend(directions(&[5.0, 9.0, 15.0], 8));
+    let reference: Vec<f64> = brute.fields(&xis).iter().map(|c| c.norm_sqr()).collect();
+    let l = lobe(&sheet(&tris, folded), params());
+    assert!(
+        l.aperture().edges.iter().any(|e| e.fold),
+        "the fold is detected"
+    );
+    let with_folds: Vec<f64> = xis.iter().map(|x| l.clamped_intensity(*x)).collect();
+    // The same aperture without its fold pairs: what per-triangle depth alone would give.
+    let mut ap = l.aperture().clone();
+    ap.edges.retain(|e| !e.fold);
+    let no_folds = FsdLobe::new(ap);
+    let without: Vec<f64> = xis.iter().map(|x| no_folds.clamped_intensity(*x)).collect();
+    let (ea, eb) = (
+        rel_l1(&with_folds, &reference),
+        rel_l1(&without, &reference),
+    );
+    println!("folded sheet: relative L1 with fold edges {ea:.4}, without {eb:.4}");
+    assert!(ea < 0.03, "with folds: {ea}");
 }

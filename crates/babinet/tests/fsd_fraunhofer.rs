@@ -84,6 +84,7 @@ fn single_slit() {
         &tris,
         BruteSheet {
             tilt: 0.0,
+            tilt_pos: 0.0,
             rows,
             breaks: vec![],
         },
@@ -106,6 +107,7 @@ fn double_slit() {
         &tris,
         BruteSheet {
             tilt: 0.0,
+            tilt_pos: 0.0,
             rows,
             breaks: vec![],
         },
@@ -128,6 +130,7 @@ fn tessellation_refinement_converges() {
     let holes = [(-12.0, -4.0), (4.0, 12.0)];
     let brute = BruteSheet {
         tilt: 0.0,
+        tilt_pos: 0.0,
         rows: move |_t| minus(-1e9, 1e9, &holes),
         breaks: vec![],
     };
@@ -172,6 +175,7 @@ fn square_hole() {
         &tris,
         BruteSheet {
             tilt: 0.0,
+            tilt_pos: 0.0,
             rows,
             breaks: vec![-10.0, 10.0],
         },
@@ -216,6 +220,7 @@ fn triangle_hole() {
         &tris,
         BruteSheet {
             tilt: 0.0,
+            tilt_pos: 0.0,
             rows,
             breaks,
         },
@@ -248,6 +253,7 @@ fn ring() {
         &tris,
         BruteSheet {
             tilt: 0.0,
+            tilt_pos: 0.0,
             rows,
             breaks,
         },
@@ -276,6 +282,7 @@ fn polygonal_circle_keeps_its_pattern() {
         &tris,
         BruteSheet {
             tilt: 0.0,
+            tilt_pos: 0.0,
             rows,
             breaks,
         },

@@ -157,10 +157,12 @@ pub fn graded_nodes(a: f64, b: f64, out: &mut Vec<(f64, f64)>) {
     }
 }
 
-/// A planar sheet for the brute-force integral, in its own coordinates (s, t): screen position
-/// q = (s cos β, t), depth z = s sin β (tilt β about ŷ through O).
+/// A sheet for the brute-force integral, in its own coordinates (s, t): screen position
+/// q = (s cos β, t), depth z = s sin β, tilted by β about ŷ through O, with β = `tilt` for s < 0
+/// and `tilt_pos` for s ≥ 0 (a fold along t when they differ).
 pub struct BruteSheet<F: Fn(f64) -> Vec<(f64, f64)>> {
     pub tilt: f64,
+    pub tilt_pos: f64,
     /// Obstacle s-intervals of the row t, clipped by the caller to the quadrature domain.
     pub rows: F,
     /// Rows t where the intervals change non-smoothly (tangents of circles, corners): the
@@ -172,7 +174,7 @@ impl<F: Fn(f64) -> Vec<(f64, f64)>> BruteSheet<F> {
     /// ψ̄(ξ) = (k/2π) ∫_Ā φ(q) e^{ikz(1−cosθ)} e^{−ikξ·q} d²q by tensor Gauss–Legendre.
     pub fn fields(&self, xis: &[DVec2]) -> Vec<Complex> {
         let k = 2.0 * PI / LAMBDA;
-        let (cb, sb) = (self.tilt.cos(), self.tilt.sin());
+        let side = |s: f64| if s < 0.0 { self.tilt } else { self.tilt_pos };
         let mut tn = Vec::new();
         let mut cuts: Vec<f64> = self
             .breaks
@@ -192,13 +194,20 @@ impl<F: Fn(f64) -> Vec<(f64, f64)>> BruteSheet<F> {
             .collect();
         let mut acc = vec![Complex::ZERO; xis.len()];
         let mut sn = Vec::new();
-        let s_half = QUAD_HALF / cb;
+        let (s_lo, s_hi) = (
+            -QUAD_HALF / self.tilt.cos(),
+            QUAD_HALF / self.tilt_pos.cos(),
+        );
         for &(t, wt) in &tn {
             sn.clear();
             for (a, b) in (self.rows)(t) {
-                nodes(a.max(-s_half), b.min(s_half), &mut sn);
+                let (a, b) = (a.max(s_lo), b.min(s_hi));
+                // Split at the fold s = 0.
+                nodes(a, b.min(0.0), &mut sn);
+                nodes(a.max(0.0), b, &mut sn);
             }
             for &(s, ws) in &sn {
+                let (sb, cb) = side(s).sin_cos();
                 let q = DVec2::new(s * cb, t);
                 let z = s * sb;
                 let amp = (-q.length_squared() / (2.0 * SIGMA * SIGMA)).exp() * wt * ws * cb;

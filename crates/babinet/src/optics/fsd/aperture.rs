@@ -4,10 +4,12 @@
 //! onto the virtual screen; weld vertices by position; boundary edges are the edges of exactly
 //! one front-facing triangle; tessellate them to at most `max_edge_length`; a_j, b_j from the
 //! Gaussian beam at the sub-vertices (Eq. 20, 24, depth phase per direction, see
-//! [`DiffractingEdge::field`]); m̂ points away from the edge's own triangle, which makes it
-//! independent of winding and right for open and closed meshes alike. The obstacle power P_Ā
-//! (Eq. 31) and ψ̄(0) (Eq. 34) are accumulated over the front-facing triangles, subdivided so the
-//! piecewise-linear beam is accurate (FSD supplemental Fig. 3: edges ≤ σ).
+//! [`DiffractingEdge::field`]); interior edges between front-facing triangles of different
+//! slope become fold pairs (the depth phase is integrated per triangle); m̂ points away from
+//! the edge's own triangle, which makes it independent of winding and right for open and closed
+//! meshes alike. The obstacle power P_Ā (Eq. 31) and ψ̄(0) (Eq. 34) are accumulated over the
+//! front-facing triangles, subdivided so the piecewise-linear beam is accurate (FSD
+//! supplemental Fig. 3: edges ≤ σ).
 
 use super::edge_field::DiffractingEdge;
 use super::screen::ScreenFrame;
@@ -32,6 +34,9 @@ const POWER_CUTOFF_SIGMAS: f64 = 5.0;
 /// underestimates ∫|φ|² of the Gaussian by ~3 % (measured: square of side 3.2σ). P_Ā normalises
 /// the BSDF, so triangles are subdivided to σ/4 for it (PL error ∝ h²: ~0.2 %).
 const POWER_SUBDIVISION: f64 = 4.0;
+/// Interior edges whose two triangles' depth slopes differ by more than this are folds (kept
+/// as edge pairs, see [`DiffractingEdge::fold`]); coplanar neighbours cancel exactly.
+const FOLD_SLOPE_TOLERANCE: f64 = 1e-9;
 /// Triangles whose projected doubled area is below this fraction of |e₁||e₂| are edge-on.
 const EDGE_ON_SINE: f64 = 1e-9;
 
@@ -189,6 +194,7 @@ fn push_boundary_edge(
     t: &ScreenTriangle,
     i: usize,
     gradient: DVec2,
+    fold: bool,
     edges: &mut Vec<DiffractingEdge>,
 ) {
     let (ia, ib, ic) = (i, (i + 1) % 3, (i + 2) % 3);
@@ -224,6 +230,7 @@ fn push_boundary_edge(
             amp_b,
             depth_mid: t.z[ia] + dz * (s as f64 + 0.5),
             depth_gradient: gradient,
+            fold,
         });
     }
 }
@@ -246,33 +253,45 @@ impl Aperture {
                 front.push((st, ids));
             }
         }
-        // Edge → (uses, triangle, local edge index).
-        let mut uses: HashMap<(u32, u32), (u32, usize, usize)> =
-            HashMap::with_capacity(3 * front.len());
+        // Edge → (uses, first (triangle, local edge), second (triangle, local edge)).
+        type Use = (u32, (usize, usize), (usize, usize));
+        let mut uses: HashMap<(u32, u32), Use> = HashMap::with_capacity(3 * front.len());
         for (ti, (_, ids)) in front.iter().enumerate() {
             for i in 0..3 {
                 let (a, b) = (ids[i], ids[(i + 1) % 3]);
                 let key = (a.min(b), a.max(b));
                 uses.entry(key)
-                    .and_modify(|u| u.0 += 1)
-                    .or_insert((1, ti, i));
+                    .and_modify(|u| {
+                        u.0 += 1;
+                        u.2 = (ti, i);
+                    })
+                    .or_insert((1, (ti, i), (usize::MAX, 0)));
             }
         }
-        let mut boundary: Vec<(usize, usize)> = uses
-            .values()
-            .filter(|u| u.0 == 1)
-            .map(|u| (u.1, u.2))
-            .collect();
+        let gradients: Vec<DVec2> = front.iter().map(|(t, _)| depth_gradient(t)).collect();
+        let mut boundary: Vec<(usize, usize)> = Vec::new();
+        let mut folds: Vec<(usize, usize)> = Vec::new();
+        for u in uses.values() {
+            match u.0 {
+                1 => boundary.push(u.1),
+                2 if gradients[u.1 .0].distance(gradients[u.2 .0]) > FOLD_SLOPE_TOLERANCE => {
+                    folds.push(u.1);
+                    folds.push(u.2);
+                }
+                _ => {}
+            }
+        }
         boundary.sort_unstable(); // deterministic edge order, whatever the hash order
+        folds.sort_unstable();
         let mut edges = Vec::new();
-        let mut gradients: Vec<Option<DVec2>> = vec![None; front.len()];
         for (ti, i) in boundary {
-            let t = &front[ti].0;
-            let g = *gradients[ti].get_or_insert_with(|| depth_gradient(t));
-            push_boundary_edge(&params, t, i, g, &mut edges);
+            push_boundary_edge(&params, &front[ti].0, i, gradients[ti], false, &mut edges);
         }
         if edges.is_empty() {
             return None;
+        }
+        for (ti, i) in folds {
+            push_boundary_edge(&params, &front[ti].0, i, gradients[ti], true, &mut edges);
         }
         let (mut power, mut integral) = (0.0, 0.0);
         for (t, _) in &front {
@@ -288,9 +307,13 @@ impl Aperture {
         })
     }
 
-    /// Longest diffracting (sub-)edge, e_max of FSD Eq. 35.
+    /// Longest diffracting (sub-)edge, e_max of FSD Eq. 35 (folds excluded).
     pub fn max_edge_length(&self) -> f64 {
-        self.edges.iter().map(|e| e.length()).fold(0.0, f64::max)
+        self.edges
+            .iter()
+            .filter(|e| !e.fold)
+            .map(|e| e.length())
+            .fold(0.0, f64::max)
     }
 
     /// ψ̄(ξ) = Σ_j ψ̄_j(ξ) (FSD Eq. 22–23, R = 1) for direction sines |ξ| < 1, with the

@@ -99,6 +99,11 @@ pub struct DiffractingEdge {
     pub depth_mid: f64,
     /// ∇z of the (planar) triangle the edge belongs to, on the screen: z(q) = z(v) + g·(q − v).
     pub depth_gradient: DVec2,
+    /// A fold: one side of an interior edge between front-facing triangles of different slope
+    /// (its partner, with the other triangle's slope and normal, is in the same aperture). The
+    /// pair cancels in the forward direction and restores the exact per-triangle depth phase
+    /// elsewhere (docs/fsd.md §3).
+    pub fold: bool,
 }
 
 impl DiffractingEdge {
@@ -187,6 +192,7 @@ mod tests {
             amp_b: 0.35,
             depth_mid: 2.0,
             depth_gradient: DVec2::new(0.4, -0.1),
+            fold: false,
         }
     }
 

@@ -117,6 +117,10 @@ impl FsdLobe {
         let mut lobe_weights = Vec::with_capacity(2 * aperture.edges.len());
         let mut edge_power_sum = 0.0;
         for (j, e) in aperture.edges.iter().enumerate() {
+            if e.fold {
+                // Fold pairs cancel near the axis; the defensive components cover them.
+                continue;
+            }
             let horizon = k * e.length();
             assert!(
                 horizon <= TABLE_RHO_MAX,
