@@ -142,6 +142,7 @@ fn tessellation_refinement_converges() {
     for div in [1.0, 2.0, 4.0] {
         let mut p = params();
         p.max_edge_length = SIGMA / div;
+        p.pl_tolerance = 0.0; // uniform tessellation: the paper's rule and its refinements
         let l = lobe(&sheet(&tris, flat), p);
         let e: f64 = off
             .iter()

@@ -25,6 +25,12 @@ pub const DEFAULT_BEAM_SIGMA_WAVELENGTHS: f64 = 25.0;
 pub const DEFAULT_SEARCH_RADIUS_SIGMAS: f64 = 3.0;
 /// Weld tolerance in wavelengths: far below any diffraction scale, far above f64 rounding.
 pub const DEFAULT_WELD_TOLERANCE_WAVELENGTHS: f64 = 1e-3;
+/// Default bound on the piecewise-linear beam's error along edges (absolute amplitude). Edges
+/// ≤ σ (the paper's rule) err by up to σ²/8·φ''(0) = 1/8 = 12 % where they cross the beam
+/// centre — 6.5 % L1 on a rotated cube (tests/fsd_thick.rs); 5·10⁻³ bisects there to ≈ 0.2σ.
+pub const DEFAULT_PL_TOLERANCE: f64 = 5e-3;
+/// Bisection depth cap of the adaptive tessellation (2¹⁰ pieces per uniform piece).
+const MAX_BISECTIONS: u32 = 10;
 /// Sub-edges whose beam amplitude is below this at both ends are dropped (intensity < 10⁻¹²
 /// of the beam's peak: invisible next to any edge within the beam).
 pub const AMPLITUDE_CUTOFF: f64 = 1e-6;
@@ -49,6 +55,9 @@ pub struct ApertureParams {
     /// Tessellation bound on boundary edges and on triangles for Eq. 31 (FSD §4.2: ≤ σ).
     pub max_edge_length: f64,
     pub weld_tolerance: f64,
+    /// Edges are bisected until the piecewise-linear beam along them errs by at most this
+    /// (absolute, φ(0) = 1); 0 disables it (uniform tessellation to `max_edge_length` only).
+    pub pl_tolerance: f64,
 }
 
 impl ApertureParams {
@@ -60,6 +69,7 @@ impl ApertureParams {
             beam_sigma,
             max_edge_length: beam_sigma,
             weld_tolerance: DEFAULT_WELD_TOLERANCE_WAVELENGTHS * wavelength,
+            pl_tolerance: DEFAULT_PL_TOLERANCE,
         }
     }
 
@@ -92,7 +102,12 @@ pub struct CandidateTriangle {
 pub struct Aperture {
     pub frame: ScreenFrame,
     pub params: ApertureParams,
+    /// The diffracting edges for evaluation (adaptively tessellated, with fold pairs).
     pub edges: Vec<DiffractingEdge>,
+    /// The boundary tessellated uniformly to ≤ `max_edge_length` (no bisection, no folds): the
+    /// sampling mixture's edges. Pieces of ~σ match the beam-limited width of a long edge's
+    /// pattern; the short bisected pieces would spread the proposal (their lobes are wider).
+    pub proposal_edges: Vec<DiffractingEdge>,
     /// P_Ā, the beam power intercepted by the obstacle (FSD Eq. 31).
     pub obstacle_power: f64,
     /// ψ̄(0) with R = 1 (FSD Eq. 34); real because the depth phase is 1 at ξ = 0.
@@ -196,6 +211,7 @@ fn push_boundary_edge(
     gradient: DVec2,
     fold: bool,
     edges: &mut Vec<DiffractingEdge>,
+    proposal: &mut Vec<DiffractingEdge>,
 ) {
     let (ia, ib, ic) = (i, (i + 1) % 3, (i + 2) % 3);
     let (qa, qb) = (t.q[ia], t.q[ib]);
@@ -213,25 +229,54 @@ fn push_boundary_edge(
         .max_edge_length
         .min(TABLE_RHO_MAX / params.wavenumber());
     let n = (len / max_len).ceil().max(1.0) as usize;
-    let step = e / n as f64;
-    let dz = (t.z[ib] - t.z[ia]) / n as f64;
-    for s in 0..n {
-        let a = qa + step * s as f64;
-        let b = a + step;
-        let (amp_a, amp_b) = (params.beam(a), params.beam(b));
-        if amp_a.max(amp_b) < AMPLITUDE_CUTOFF {
-            continue;
-        }
-        edges.push(DiffractingEdge {
+    let dir = e / len;
+    let sigma2 = params.beam_sigma * params.beam_sigma;
+    // |∂²φ/∂t²| along the edge: φ(q)·|(ê·q)² − σ²|/σ⁴.
+    let curvature =
+        |q: DVec2| params.beam(q) * ((dir.dot(q)).powi(2) - sigma2).abs() / (sigma2 * sigma2);
+    // Uniform pieces ≤ max_len, then bisection until the PL interpolation error of the beam,
+    // h²/8·max|φ''| (sampled at the ends and the middle), is below `pl_tolerance`.
+    let piece = |t0: f64, t1: f64| {
+        let (a, b) = (qa + e * t0, qa + e * t1);
+        DiffractingEdge {
             mid: (a + b) * 0.5,
-            edge: step,
+            edge: b - a,
             normal,
-            amp_a,
-            amp_b,
-            depth_mid: t.z[ia] + dz * (s as f64 + 0.5),
+            amp_a: params.beam(a),
+            amp_b: params.beam(b),
+            depth_mid: t.z[ia] + (t.z[ib] - t.z[ia]) * 0.5 * (t0 + t1),
             depth_gradient: gradient,
             fold,
-        });
+        }
+    };
+    if !fold {
+        for s in 0..n {
+            let p = piece(s as f64 / n as f64, (s + 1) as f64 / n as f64);
+            if p.amp_a.max(p.amp_b) >= AMPLITUDE_CUTOFF {
+                proposal.push(p);
+            }
+        }
+    }
+    let mut stack: Vec<(f64, f64, u32)> = (0..n)
+        .rev()
+        .map(|s| (s as f64 / n as f64, (s + 1) as f64 / n as f64, 0))
+        .collect();
+    while let Some((t0, t1, depth)) = stack.pop() {
+        let (a, b) = (qa + e * t0, qa + e * t1);
+        let h = (t1 - t0) * len;
+        if params.pl_tolerance > 0.0 && depth < MAX_BISECTIONS {
+            let c = curvature(a).max(curvature(b)).max(curvature((a + b) * 0.5));
+            if h * h / 8.0 * c > params.pl_tolerance {
+                let tm = 0.5 * (t0 + t1);
+                stack.push((tm, t1, depth + 1));
+                stack.push((t0, tm, depth + 1));
+                continue;
+            }
+        }
+        let p = piece(t0, t1);
+        if p.amp_a.max(p.amp_b) >= AMPLITUDE_CUTOFF {
+            edges.push(p);
+        }
     }
 }
 
@@ -283,15 +328,33 @@ impl Aperture {
         }
         boundary.sort_unstable(); // deterministic edge order, whatever the hash order
         folds.sort_unstable();
-        let mut edges = Vec::new();
+        let (mut edges, mut proposal_edges) = (Vec::new(), Vec::new());
         for (ti, i) in boundary {
-            push_boundary_edge(&params, &front[ti].0, i, gradients[ti], false, &mut edges);
+            let t = &front[ti].0;
+            push_boundary_edge(
+                &params,
+                t,
+                i,
+                gradients[ti],
+                false,
+                &mut edges,
+                &mut proposal_edges,
+            );
         }
         if edges.is_empty() {
             return None;
         }
         for (ti, i) in folds {
-            push_boundary_edge(&params, &front[ti].0, i, gradients[ti], true, &mut edges);
+            let t = &front[ti].0;
+            push_boundary_edge(
+                &params,
+                t,
+                i,
+                gradients[ti],
+                true,
+                &mut edges,
+                &mut proposal_edges,
+            );
         }
         let (mut power, mut integral) = (0.0, 0.0);
         for (t, _) in &front {
@@ -302,6 +365,7 @@ impl Aperture {
             frame,
             params,
             edges,
+            proposal_edges,
             obstacle_power: power,
             field_at_zero: k / (2.0 * PI) * integral,
         })
@@ -388,7 +452,8 @@ mod tests {
     /// m̂ pointing outward; P_Ā equals ∫|φ|² over the square to PL accuracy.
     #[test]
     fn square_sheet_boundary_normals_and_power() {
-        let params = ApertureParams::new(1.0);
+        let mut params = ApertureParams::new(1.0);
+        params.pl_tolerance = 0.0; // uniform tessellation only, for the count below
         let h = 40.0; // half side, 1.6 σ
         let c = [
             DVec3::new(-h, -h, 0.0),

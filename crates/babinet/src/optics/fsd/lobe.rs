@@ -112,15 +112,13 @@ impl FsdLobe {
         let k = aperture.params.wavenumber();
         let t = tables();
         let (j1, j2) = (t.linear.total(), t.mean.total());
-        let mut components = Vec::with_capacity(2 * aperture.edges.len());
+        let mut components = Vec::with_capacity(2 * aperture.proposal_edges.len());
         let mut weights = vec![DEFENSIVE_UNIFORM, DEFENSIVE_LOG_RADIAL];
-        let mut lobe_weights = Vec::with_capacity(2 * aperture.edges.len());
+        let mut lobe_weights = Vec::with_capacity(2 * aperture.proposal_edges.len());
         let mut edge_power_sum = 0.0;
-        for (j, e) in aperture.edges.iter().enumerate() {
-            if e.fold {
-                // Fold pairs cancel near the axis; the defensive components cover them.
-                continue;
-            }
+        // The proposal uses the uniformly tessellated boundary (no folds: fold pairs cancel near
+        // the axis and the defensive components cover them).
+        for (j, e) in aperture.proposal_edges.iter().enumerate() {
             let horizon = k * e.length();
             assert!(
                 horizon <= TABLE_RHO_MAX,
@@ -242,7 +240,7 @@ impl FsdLobe {
         if r >= r_min {
             p += self.selection.pmf(1) / (2.0 * PI * r * r * (1.0 / r_min).ln());
         }
-        let edges = &self.aperture.edges;
+        let edges = &self.aperture.proposal_edges;
         for (c, comp) in self.components.iter().enumerate() {
             let e: &DiffractingEdge = &edges[comp.edge as usize];
             let s = self.k * e.length();
@@ -303,7 +301,7 @@ impl FsdLobe {
             }
             _ => {
                 let comp = self.components[c - 2];
-                let e = &self.aperture.edges[comp.edge as usize];
+                let e = &self.aperture.proposal_edges[comp.edge as usize];
                 let s = self.k * e.length();
                 let zeta = table(comp.lobe).sample(s, u);
                 // ζ = k (ξ·e, e ξ·m̂) ⇒ ξ = (ζ_x ê + ζ_y m̂)/(k e).
