@@ -211,7 +211,7 @@ fn weights_estimate_the_diffracted_albedo() {
         ("64-gon", polygon_hole()),
         ("tilted", tilted_slit()),
     ] {
-        let quad = disc_integral(|x| l.normalised_intensity(x), 600, 1024);
+        let quad = disc_integral(|x| l.normalised_intensity(x), 400, 1024);
         let n = 20_000u64;
         let (mut sum, mut sum2) = (0.0, 0.0);
         for i in 0..n {

@@ -38,8 +38,9 @@ pub const AMPLITUDE_CUTOFF: f64 = 1e-6;
 const POWER_CUTOFF_SIGMAS: f64 = 5.0;
 /// Eq. 31 is exact for the piecewise-linear beam φ_PL, but φ_PL on triangles with edges ≤ σ
 /// underestimates ∫|φ|² of the Gaussian by ~3 % (measured: square of side 3.2σ). P_Ā normalises
-/// the BSDF, so triangles are subdivided to σ/4 for it (PL error ∝ h²: ~0.2 %).
-const POWER_SUBDIVISION: f64 = 4.0;
+/// the BSDF, so triangles are bisected until the PL error bound h²/8·max|∇²φ| is below this
+/// (absolute amplitude; 0.19 % of P_Ā on that square), which refines only near the beam centre.
+const POWER_PL_TOLERANCE: f64 = 4e-3;
 /// Interior edges whose two triangles' depth slopes differ by more than this are folds (kept
 /// as edge pairs, see [`DiffractingEdge::fold`]); coplanar neighbours cancel exactly.
 const FOLD_SLOPE_TOLERANCE: f64 = 1e-9;
@@ -170,29 +171,33 @@ fn distance_to_origin(q: &[DVec2; 3]) -> f64 {
 }
 
 /// Adds ∫_T |φ_PL|² (Eq. 31, Σ_{j≤l}: |S|/12·(Σφ_j² + (Σφ_j)²)) and ∫_T φ_PL (Eq. 34: |S|/3·Σφ_j)
-/// over the triangle, subdivided 1→4 until its edges are ≤ max_edge_length/4 near the beam.
+/// over the triangle, bisected until the PL beam is accurate (POWER_PL_TOLERANCE).
 fn accumulate_power(params: &ApertureParams, q: [DVec2; 3], power: &mut f64, integral: &mut f64) {
     let cutoff = POWER_CUTOFF_SIGMAS * params.beam_sigma;
-    if distance_to_origin(&q) > cutoff {
+    let d = distance_to_origin(&q);
+    if d > cutoff {
         return;
     }
-    let longest = (0..3)
-        .map(|i| q[i].distance(q[(i + 1) % 3]))
-        .fold(0.0, f64::max);
-    if longest > params.max_edge_length / POWER_SUBDIVISION {
-        let m = [
-            (q[0] + q[1]) * 0.5,
-            (q[1] + q[2]) * 0.5,
-            (q[2] + q[0]) * 0.5,
-        ];
-        for sub in [
-            [q[0], m[0], m[2]],
-            [m[0], q[1], m[1]],
-            [m[2], m[1], q[2]],
-            m,
-        ] {
-            accumulate_power(params, sub, power, integral);
-        }
+    // Longest-edge bisection (1 → 2): skinny triangles (strips reaching far out) need
+    // O(length/h) pieces instead of the O((length/h)²) of a 1 → 4 split.
+    let lens = [
+        q[0].distance(q[1]),
+        q[1].distance(q[2]),
+        q[2].distance(q[0]),
+    ];
+    let i = (0..3)
+        .max_by(|&a, &b| lens[a].total_cmp(&lens[b]))
+        .unwrap_or(0);
+    // |∂²φ| ≤ φ(d)·(r_max²/σ⁴ + 1/σ²) over the triangle (d: nearest, r_max: farthest point).
+    let s2 = params.beam_sigma * params.beam_sigma;
+    let r_max = q.iter().map(|p| p.length()).fold(0.0, f64::max);
+    let curvature = (-d * d / (2.0 * s2)).exp() * (r_max * r_max / (s2 * s2) + 1.0 / s2);
+    let h = lens[i];
+    if h > params.max_edge_length || h * h / 8.0 * curvature > POWER_PL_TOLERANCE {
+        let (a, b, c) = (q[i], q[(i + 1) % 3], q[(i + 2) % 3]);
+        let m = (a + b) * 0.5;
+        accumulate_power(params, [a, m, c], power, integral);
+        accumulate_power(params, [m, b, c], power, integral);
         return;
     }
     let area = 0.5 * (q[1] - q[0]).perp_dot(q[2] - q[0]).abs();
@@ -479,7 +484,7 @@ mod tests {
             let erf = 0.976_348_383_344_644;
             let exact = PI * 625.0 * erf * erf;
             assert!(
-                (ap.obstacle_power / exact - 1.0).abs() < 3e-3,
+                (ap.obstacle_power / exact - 1.0).abs() < 2e-3,
                 "{} vs {exact}",
                 ap.obstacle_power
             );
