@@ -292,6 +292,14 @@ impl Aperture {
         params: ApertureParams,
         triangles: &[CandidateTriangle],
     ) -> Option<Aperture> {
+        assert!(
+            params.wavelength > 0.0
+                && params.beam_sigma > 0.0
+                && params.max_edge_length > 0.0
+                && params.weld_tolerance > 0.0
+                && params.pl_tolerance >= 0.0,
+            "invalid FSD aperture parameters {params:?}"
+        );
         let mut welder = Welder::new(params.weld_tolerance);
         let mut front: Vec<(ScreenTriangle, [u32; 3])> = Vec::with_capacity(triangles.len());
         for t in triangles {
@@ -374,6 +382,11 @@ impl Aperture {
             obstacle_power: power,
             field_at_zero: k / (2.0 * PI) * integral,
         })
+    }
+
+    /// Number of diffracting boundary (sub-)edges, fold sides excluded.
+    pub fn diffracting_edge_count(&self) -> usize {
+        self.edges.iter().filter(|e| !e.fold).count()
     }
 
     /// Longest diffracting (sub-)edge, e_max of FSD Eq. 35 (folds excluded).

@@ -367,3 +367,64 @@ impl FsdLobe {
         one_minus_cos_from_sin2(xi.length_squared())
     }
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::optics::fsd::{Aperture, ApertureParams, CandidateTriangle, ScreenFrame};
+
+    /// A screen with a 10λ slit 5λ from the hit (sheet to ±200λ).
+    fn slit() -> FsdLobe {
+        let m = 200.0;
+        let quad = |x0: f64, x1: f64| {
+            let c = [
+                DVec3::new(x0, -m, 0.0),
+                DVec3::new(x1, -m, 0.0),
+                DVec3::new(x1, m, 0.0),
+                DVec3::new(x0, m, 0.0),
+            ];
+            [[c[0], c[1], c[2]], [c[0], c[2], c[3]]].map(|v| CandidateTriangle {
+                vertices: v,
+                two_sided: true,
+            })
+        };
+        let tris: Vec<_> = quad(-m, 5.0).into_iter().chain(quad(15.0, m)).collect();
+        let frame = ScreenFrame::new(DVec3::ZERO, DVec3::Z, DVec3::Y);
+        FsdLobe::new(Aperture::build(frame, ApertureParams::new(1.0), &tris).unwrap())
+    }
+
+    #[test]
+    fn finite_near_the_axis_and_zero_behind_the_screen() {
+        let l = slit();
+        let mut prev = f64::INFINITY;
+        for i in 2..12 {
+            let xi = DVec2::new(10f64.powi(-i), 0.0);
+            let w = l.clamped_intensity(xi);
+            assert!(w.is_finite() && w >= 0.0);
+            // Inside the beam's central lobe the removal drives ŵ down with |ξ|.
+            assert!(w <= prev * 1.0001, "ŵ({xi:?}) = {w} after {prev}");
+            prev = w;
+        }
+        assert_eq!(l.clamped_intensity(DVec2::ZERO), 0.0);
+        assert_eq!(l.eval(-DVec3::Z), 0.0);
+        assert_eq!(l.pdf(-DVec3::Z), 0.0);
+        assert_eq!(l.clamped_intensity(DVec2::new(0.8, 0.7)), 0.0, "evanescent");
+        assert!(l.pdf_sines(DVec2::new(0.3, 0.1)) > 0.0);
+        assert_eq!(
+            l.aperture().diffracting_edge_count(),
+            l.aperture().edges.len()
+        );
+    }
+
+    #[test]
+    fn grid_layout_rows_along_y() {
+        let l = slit();
+        let n = 8;
+        let g = l.intensity_grid(0.2, n);
+        assert_eq!(g.len(), n * n);
+        let h = 0.4 / n as f64;
+        let (ix, iy) = (6, 3);
+        let xi = DVec2::new(-0.2 + (ix as f64 + 0.5) * h, -0.2 + (iy as f64 + 0.5) * h);
+        assert_eq!(g[iy * n + ix], l.normalised_intensity(xi));
+    }
+}
