@@ -556,6 +556,25 @@ mod tests {
         assert!(has_diffracting_edge(&frame(), &params, &tris));
     }
 
+    /// Same input ⇒ bitwise-identical aperture (the edge order does not follow hash order).
+    #[test]
+    fn construction_is_deterministic() {
+        let params = ApertureParams::new(1.0);
+        let c = [
+            DVec3::new(-30.0, -20.0, 1.0),
+            DVec3::new(-30.0, 20.0, 0.0),
+            DVec3::new(30.0, 25.0, 3.0),
+            DVec3::new(35.0, -20.0, 0.5),
+        ];
+        let tris: Vec<_> = quad(c, true).into_iter().collect();
+        let a = Aperture::build(frame(), params, &tris).unwrap();
+        for _ in 0..5 {
+            let b = Aperture::build(frame(), params, &tris).unwrap();
+            assert_eq!(a.edges, b.edges);
+            assert_eq!(a.obstacle_power.to_bits(), b.obstacle_power.to_bits());
+        }
+    }
+
     /// A tilted sheet: depths and the triangle's depth gradient are those of the plane.
     #[test]
     fn depth_gradient_of_tilted_sheet() {
