@@ -1,0 +1,595 @@
+//! Aperture construction (FSD Alg. 1) from a given list of candidate triangles around a hit.
+//!
+//! Steps: cull back-facing triangles (two-sided sheets are kept whichever way wound); project
+//! onto the virtual screen; weld vertices by position; boundary edges are the edges of exactly
+//! one front-facing triangle; tessellate them to at most `max_edge_length`; a_j, b_j from the
+//! Gaussian beam at the sub-vertices (Eq. 20, 24, depth phase per direction, see
+//! [`DiffractingEdge::field`]); interior edges between front-facing triangles of different
+//! slope become fold pairs (the depth phase is integrated per triangle); m̂ points away from
+//! the edge's own triangle, which makes it independent of winding and right for open and closed
+//! meshes alike. The obstacle power P_Ā (Eq. 31) and ψ̄(0) (Eq. 34) are accumulated over the
+//! front-facing triangles, subdivided so the piecewise-linear beam is accurate (FSD
+//! supplemental Fig. 3: edges ≤ σ).
+
+use super::edge_field::DiffractingEdge;
+use super::screen::ScreenFrame;
+use super::tables::TABLE_RHO_MAX;
+use super::weld::Welder;
+use glam::{DVec2, DVec3};
+use std::collections::HashMap;
+use std::f64::consts::PI;
+
+/// Beam σ in wavelengths (FSD §6: "σ = 25λ"; amplitude profile exp(−|q|²/2σ²), design.md).
+pub const DEFAULT_BEAM_SIGMA_WAVELENGTHS: f64 = 25.0;
+/// Search radius in beam σ (FSD §6: 3σ = 75λ).
+pub const DEFAULT_SEARCH_RADIUS_SIGMAS: f64 = 3.0;
+/// Weld tolerance in wavelengths: far below any diffraction scale, far above f64 rounding.
+pub const DEFAULT_WELD_TOLERANCE_WAVELENGTHS: f64 = 1e-3;
+/// Default bound on the piecewise-linear beam's error along edges (absolute amplitude). Edges
+/// ≤ σ (the paper's rule) err by up to σ²/8·φ''(0) = 1/8 = 12 % where they cross the beam
+/// centre — 6.5 % L1 on a rotated cube (tests/fsd_thick.rs); 5·10⁻³ bisects there to ≈ 0.2σ.
+pub const DEFAULT_PL_TOLERANCE: f64 = 5e-3;
+/// Bisection depth cap of the adaptive tessellation (2¹⁰ pieces per uniform piece).
+const MAX_BISECTIONS: u32 = 10;
+/// Sub-edges whose beam amplitude is below this at both ends are dropped (intensity < 10⁻¹²
+/// of the beam's peak: invisible next to any edge within the beam).
+pub const AMPLITUDE_CUTOFF: f64 = 1e-6;
+/// Triangles farther than this many σ from O carry |φ|² < e⁻²⁵ ≈ 10⁻¹¹ and are skipped in P_Ā.
+const POWER_CUTOFF_SIGMAS: f64 = 5.0;
+/// Eq. 31 is exact for the piecewise-linear beam φ_PL, but φ_PL on triangles with edges ≤ σ
+/// underestimates ∫|φ|² of the Gaussian by ~3 % (measured: square of side 3.2σ). P_Ā normalises
+/// the BSDF, so triangles are bisected until the PL error bound h²/8·max|∇²φ| is below this
+/// (absolute amplitude; 0.19 % of P_Ā on that square), which refines only near the beam centre.
+const POWER_PL_TOLERANCE: f64 = 4e-3;
+/// Interior edges whose two triangles' depth slopes differ by more than this are folds (kept
+/// as edge pairs, see [`DiffractingEdge::fold`]); coplanar neighbours cancel exactly.
+const FOLD_SLOPE_TOLERANCE: f64 = 1e-9;
+/// Triangles whose projected doubled area is below this fraction of |e₁||e₂| are edge-on.
+const EDGE_ON_SINE: f64 = 1e-9;
+
+/// Parameters of one FSD aperture (lengths in scene units).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct ApertureParams {
+    pub wavelength: f64,
+    /// Amplitude standard deviation σ of the Gaussian beam on the screen.
+    pub beam_sigma: f64,
+    /// Tessellation bound on boundary edges and on triangles for Eq. 31 (FSD §4.2: ≤ σ).
+    pub max_edge_length: f64,
+    pub weld_tolerance: f64,
+    /// Edges are bisected until the piecewise-linear beam along them errs by at most this
+    /// (absolute, φ(0) = 1); 0 disables it (uniform tessellation to `max_edge_length` only).
+    pub pl_tolerance: f64,
+}
+
+impl ApertureParams {
+    /// The paper's defaults for `wavelength`: σ = 25λ, edges ≤ σ.
+    pub fn new(wavelength: f64) -> Self {
+        let beam_sigma = DEFAULT_BEAM_SIGMA_WAVELENGTHS * wavelength;
+        ApertureParams {
+            wavelength,
+            beam_sigma,
+            max_edge_length: beam_sigma,
+            weld_tolerance: DEFAULT_WELD_TOLERANCE_WAVELENGTHS * wavelength,
+            pl_tolerance: DEFAULT_PL_TOLERANCE,
+        }
+    }
+
+    pub fn wavenumber(&self) -> f64 {
+        2.0 * PI / self.wavelength
+    }
+
+    /// Default search radius 3σ for the ball query.
+    pub fn search_radius(&self) -> f64 {
+        DEFAULT_SEARCH_RADIUS_SIGMAS * self.beam_sigma
+    }
+
+    /// Beam amplitude φ(q) = exp(−|q|²/(2σ²)) on the screen.
+    #[inline]
+    pub fn beam(&self, q: DVec2) -> f64 {
+        (-q.length_squared() / (2.0 * self.beam_sigma * self.beam_sigma)).exp()
+    }
+}
+
+/// A world-space triangle near the hit. `two_sided` marks open sheets (no inside), which
+/// diffract whichever way they are wound; closed meshes cull back faces.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct CandidateTriangle {
+    pub vertices: [DVec3; 3],
+    pub two_sided: bool,
+}
+
+/// The constructed aperture: everything FSD evaluation and sampling need.
+#[derive(Debug, Clone)]
+pub struct Aperture {
+    pub frame: ScreenFrame,
+    pub params: ApertureParams,
+    /// The diffracting edges for evaluation (adaptively tessellated, with fold pairs).
+    pub edges: Vec<DiffractingEdge>,
+    /// The boundary tessellated uniformly to ≤ `max_edge_length` (no bisection, no folds): the
+    /// sampling mixture's edges. Pieces of ~σ match the beam-limited width of a long edge's
+    /// pattern; the short bisected pieces would spread the proposal (their lobes are wider).
+    pub proposal_edges: Vec<DiffractingEdge>,
+    /// P_Ā, the beam power intercepted by the obstacle (FSD Eq. 31).
+    pub obstacle_power: f64,
+    /// ψ̄(0) with R = 1 (FSD Eq. 34); real because the depth phase is 1 at ξ = 0.
+    pub field_at_zero: f64,
+}
+
+/// A front-facing triangle projected on the screen.
+#[derive(Debug, Clone, Copy)]
+pub(super) struct ScreenTriangle {
+    q: [DVec2; 3],
+    z: [f64; 3],
+}
+
+pub(super) fn project_front_facing(
+    frame: &ScreenFrame,
+    t: &CandidateTriangle,
+) -> Option<ScreenTriangle> {
+    let n = (t.vertices[1] - t.vertices[0]).cross(t.vertices[2] - t.vertices[0]);
+    let facing = n.dot(frame.z);
+    let scale = (t.vertices[1] - t.vertices[0]).length() * (t.vertices[2] - t.vertices[0]).length();
+    if facing.abs() <= EDGE_ON_SINE * scale || !facing.is_finite() {
+        return None;
+    }
+    // Front-facing: the geometric normal faces the incoming ray (n·ẑ < 0).
+    if facing > 0.0 && !t.two_sided {
+        return None;
+    }
+    let p: [(DVec2, f64); 3] = t.vertices.map(|v| frame.project(v));
+    Some(ScreenTriangle {
+        q: [p[0].0, p[1].0, p[2].0],
+        z: [p[0].1, p[1].1, p[2].1],
+    })
+}
+
+/// ∇z on the screen of the plane through the triangle's vertices.
+fn depth_gradient(t: &ScreenTriangle) -> DVec2 {
+    let d1 = t.q[1] - t.q[0];
+    let d2 = t.q[2] - t.q[0];
+    let det = d1.perp_dot(d2);
+    let (z1, z2) = (t.z[1] - t.z[0], t.z[2] - t.z[0]);
+    // Solve [d1ᵀ; d2ᵀ] g = (z1, z2) by Cramer's rule.
+    DVec2::new(z1 * d2.y - z2 * d1.y, d1.x * z2 - d2.x * z1) / det
+}
+
+/// Distance from the origin to a screen triangle (0 if it contains the origin).
+fn distance_to_origin(q: &[DVec2; 3]) -> f64 {
+    let s = (q[1] - q[0]).perp_dot(q[2] - q[0]).signum();
+    let inside = (0..3).all(|i| s * (q[(i + 1) % 3] - q[i]).perp_dot(-q[i]) >= 0.0);
+    if inside {
+        return 0.0;
+    }
+    (0..3)
+        .map(|i| {
+            let (a, b) = (q[i], q[(i + 1) % 3]);
+            let e = b - a;
+            let t = (-a.dot(e) / e.length_squared()).clamp(0.0, 1.0);
+            (a + t * e).length()
+        })
+        .fold(f64::INFINITY, f64::min)
+}
+
+/// Adds ∫_T |φ_PL|² (Eq. 31, Σ_{j≤l}: |S|/12·(Σφ_j² + (Σφ_j)²)) and ∫_T φ_PL (Eq. 34: |S|/3·Σφ_j)
+/// over the triangle, bisected until the PL beam is accurate (POWER_PL_TOLERANCE).
+fn accumulate_power(params: &ApertureParams, q: [DVec2; 3], power: &mut f64, integral: &mut f64) {
+    let cutoff = POWER_CUTOFF_SIGMAS * params.beam_sigma;
+    let d = distance_to_origin(&q);
+    if d > cutoff {
+        return;
+    }
+    // Longest-edge bisection (1 → 2): skinny triangles (strips reaching far out) need
+    // O(length/h) pieces instead of the O((length/h)²) of a 1 → 4 split.
+    let lens = [
+        q[0].distance(q[1]),
+        q[1].distance(q[2]),
+        q[2].distance(q[0]),
+    ];
+    let i = (0..3)
+        .max_by(|&a, &b| lens[a].total_cmp(&lens[b]))
+        .unwrap_or(0);
+    // |∂²φ| ≤ φ(d)·(r_max²/σ⁴ + 1/σ²) over the triangle (d: nearest, r_max: farthest point).
+    let s2 = params.beam_sigma * params.beam_sigma;
+    let r_max = q.iter().map(|p| p.length()).fold(0.0, f64::max);
+    let curvature = (-d * d / (2.0 * s2)).exp() * (r_max * r_max / (s2 * s2) + 1.0 / s2);
+    let h = lens[i];
+    if h > params.max_edge_length || h * h / 8.0 * curvature > POWER_PL_TOLERANCE {
+        let (a, b, c) = (q[i], q[(i + 1) % 3], q[(i + 2) % 3]);
+        let m = (a + b) * 0.5;
+        accumulate_power(params, [a, m, c], power, integral);
+        accumulate_power(params, [m, b, c], power, integral);
+        return;
+    }
+    let area = 0.5 * (q[1] - q[0]).perp_dot(q[2] - q[0]).abs();
+    let phi = q.map(|p| params.beam(p));
+    let sum = phi[0] + phi[1] + phi[2];
+    let sum_sq = phi[0] * phi[0] + phi[1] * phi[1] + phi[2] * phi[2];
+    *power += area / 12.0 * (sum_sq + sum * sum);
+    *integral += area / 3.0 * sum;
+}
+
+/// Appends the tessellated sub-edges of a boundary edge (qa→qb of triangle `t`, third vertex qc).
+fn push_boundary_edge(
+    params: &ApertureParams,
+    t: &ScreenTriangle,
+    i: usize,
+    gradient: DVec2,
+    fold: bool,
+    edges: &mut Vec<DiffractingEdge>,
+    proposal: &mut Vec<DiffractingEdge>,
+) {
+    let (ia, ib, ic) = (i, (i + 1) % 3, (i + 2) % 3);
+    let (qa, qb) = (t.q[ia], t.q[ib]);
+    let e = qb - qa;
+    let len = e.length();
+    if len == 0.0 {
+        return;
+    }
+    let mut normal = e.perp() / len;
+    if normal.dot(t.q[ic] - qa) > 0.0 {
+        normal = -normal; // out of the obstacle: away from the triangle's own interior.
+    }
+    // The sampling tables cover edges up to TABLE_RHO_MAX/k (318λ): never tessellate coarser.
+    let max_len = params
+        .max_edge_length
+        .min(TABLE_RHO_MAX / params.wavenumber());
+    let n = (len / max_len).ceil().max(1.0) as usize;
+    let dir = e / len;
+    let sigma2 = params.beam_sigma * params.beam_sigma;
+    // |∂²φ/∂t²| along the edge: φ(q)·|(ê·q)² − σ²|/σ⁴.
+    let curvature =
+        |q: DVec2| params.beam(q) * ((dir.dot(q)).powi(2) - sigma2).abs() / (sigma2 * sigma2);
+    // Uniform pieces ≤ max_len, then bisection until the PL interpolation error of the beam,
+    // h²/8·max|φ''| (sampled at the ends and the middle), is below `pl_tolerance`.
+    let piece = |t0: f64, t1: f64| {
+        let (a, b) = (qa + e * t0, qa + e * t1);
+        DiffractingEdge {
+            mid: (a + b) * 0.5,
+            edge: b - a,
+            normal,
+            amp_a: params.beam(a),
+            amp_b: params.beam(b),
+            depth_mid: t.z[ia] + (t.z[ib] - t.z[ia]) * 0.5 * (t0 + t1),
+            depth_gradient: gradient,
+            fold,
+        }
+    };
+    if !fold {
+        for s in 0..n {
+            let p = piece(s as f64 / n as f64, (s + 1) as f64 / n as f64);
+            if p.amp_a.max(p.amp_b) >= AMPLITUDE_CUTOFF {
+                proposal.push(p);
+            }
+        }
+    }
+    let mut stack: Vec<(f64, f64, u32)> = (0..n)
+        .rev()
+        .map(|s| (s as f64 / n as f64, (s + 1) as f64 / n as f64, 0))
+        .collect();
+    while let Some((t0, t1, depth)) = stack.pop() {
+        let (a, b) = (qa + e * t0, qa + e * t1);
+        let h = (t1 - t0) * len;
+        if params.pl_tolerance > 0.0 && depth < MAX_BISECTIONS {
+            let c = curvature(a).max(curvature(b)).max(curvature((a + b) * 0.5));
+            if h * h / 8.0 * c > params.pl_tolerance {
+                let tm = 0.5 * (t0 + t1);
+                stack.push((tm, t1, depth + 1));
+                stack.push((t0, tm, depth + 1));
+                continue;
+            }
+        }
+        let p = piece(t0, t1);
+        if p.amp_a.max(p.amp_b) >= AMPLITUDE_CUTOFF {
+            edges.push(p);
+        }
+    }
+}
+
+impl Aperture {
+    /// FSD Alg. 1 over the given candidates. Returns `None` when no diffracting edge is found.
+    pub fn build(
+        frame: ScreenFrame,
+        params: ApertureParams,
+        triangles: &[CandidateTriangle],
+    ) -> Option<Aperture> {
+        assert!(
+            params.wavelength > 0.0
+                && params.beam_sigma > 0.0
+                && params.max_edge_length > 0.0
+                && params.weld_tolerance > 0.0
+                && params.pl_tolerance >= 0.0,
+            "invalid FSD aperture parameters {params:?}"
+        );
+        let mut welder = Welder::new(params.weld_tolerance);
+        let mut front: Vec<(ScreenTriangle, [u32; 3])> = Vec::with_capacity(triangles.len());
+        for t in triangles {
+            if let Some(st) = project_front_facing(&frame, t) {
+                let ids = t.vertices.map(|v| welder.id(v));
+                if ids[0] == ids[1] || ids[1] == ids[2] || ids[2] == ids[0] {
+                    continue; // collapsed by welding: degenerate
+                }
+                front.push((st, ids));
+            }
+        }
+        // Edge → (uses, first (triangle, local edge), second (triangle, local edge)).
+        type Use = (u32, (usize, usize), (usize, usize));
+        let mut uses: HashMap<(u32, u32), Use> = HashMap::with_capacity(3 * front.len());
+        for (ti, (_, ids)) in front.iter().enumerate() {
+            for i in 0..3 {
+                let (a, b) = (ids[i], ids[(i + 1) % 3]);
+                let key = (a.min(b), a.max(b));
+                uses.entry(key)
+                    .and_modify(|u| {
+                        u.0 += 1;
+                        u.2 = (ti, i);
+                    })
+                    .or_insert((1, (ti, i), (usize::MAX, 0)));
+            }
+        }
+        let gradients: Vec<DVec2> = front.iter().map(|(t, _)| depth_gradient(t)).collect();
+        let mut boundary: Vec<(usize, usize)> = Vec::new();
+        let mut folds: Vec<(usize, usize)> = Vec::new();
+        for u in uses.values() {
+            match u.0 {
+                1 => boundary.push(u.1),
+                2 if gradients[u.1 .0].distance(gradients[u.2 .0]) > FOLD_SLOPE_TOLERANCE => {
+                    folds.push(u.1);
+                    folds.push(u.2);
+                }
+                _ => {}
+            }
+        }
+        boundary.sort_unstable(); // deterministic edge order, whatever the hash order
+        folds.sort_unstable();
+        let (mut edges, mut proposal_edges) = (Vec::new(), Vec::new());
+        for (ti, i) in boundary {
+            let t = &front[ti].0;
+            push_boundary_edge(
+                &params,
+                t,
+                i,
+                gradients[ti],
+                false,
+                &mut edges,
+                &mut proposal_edges,
+            );
+        }
+        if edges.is_empty() {
+            return None;
+        }
+        for (ti, i) in folds {
+            let t = &front[ti].0;
+            push_boundary_edge(
+                &params,
+                t,
+                i,
+                gradients[ti],
+                true,
+                &mut edges,
+                &mut proposal_edges,
+            );
+        }
+        let (mut power, mut integral) = (0.0, 0.0);
+        for (t, _) in &front {
+            accumulate_power(&params, t.q, &mut power, &mut integral);
+        }
+        let k = params.wavenumber();
+        Some(Aperture {
+            frame,
+            params,
+            edges,
+            proposal_edges,
+            obstacle_power: power,
+            field_at_zero: k / (2.0 * PI) * integral,
+        })
+    }
+
+    /// Number of diffracting boundary (sub-)edges, fold sides excluded.
+    pub fn diffracting_edge_count(&self) -> usize {
+        self.edges.iter().filter(|e| !e.fold).count()
+    }
+
+    /// Longest diffracting (sub-)edge, e_max of FSD Eq. 35 (folds excluded).
+    pub fn max_edge_length(&self) -> f64 {
+        self.edges
+            .iter()
+            .filter(|e| !e.fold)
+            .map(|e| e.length())
+            .fold(0.0, f64::max)
+    }
+
+    /// ψ̄(ξ) = Σ_j ψ̄_j(ξ) (FSD Eq. 22–23, R = 1) for direction sines |ξ| < 1, with the
+    /// beam-gradient correction faded in by `gradient_fade` ∈ [0, 1] (0: the paper's Eq. 23).
+    pub fn field(&self, xi: DVec2, gradient_fade: f64) -> super::Complex {
+        let k = self.params.wavenumber();
+        let omc = super::edge_field::one_minus_cos_from_sin2(xi.length_squared());
+        let gw = gradient_fade / (self.params.beam_sigma * self.params.beam_sigma);
+        let mut acc = super::Complex::ZERO;
+        for e in &self.edges {
+            acc += e.field(k, xi, omc, gw);
+        }
+        acc
+    }
+}
+
+/// Early exit (issue 3 §4): does any front-facing candidate have an edge shared with no other
+/// front-facing candidate? O(n²) in the candidates and free of heap allocation; exact-position
+/// matching within the weld tolerance, like [`Aperture::build`].
+pub fn has_diffracting_edge(
+    frame: &ScreenFrame,
+    params: &ApertureParams,
+    triangles: &[CandidateTriangle],
+) -> bool {
+    let t2 = params.weld_tolerance * params.weld_tolerance;
+    let same = |a: DVec3, b: DVec3| a.distance_squared(b) <= t2;
+    for (ti, t) in triangles.iter().enumerate() {
+        if project_front_facing(frame, t).is_none() {
+            continue;
+        }
+        'edges: for i in 0..3 {
+            let (a, b) = (t.vertices[i], t.vertices[(i + 1) % 3]);
+            for (si, s) in triangles.iter().enumerate() {
+                if si == ti || project_front_facing(frame, s).is_none() {
+                    continue;
+                }
+                for j in 0..3 {
+                    let (c, d) = (s.vertices[j], s.vertices[(j + 1) % 3]);
+                    if (same(a, c) && same(b, d)) || (same(a, d) && same(b, c)) {
+                        continue 'edges;
+                    }
+                }
+            }
+            return true;
+        }
+    }
+    false
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn quad(c: [DVec3; 4], two_sided: bool) -> [CandidateTriangle; 2] {
+        [
+            CandidateTriangle {
+                vertices: [c[0], c[1], c[2]],
+                two_sided,
+            },
+            CandidateTriangle {
+                vertices: [c[0], c[2], c[3]],
+                two_sided,
+            },
+        ]
+    }
+
+    fn frame() -> ScreenFrame {
+        ScreenFrame::new(DVec3::ZERO, DVec3::Z, DVec3::Y)
+    }
+
+    /// A square sheet in z = 0 centred on O: four boundary sides, each tessellated to ≤ σ, with
+    /// m̂ pointing outward; P_Ā equals ∫|φ|² over the square to PL accuracy.
+    #[test]
+    fn square_sheet_boundary_normals_and_power() {
+        let mut params = ApertureParams::new(1.0);
+        params.pl_tolerance = 0.0; // uniform tessellation only, for the count below
+        let h = 40.0; // half side, 1.6 σ
+        let c = [
+            DVec3::new(-h, -h, 0.0),
+            DVec3::new(-h, h, 0.0),
+            DVec3::new(h, h, 0.0),
+            DVec3::new(h, -h, 0.0),
+        ];
+        for wound in [false, true] {
+            let mut tris = quad(c, true);
+            if wound {
+                for t in &mut tris {
+                    t.vertices.swap(1, 2);
+                }
+            }
+            let ap = Aperture::build(frame(), params, &tris).unwrap();
+            assert_eq!(ap.edges.len(), 4 * 4); // 80/25 → 4 pieces a side
+            for e in &ap.edges {
+                assert!(e.length() <= params.max_edge_length + 1e-12);
+                assert!(e.normal.dot(e.mid) > 0.0, "outward normal");
+                assert!(e.depth_gradient.length() < 1e-12);
+            }
+            // ∫_{[−h,h]²} e^{−|q|²/σ²} = π σ² erf(h/σ)²; erf(1.6) = 0.976348...
+            let erf = 0.976_348_383_344_644;
+            let exact = PI * 625.0 * erf * erf;
+            assert!(
+                (ap.obstacle_power / exact - 1.0).abs() < 2e-3,
+                "{} vs {exact}",
+                ap.obstacle_power
+            );
+        }
+    }
+
+    #[test]
+    fn back_faces_of_closed_meshes_are_culled() {
+        let params = ApertureParams::new(1.0);
+        let c = [
+            DVec3::new(-5.0, -5.0, 0.0),
+            DVec3::new(5.0, -5.0, 0.0),
+            DVec3::new(5.0, 5.0, 0.0),
+            DVec3::new(-5.0, 5.0, 0.0),
+        ];
+        // Counter-clockwise seen from +z: normal +z, facing along the ray → back-facing.
+        let back = quad(c, false);
+        assert!(Aperture::build(frame(), params, &back).is_none());
+        assert!(!has_diffracting_edge(&frame(), &params, &back));
+        assert!(has_diffracting_edge(&frame(), &params, &quad(c, true)));
+    }
+
+    /// Two meshes sharing an edge through duplicated (welded) vertices: the shared edge is interior.
+    #[test]
+    fn welded_duplicates_and_neighbouring_meshes_share_edges() {
+        let params = ApertureParams::new(1.0);
+        let eps = 1e-5;
+        let left = quad(
+            [
+                DVec3::new(-10.0, -5.0, 0.0),
+                DVec3::new(-10.0, 5.0, 0.0),
+                DVec3::new(0.0, 5.0, 0.0),
+                DVec3::new(0.0, -5.0, 0.0),
+            ],
+            true,
+        );
+        let right = quad(
+            [
+                DVec3::new(eps, -5.0, 0.0),
+                DVec3::new(eps, 5.0, 0.0),
+                DVec3::new(10.0, 5.0, 0.0),
+                DVec3::new(10.0, -5.0, 0.0),
+            ],
+            true,
+        );
+        let tris: Vec<_> = left.iter().chain(right.iter()).copied().collect();
+        let ap = Aperture::build(frame(), params, &tris).unwrap();
+        // Outer boundary of the 20×10 rectangle only: no edge lies on x = 0.
+        assert!(ap
+            .edges
+            .iter()
+            .all(|e| e.mid.x.abs() > 1.0 || e.edge.x.abs() > 1e-9));
+        let perimeter: f64 = ap.edges.iter().map(|e| e.length()).sum();
+        assert!((perimeter - 60.0).abs() < 1e-3);
+        // The early exit agrees that the outer boundary diffracts.
+        assert!(has_diffracting_edge(&frame(), &params, &tris));
+    }
+
+    /// Same input ⇒ bitwise-identical aperture (the edge order does not follow hash order).
+    #[test]
+    fn construction_is_deterministic() {
+        let params = ApertureParams::new(1.0);
+        let c = [
+            DVec3::new(-30.0, -20.0, 1.0),
+            DVec3::new(-30.0, 20.0, 0.0),
+            DVec3::new(30.0, 25.0, 3.0),
+            DVec3::new(35.0, -20.0, 0.5),
+        ];
+        let tris: Vec<_> = quad(c, true).into_iter().collect();
+        let a = Aperture::build(frame(), params, &tris).unwrap();
+        for _ in 0..5 {
+            let b = Aperture::build(frame(), params, &tris).unwrap();
+            assert_eq!(a.edges, b.edges);
+            assert_eq!(a.obstacle_power.to_bits(), b.obstacle_power.to_bits());
+        }
+    }
+
+    /// A tilted sheet: depths and the triangle's depth gradient are those of the plane.
+    #[test]
+    fn depth_gradient_of_tilted_sheet() {
+        let params = ApertureParams::new(1.0);
+        let t = 30f64.to_radians().tan();
+        let c = [
+            DVec3::new(-10.0, -5.0, -10.0 * t),
+            DVec3::new(-10.0, 5.0, -10.0 * t),
+            DVec3::new(10.0, 5.0, 10.0 * t),
+            DVec3::new(10.0, -5.0, 10.0 * t),
+        ];
+        let ap = Aperture::build(frame(), params, &quad(c, true)).unwrap();
+        for e in &ap.edges {
+            assert!((e.depth_gradient - DVec2::new(t, 0.0)).length() < 1e-12);
+            assert!((e.depth_mid - t * e.mid.x).abs() < 1e-9);
+        }
+    }
+}

@@ -1,0 +1,430 @@
+//! The FSD BSDF of one aperture: evaluation of the clamped diffracted term, exact importance
+//! sampling, and the power bookkeeping (FSD §4.2 "clamped diffracted term", §5, Alg. 2–3).
+//!
+//! Departures from the paper (docs/fsd.md §5–7):
+//! - **Central-lobe removal follows the beam.** ŵ(ξ) = (1 − χ_B(ξ))·|Σ_j ψ̄_j(ξ)|² with
+//!   χ_B(ξ) = χ(kσξ) (Eq. 29's Gaussian at the beam's scale, equal to the paper's per-edge χ for
+//!   an edge of the default tessellation length σ). The paper's per-edge χ(Ξ_j⁻ᵀξ) scales with
+//!   each edge length and wipes out the pattern of short edges (design.md: a 64-gon keeps 10 % of
+//!   the true intensity at 5°); this one leaves everything outside the beam's central lobe
+//!   (> ~2° for σ = 25λ) intact whatever the tessellation.
+//! - **Directions are direction sines** ξ = (ω·x̂, ω·ŷ), the exact Fourier variable of Eq. 1, so
+//!   d²ξ = cos θ dω and f(ω) = ŵ(ξ)/P_Ā (no 1/cos θ: Eq. 38 and its pdf Eq. 40 lack the
+//!   Jacobian). The pdf is a true density over solid angle: p_ω = p_ξ cos θ.
+//! - **The sampler is the paper's edge-lobe mixture (Alg. 3) restricted to the horizon |ξ| < 1
+//!   exactly** (per edge |ζ| < k e_j: a radial rescale of the table draw), plus a small
+//!   defensive mixture (uniform disc; log-uniform radius down to the beam scale) that bounds the
+//!   weight where the edge lobes are thin — short edges near the axis, zero lines of α₂ shifted
+//!   by depth. Eq. 42's cross term is absent here because a_j, b_j are real (the depth phase
+//!   enters through ξ_eff, see [`DiffractingEdge::field`]).
+
+use super::aperture::Aperture;
+use super::complex::Complex;
+use super::edge_field::{one_minus_cos_from_sin2, DiffractingEdge, SIGMA_ZETA};
+use super::tables::{tables, LobeTable, TABLE_RHO_MAX};
+use crate::math::Distribution1D;
+use glam::{DVec2, DVec3};
+use std::f64::consts::{FRAC_1_PI, PI};
+
+/// The ξ ↔ direction map, for reports (the CLI's JSON "direction_map").
+pub const DIRECTION_MAP: &str = "sine";
+
+/// Probability of the uniform-disc defensive component (bounds the weight by π·max ŵ/(ε P_Ā)).
+pub const DEFENSIVE_UNIFORM: f64 = 0.02;
+/// Probability of the log-uniform-radius defensive component on r ∈ [1/(kσ), 1].
+pub const DEFENSIVE_LOG_RADIAL: f64 = 0.08;
+
+/// Share of an edge's proposal weight moved to the log-radial component: 1 − e/σ, clamped.
+///
+/// The edge lobes remove each edge's own central lobe, |ξ| ≲ √3/(k e), while the target only
+/// loses the beam's, |ξ| ≲ √3/(kσ); for e < σ the edge lobe misses the region between, where a
+/// curve of short edges (a polygonal circle) puts most of its pattern. The log-radial component
+/// (density ∝ 1/|ξ|² above 1/(kσ)) covers it; an edge of length σ keeps all its weight.
+fn short_edge_transfer(length: f64, sigma: f64) -> f64 {
+    (1.0 - length / sigma).clamp(0.0, 1.0)
+}
+
+/// Key of the fixed Cranley–Patterson rotations of [`FsdLobe::powers`].
+const POWERS_SEED: u64 = 0x5EED_F5D0;
+
+/// One sampling component: lobe `n` (0: (1−χ)α₁², 1: (1−χ)α₂²) of edge `edge`.
+#[derive(Debug, Clone, Copy)]
+struct Component {
+    edge: u32,
+    lobe: u8,
+    /// 1/(tabulated mass fraction inside the horizon |ζ| < k e_j).
+    inv_horizon_fraction: f64,
+}
+
+/// A sampled outgoing direction.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct FsdSample {
+    /// World direction.
+    pub direction: DVec3,
+    /// Its direction sines on the screen.
+    pub xi: DVec2,
+    /// Density with respect to solid angle.
+    pub pdf: f64,
+    /// f·cos θ/pdf; its expectation is the diffracted albedo ∫ŵ d²ξ / P_Ā.
+    pub weight: f64,
+}
+
+/// Power bookkeeping of one FSD interaction (scene units of the beam power, φ(0) = 1).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct FsdPowers {
+    /// P_obstacle = P_Ā (Eq. 31).
+    pub obstacle: f64,
+    /// P_diffracted = ∫ ŵ d²ξ over |ξ| < 1, the power the FSD lobe carries.
+    pub diffracted: f64,
+    /// P_central = P_obstacle − P_diffracted: intercepted power not diffracted by the lobe.
+    pub central: f64,
+    /// Fraction of the intercepted power left to the surface material, max(0, 1 − P_d/P_Ā).
+    pub surface_fraction: f64,
+}
+
+/// The FSD BSDF built from an aperture.
+#[derive(Debug, Clone)]
+pub struct FsdLobe {
+    aperture: Aperture,
+    k: f64,
+    /// kσ/σ_ζ: χ_B(ξ) = exp(−|ξ|²(kσ)²/(2σ_ζ²)).
+    chi_scale: f64,
+    components: Vec<Component>,
+    selection: Distribution1D,
+    /// Σ_j P̂_j (Eq. 32) with the table's 𝔍_n, over the whole ζ-plane.
+    edge_power_sum: f64,
+}
+
+fn table(lobe: u8) -> &'static LobeTable {
+    let t = tables();
+    if lobe == 0 {
+        &t.linear
+    } else {
+        &t.mean
+    }
+}
+
+impl FsdLobe {
+    /// Builds the BSDF (Alg. 1 lines 14–16 and the sampling mixture). Panics if an edge is
+    /// longer than the tables cover (TABLE_RHO_MAX/k = 318λ), which [`Aperture::build`] never
+    /// produces.
+    pub fn new(aperture: Aperture) -> Self {
+        let k = aperture.params.wavenumber();
+        let t = tables();
+        let (j1, j2) = (t.linear.total(), t.mean.total());
+        let mut components = Vec::with_capacity(2 * aperture.proposal_edges.len());
+        let mut weights = vec![DEFENSIVE_UNIFORM, DEFENSIVE_LOG_RADIAL];
+        let mut lobe_weights = Vec::with_capacity(2 * aperture.proposal_edges.len());
+        let mut edge_power_sum = 0.0;
+        // The proposal uses the uniformly tessellated boundary (no folds: fold pairs cancel near
+        // the axis and the defensive components cover them).
+        for (j, e) in aperture.proposal_edges.iter().enumerate() {
+            let horizon = k * e.length();
+            assert!(
+                horizon <= TABLE_RHO_MAX,
+                "FSD edge of {} wavelengths exceeds the sampling tables",
+                e.length() / aperture.params.wavelength
+            );
+            let e2 = e.edge.length_squared();
+            // FSD Eq. 32 (cross term exactly 0: a_j, b_j are real here).
+            let p = [
+                e2 * (e.amp_a - e.amp_b).powi(2) * j1,
+                e2 * (0.5 * (e.amp_a + e.amp_b)).powi(2) * j2,
+            ];
+            edge_power_sum += p[0] + p[1];
+            for (lobe, &pw) in p.iter().enumerate() {
+                let frac = table(lobe as u8).mass_fraction_within(horizon);
+                if pw > 0.0 && frac > 0.0 {
+                    components.push(Component {
+                        edge: j as u32,
+                        lobe: lobe as u8,
+                        inv_horizon_fraction: 1.0 / frac,
+                    });
+                    // Select ∝ the power of the lobe inside the horizon.
+                    lobe_weights.push((
+                        pw * frac,
+                        short_edge_transfer(e.length(), aperture.params.beam_sigma),
+                    ));
+                }
+            }
+        }
+        let lobe_total: f64 = lobe_weights.iter().map(|w| w.0).sum();
+        let scale = (1.0 - DEFENSIVE_UNIFORM - DEFENSIVE_LOG_RADIAL) / lobe_total;
+        weights[1] += scale * lobe_weights.iter().map(|(w, t)| w * t).sum::<f64>();
+        weights.extend(lobe_weights.iter().map(|(w, t)| w * (1.0 - t) * scale));
+        let selection =
+            Distribution1D::new(&weights).expect("FSD aperture without diffracting power");
+        let chi_scale = k * aperture.params.beam_sigma / SIGMA_ZETA;
+        FsdLobe {
+            aperture,
+            k,
+            chi_scale,
+            components,
+            selection,
+            edge_power_sum,
+        }
+    }
+
+    pub fn aperture(&self) -> &Aperture {
+        &self.aperture
+    }
+
+    /// Σ_j P̂_j (FSD Eq. 32): the normaliser of the paper's proposal (not a physical power: it
+    /// grows as the tessellation is refined).
+    pub fn edge_power_sum(&self) -> f64 {
+        self.edge_power_sum
+    }
+
+    /// The beam-scale central-lobe Gaussian χ_B(ξ).
+    #[inline]
+    pub fn central_lobe_chi(&self, xi: DVec2) -> f64 {
+        (-0.5 * (self.chi_scale * self.chi_scale) * xi.length_squared()).exp()
+    }
+
+    /// ψ̄(ξ) = Σ_j ψ̄_j(ξ) at direction sines ξ (R = 1), with the beam-gradient correction faded
+    /// in by 1 − χ_B (see [`DiffractingEdge::field`]).
+    pub fn field(&self, xi: DVec2) -> Complex {
+        self.aperture.field(xi, 1.0 - self.central_lobe_chi(xi))
+    }
+
+    /// The clamped diffracted term ŵ(ξ) = (1 − χ_B(ξ))|ψ̄(ξ)|² (R = 1), 0 outside |ξ| < 1.
+    pub fn clamped_intensity(&self, xi: DVec2) -> f64 {
+        let s2 = xi.length_squared();
+        if s2 >= 1.0 || s2 == 0.0 {
+            return 0.0;
+        }
+        let one_minus_chi = -(-0.5 * self.chi_scale * self.chi_scale * s2).exp_m1();
+        one_minus_chi * self.aperture.field(xi, one_minus_chi).norm_sqr()
+    }
+
+    /// ŵ(ξ)/P_Ā: the BSDF's value per unit area of the ξ-plane (the CLI's lobe image).
+    pub fn normalised_intensity(&self, xi: DVec2) -> f64 {
+        self.clamped_intensity(xi) / self.aperture.obstacle_power
+    }
+
+    /// Evaluates ŵ(ξ)/P_Ā on the N×N grid ξ = −T + (i+½)·2T/N, row-major with rows along y.
+    pub fn intensity_grid(&self, extent: f64, n: usize) -> Vec<f64> {
+        let h = 2.0 * extent / n as f64;
+        let mut out = Vec::with_capacity(n * n);
+        for iy in 0..n {
+            for ix in 0..n {
+                let xi = DVec2::new(
+                    -extent + (ix as f64 + 0.5) * h,
+                    -extent + (iy as f64 + 0.5) * h,
+                );
+                out.push(self.normalised_intensity(xi));
+            }
+        }
+        out
+    }
+
+    /// BSDF value f(ω) = ŵ(ξ)/P_Ā for a world direction ω (the direction of incidence is
+    /// implicit in the screen, FSD §5); 0 behind the screen.
+    pub fn eval(&self, w: DVec3) -> f64 {
+        let (xi, c) = self.aperture.frame.to_sines(w);
+        if c <= 0.0 {
+            return 0.0;
+        }
+        self.normalised_intensity(xi)
+    }
+
+    /// Density of [`FsdLobe::sample`] per unit area of the ξ-plane (|ξ| < 1).
+    pub fn pdf_sines(&self, xi: DVec2) -> f64 {
+        let s2 = xi.length_squared();
+        if s2 >= 1.0 {
+            return 0.0;
+        }
+        let mut p = self.selection.pmf(0) * FRAC_1_PI;
+        let r = s2.sqrt();
+        let r_min = self.log_radial_min();
+        if r >= r_min {
+            p += self.selection.pmf(1) / (2.0 * PI * r * r * (1.0 / r_min).ln());
+        }
+        let edges = &self.aperture.proposal_edges;
+        for (c, comp) in self.components.iter().enumerate() {
+            let e: &DiffractingEdge = &edges[comp.edge as usize];
+            let s = self.k * e.length();
+            let zeta = e.zeta(self.k, xi);
+            p += self.selection.pmf(c + 2)
+                * table(comp.lobe).density(zeta)
+                * s
+                * s
+                * comp.inv_horizon_fraction;
+        }
+        p
+    }
+
+    /// Solid-angle density of [`FsdLobe::sample`] for a world direction: p_ξ·cos θ.
+    pub fn pdf(&self, w: DVec3) -> f64 {
+        let (xi, c) = self.aperture.frame.to_sines(w);
+        if c <= 0.0 {
+            return 0.0;
+        }
+        self.pdf_sines(xi) * c
+    }
+
+    fn log_radial_min(&self) -> f64 {
+        (1.0 / (self.k * self.aperture.params.beam_sigma)).min(0.5)
+    }
+
+    /// Importance-samples a direction (FSD Alg. 3, exact): component by the selection
+    /// distribution, then the table draw restricted to the horizon, mapped to ξ by Ξ_j
+    /// (a rotation to (ê_j, m̂_j) and a scale 1/(k e_j)). `u` ∈ [0,1)³. `None` only for the
+    /// measure-zero draw ξ = 0.
+    pub fn sample(&self, u: [f64; 3]) -> Option<FsdSample> {
+        let (c, _, u0) = self.selection.sample(u[0]);
+        let xi = self.sample_component(c, [u0, u[1], u[2]]);
+        let s2 = xi.length_squared();
+        if s2 >= 1.0 || s2 == 0.0 {
+            return None;
+        }
+        let pdf_xi = self.pdf_sines(xi);
+        let cos = (1.0 - s2).sqrt();
+        let f = self.normalised_intensity(xi);
+        Some(FsdSample {
+            direction: self.aperture.frame.from_sines(xi),
+            xi,
+            pdf: pdf_xi * cos,
+            // f cos θ/p_ω = ŵ/(P_Ā p_ξ).
+            weight: if pdf_xi > 0.0 { f / pdf_xi } else { 0.0 },
+        })
+    }
+
+    /// Draws ξ from mixture component `c` (0: uniform disc, 1: log-uniform radius, 2..: edge
+    /// lobes) with `u` ∈ [0,1)³.
+    fn sample_component(&self, c: usize, u: [f64; 3]) -> DVec2 {
+        match c {
+            0 => u[0].sqrt() * DVec2::from_angle(2.0 * PI * u[1]),
+            1 => {
+                let r_min = self.log_radial_min();
+                r_min * (1.0 / r_min).powf(u[0]) * DVec2::from_angle(2.0 * PI * u[1])
+            }
+            _ => {
+                let comp = self.components[c - 2];
+                let e = &self.aperture.proposal_edges[comp.edge as usize];
+                let s = self.k * e.length();
+                let zeta = table(comp.lobe).sample(s, u);
+                // ζ = k (ξ·e, e ξ·m̂) ⇒ ξ = (ζ_x ê + ζ_y m̂)/(k e).
+                (zeta.x * e.edge / e.length() + zeta.y * e.normal) / s
+            }
+        }
+    }
+
+    /// Deterministic estimate of P_diffracted = ∫ŵ d²ξ by the mixture identity
+    /// ∫ŵ = Σ_c π_c E_{q_c}[ŵ/q]: each component c gets max(1, ⌊nπ_c⌉) points of the R₃
+    /// low-discrepancy sequence (Roberts 2018) in its own sampling space — stratified by
+    /// component, so no lattice coordinate is reused after rescaling, each component's points
+    /// rotated by a fixed hash (deterministic). Measured 0.3–2.2 % from quadrature at n = 4096
+    /// on the validation apertures (tests/fsd_sampling.rs); cost n evaluations of ŵ and pdf.
+    pub fn powers(&self, n: usize) -> FsdPowers {
+        // g: the real root of x⁴ = x + 1; α_i = g^{−i}.
+        const G: f64 = 1.220_744_084_605_759_5;
+        let alpha = [1.0 / G, 1.0 / (G * G), 1.0 / (G * G * G)];
+        let mut acc = 0.0;
+        for c in 0..self.selection.len() {
+            let pc = self.selection.pmf(c);
+            if pc == 0.0 {
+                continue;
+            }
+            let m = ((n as f64 * pc).round() as usize).max(1);
+            // Cranley–Patterson rotation per component: components with few points must not
+            // all see the same first lattice points.
+            let shift = [0u64, 1, 2]
+                .map(|d| crate::rng::to_unit_f64(crate::rng::hash3(POWERS_SEED, c as u64, d)));
+            let mut sum = 0.0;
+            for i in 0..m {
+                let u = [0, 1, 2].map(|d| (shift[d] + alpha[d] * (i + 1) as f64).fract());
+                let xi = self.sample_component(c, u);
+                let s2 = xi.length_squared();
+                if s2 < 1.0 && s2 > 0.0 {
+                    let p = self.pdf_sines(xi);
+                    if p > 0.0 {
+                        sum += self.normalised_intensity(xi) / p;
+                    }
+                }
+            }
+            acc += pc * sum / m as f64;
+        }
+        let obstacle = self.aperture.obstacle_power;
+        let diffracted = obstacle * acc;
+        FsdPowers {
+            obstacle,
+            diffracted,
+            central: obstacle - diffracted,
+            surface_fraction: (1.0 - diffracted / obstacle).max(0.0),
+        }
+    }
+
+    /// The paper's central-lobe power estimate (FSD Eq. 35) for comparison: 2π(3/(√2 k e_max))²
+    /// |ψ̄(0)|² with ψ̄(0) from Eq. 34.
+    pub fn paper_central_lobe_power(&self) -> f64 {
+        let s = 3.0 / (std::f64::consts::SQRT_2 * self.k * self.aperture.max_edge_length());
+        2.0 * PI * s * s * self.aperture.field_at_zero.powi(2)
+    }
+
+    /// 1 − cos θ helper for callers evaluating edge fields directly.
+    pub fn one_minus_cos(xi: DVec2) -> f64 {
+        one_minus_cos_from_sin2(xi.length_squared())
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::optics::fsd::{Aperture, ApertureParams, CandidateTriangle, ScreenFrame};
+
+    /// A screen with a 10λ slit 5λ from the hit (sheet to ±200λ).
+    fn slit() -> FsdLobe {
+        let m = 200.0;
+        let quad = |x0: f64, x1: f64| {
+            let c = [
+                DVec3::new(x0, -m, 0.0),
+                DVec3::new(x1, -m, 0.0),
+                DVec3::new(x1, m, 0.0),
+                DVec3::new(x0, m, 0.0),
+            ];
+            [[c[0], c[1], c[2]], [c[0], c[2], c[3]]].map(|v| CandidateTriangle {
+                vertices: v,
+                two_sided: true,
+            })
+        };
+        let tris: Vec<_> = quad(-m, 5.0).into_iter().chain(quad(15.0, m)).collect();
+        let frame = ScreenFrame::new(DVec3::ZERO, DVec3::Z, DVec3::Y);
+        FsdLobe::new(Aperture::build(frame, ApertureParams::new(1.0), &tris).unwrap())
+    }
+
+    #[test]
+    fn finite_near_the_axis_and_zero_behind_the_screen() {
+        let l = slit();
+        let mut prev = f64::INFINITY;
+        for i in 2..12 {
+            let xi = DVec2::new(10f64.powi(-i), 0.0);
+            let w = l.clamped_intensity(xi);
+            assert!(w.is_finite() && w >= 0.0);
+            // Inside the beam's central lobe the removal drives ŵ down with |ξ|.
+            assert!(w <= prev * 1.0001, "ŵ({xi:?}) = {w} after {prev}");
+            prev = w;
+        }
+        assert_eq!(l.clamped_intensity(DVec2::ZERO), 0.0);
+        assert_eq!(l.eval(-DVec3::Z), 0.0);
+        assert_eq!(l.pdf(-DVec3::Z), 0.0);
+        assert_eq!(l.clamped_intensity(DVec2::new(0.8, 0.7)), 0.0, "evanescent");
+        assert!(l.pdf_sines(DVec2::new(0.3, 0.1)) > 0.0);
+        assert_eq!(
+            l.aperture().diffracting_edge_count(),
+            l.aperture().edges.len()
+        );
+    }
+
+    #[test]
+    fn grid_layout_rows_along_y() {
+        let l = slit();
+        let n = 8;
+        let g = l.intensity_grid(0.2, n);
+        assert_eq!(g.len(), n * n);
+        let h = 0.4 / n as f64;
+        let (ix, iy) = (6, 3);
+        let xi = DVec2::new(-0.2 + (ix as f64 + 0.5) * h, -0.2 + (iy as f64 + 0.5) * h);
+        assert_eq!(g[iy * n + ix], l.normalised_intensity(xi));
+    }
+}
