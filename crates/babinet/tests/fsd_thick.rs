@@ -41,6 +41,7 @@ fn cube(center: DVec3, half: f64, rot: DMat3) -> Vec<CandidateTriangle> {
             out.push(CandidateTriangle {
                 vertices: t,
                 two_sided: false,
+                rim: [false; 3],
             });
         }
     }

@@ -177,8 +177,7 @@ fn disk_light_on_axis_irradiance() {
     let out = run(&scene, 4096, 0, 4);
     let (m, sem) = mean_and_sem(&out.film.means());
     // The inscribed n-gon has area (n/2)·a²·sin(2π/n) instead of π a².
-    let polygon_area =
-        0.5 * n as f64 * (a as f64).powi(2) * (std::f64::consts::TAU / n as f64).sin();
+    let polygon_area = 0.5 * n as f64 * a * a * (std::f64::consts::TAU / n as f64).sin();
     let a_eff2 = polygon_area / std::f64::consts::PI;
     let expected = std::f64::consts::PI * radiance * a_eff2 / (h * h + a_eff2);
     assert!(

@@ -68,3 +68,5 @@ mod render_scene;
 pub use render_scene::{Scene, SurfaceInteraction};
 mod builder;
 pub use builder::SceneBuilder;
+mod fsd_region;
+pub use fsd_region::FsdRegionScratch;

@@ -20,6 +20,13 @@ const RAY_OFFSET_ULPS: f64 = 64.0 * f32::EPSILON as f64;
 /// Floor of the offset relative to the scene's extent (for hits near the origin).
 const RAY_OFFSET_EXTENT_FRACTION: f64 = 1e-7;
 
+/// A shape's welded edge table and whether it is open (has boundary edges).
+#[derive(Debug)]
+struct ShapeTopology {
+    adjacency: EdgeAdjacency,
+    open: bool,
+}
+
 /// A ray–surface hit with f64 surface data.
 #[derive(Debug, Clone, Copy)]
 pub struct SurfaceInteraction {
@@ -45,7 +52,7 @@ pub struct Scene {
     rays_traced: AtomicU64,
     /// Welded edge adjacency per shape, built on first use (free-space diffraction needs it;
     /// plain path tracing does not pay for it).
-    adjacency: Vec<OnceLock<EdgeAdjacency>>,
+    adjacency: Vec<OnceLock<ShapeTopology>>,
 }
 
 impl Scene {
@@ -173,7 +180,35 @@ impl Scene {
     /// Edge adjacency of shape `shape` (vertices welded where positions coincide exactly), built
     /// once, on first request, thread-safely.
     pub fn adjacency(&self, shape: usize) -> &EdgeAdjacency {
-        self.adjacency[shape].get_or_init(|| EdgeAdjacency::new(&self.shapes[shape].mesh))
+        &self.topology(shape).adjacency
+    }
+
+    /// True if shape `shape` has boundary edges (an open sheet rather than a closed surface).
+    pub fn is_open(&self, shape: usize) -> bool {
+        self.topology(shape).open
+    }
+
+    fn topology(&self, shape: usize) -> &ShapeTopology {
+        self.adjacency[shape].get_or_init(|| {
+            let adjacency = EdgeAdjacency::new(&self.shapes[shape].mesh);
+            let open = adjacency.boundary_edges().next().is_some();
+            ShapeTopology { adjacency, open }
+        })
+    }
+
+    /// The BVH over all shapes' triangles (primitive ids: see [`Scene::locate_primitive`]).
+    pub(super) fn bvh(&self) -> &Bvh {
+        &self.bvh
+    }
+
+    /// First BVH primitive id of shape `shape`.
+    pub(super) fn first_primitive(&self, shape: usize) -> u32 {
+        self.prim_start[shape]
+    }
+
+    /// Maps a BVH primitive id to (shape, triangle of that shape).
+    pub fn locate_primitive(&self, prim: u32) -> (usize, usize) {
+        self.locate(prim)
     }
 
     /// Adds to the traced-ray counter (for statistics).

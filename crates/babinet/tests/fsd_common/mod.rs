@@ -78,6 +78,7 @@ pub fn sheet(tris: &[Tri2], map: impl Fn(DVec2) -> DVec3) -> Vec<CandidateTriang
         .map(|t| CandidateTriangle {
             vertices: t.map(&map),
             two_sided: true,
+            rim: [false; 3],
         })
         .collect()
 }

@@ -34,6 +34,23 @@ const MAX_BISECTIONS: u32 = 10;
 /// Sub-edges whose beam amplitude is below this at both ends are dropped (intensity < 10⁻¹²
 /// of the beam's peak: invisible next to any edge within the beam).
 pub const AMPLITUDE_CUTOFF: f64 = 1e-6;
+/// Screen distance (in σ) beyond which an edge cannot reach `AMPLITUDE_CUTOFF`:
+/// exp(−r²/2) = 10⁻⁶ ⇒ r = √(2 ln 10⁶) ≈ 5.26. Such edges — the far border of a large wall
+/// triangle, say — are skipped before tessellation, so a hit in the middle of a wall exits early.
+pub const EDGE_REACH_SIGMAS: f64 = 5.257_1;
+
+/// Closest distance from the screen origin (the hit point O) to the segment [a, b].
+pub(super) fn segment_distance_to_origin(a: DVec2, b: DVec2) -> f64 {
+    let e = b - a;
+    let len2 = e.length_squared();
+    let t = if len2 > 0.0 {
+        (-a.dot(e) / len2).clamp(0.0, 1.0)
+    } else {
+        0.0
+    };
+    (a + e * t).length()
+}
+
 /// Triangles farther than this many σ from O carry |φ|² < e⁻²⁵ ≈ 10⁻¹¹ and are skipped in P_Ā.
 const POWER_CUTOFF_SIGMAS: f64 = 5.0;
 /// Eq. 31 is exact for the piecewise-linear beam φ_PL, but φ_PL on triangles with edges ≤ σ
@@ -91,11 +108,33 @@ impl ApertureParams {
 }
 
 /// A world-space triangle near the hit. `two_sided` marks open sheets (no inside), which
-/// diffract whichever way they are wound; closed meshes cull back faces.
+/// diffract whichever way they are wound; closed meshes cull back faces. `rim[k]` marks edge k
+/// (corners k → k+1) as a cut made by the search region, not a real boundary: the mesh continues
+/// across it with a front-facing triangle that lies outside the region. Alg. 1 as printed treats
+/// such cuts as edges (a ring of fake edges at the search radius around every hit inside a
+/// tessellated surface); with `rim` they are skipped, so the middle of a wall has no edge at all.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct CandidateTriangle {
     pub vertices: [DVec3; 3],
     pub two_sided: bool,
+    pub rim: [bool; 3],
+}
+
+impl CandidateTriangle {
+    /// A triangle with no region cuts.
+    pub fn new(vertices: [DVec3; 3], two_sided: bool) -> Self {
+        CandidateTriangle {
+            vertices,
+            two_sided,
+            rim: [false; 3],
+        }
+    }
+
+    /// True if the triangle takes part in the aperture seen along `frame.z` (front-facing, or
+    /// either side for open sheets; not edge-on).
+    pub fn faces_beam(&self, frame: &ScreenFrame) -> bool {
+        project_front_facing(frame, self).is_some()
+    }
 }
 
 /// The constructed aperture: everything FSD evaluation and sampling need.
@@ -118,7 +157,7 @@ pub struct Aperture {
 /// A front-facing triangle projected on the screen.
 #[derive(Debug, Clone, Copy)]
 pub(super) struct ScreenTriangle {
-    q: [DVec2; 3],
+    pub(super) q: [DVec2; 3],
     z: [f64; 3],
 }
 
@@ -222,7 +261,7 @@ fn push_boundary_edge(
     let (qa, qb) = (t.q[ia], t.q[ib]);
     let e = qb - qa;
     let len = e.length();
-    if len == 0.0 {
+    if len == 0.0 || segment_distance_to_origin(qa, qb) > EDGE_REACH_SIGMAS * params.beam_sigma {
         return;
     }
     let mut normal = e.perp() / len;
@@ -301,21 +340,25 @@ impl Aperture {
             "invalid FSD aperture parameters {params:?}"
         );
         let mut welder = Welder::new(params.weld_tolerance);
-        let mut front: Vec<(ScreenTriangle, [u32; 3])> = Vec::with_capacity(triangles.len());
+        let mut front: Vec<(ScreenTriangle, [u32; 3], [bool; 3])> =
+            Vec::with_capacity(triangles.len());
         for t in triangles {
             if let Some(st) = project_front_facing(&frame, t) {
                 let ids = t.vertices.map(|v| welder.id(v));
                 if ids[0] == ids[1] || ids[1] == ids[2] || ids[2] == ids[0] {
                     continue; // collapsed by welding: degenerate
                 }
-                front.push((st, ids));
+                front.push((st, ids, t.rim));
             }
         }
         // Edge → (uses, first (triangle, local edge), second (triangle, local edge)).
         type Use = (u32, (usize, usize), (usize, usize));
         let mut uses: HashMap<(u32, u32), Use> = HashMap::with_capacity(3 * front.len());
-        for (ti, (_, ids)) in front.iter().enumerate() {
+        for (ti, (_, ids, rim)) in front.iter().enumerate() {
             for i in 0..3 {
+                if rim[i] {
+                    continue; // a cut by the search region, not an edge of the obstacle
+                }
                 let (a, b) = (ids[i], ids[(i + 1) % 3]);
                 let key = (a.min(b), a.max(b));
                 uses.entry(key)
@@ -326,7 +369,7 @@ impl Aperture {
                     .or_insert((1, (ti, i), (usize::MAX, 0)));
             }
         }
-        let gradients: Vec<DVec2> = front.iter().map(|(t, _)| depth_gradient(t)).collect();
+        let gradients: Vec<DVec2> = front.iter().map(|(t, _, _)| depth_gradient(t)).collect();
         let mut boundary: Vec<(usize, usize)> = Vec::new();
         let mut folds: Vec<(usize, usize)> = Vec::new();
         for u in uses.values() {
@@ -370,7 +413,7 @@ impl Aperture {
             );
         }
         let (mut power, mut integral) = (0.0, 0.0);
-        for (t, _) in &front {
+        for (t, _, _) in &front {
             accumulate_power(&params, t.q, &mut power, &mut integral);
         }
         let k = params.wavenumber();
@@ -454,10 +497,12 @@ mod tests {
             CandidateTriangle {
                 vertices: [c[0], c[1], c[2]],
                 two_sided,
+                rim: [false; 3],
             },
             CandidateTriangle {
                 vertices: [c[0], c[2], c[3]],
                 two_sided,
+                rim: [false; 3],
             },
         ]
     }

@@ -6,7 +6,10 @@
 //! [`FsdScratch`] holds reusable buffers: once warm, a hit without diffracting edges costs one
 //! ball query and an in-place sort, with no heap allocation.
 
-use super::aperture::{project_front_facing, Aperture, ApertureParams, CandidateTriangle};
+use super::aperture::{
+    project_front_facing, segment_distance_to_origin, Aperture, ApertureParams, CandidateTriangle,
+    EDGE_REACH_SIGMAS,
+};
 use super::lobe::FsdLobe;
 use super::screen::ScreenFrame;
 use glam::DVec3;
@@ -43,13 +46,19 @@ pub fn has_boundary_edge(
     keys: &mut Vec<[[i64; 3]; 2]>,
 ) -> bool {
     let cell = params.weld_tolerance / 3f64.sqrt();
+    let reach = EDGE_REACH_SIGMAS * params.beam_sigma;
     keys.clear();
     for t in triangles {
-        if project_front_facing(frame, t).is_none() {
+        let Some(st) = project_front_facing(frame, t) else {
             continue;
-        }
+        };
         let v = t.vertices.map(|p| snap(p, cell));
         for i in 0..3 {
+            // An edge out of the beam's reach diffracts nothing, whatever its neighbours; every
+            // use of an edge has the same geometry, so dropping it keeps the use counts honest.
+            if t.rim[i] || segment_distance_to_origin(st.q[i], st.q[(i + 1) % 3]) > reach {
+                continue;
+            }
             let (a, b) = (v[i], v[(i + 1) % 3]);
             keys.push(if a <= b { [a, b] } else { [b, a] });
         }
@@ -113,10 +122,12 @@ mod tests {
                 out.push(CandidateTriangle {
                     vertices: [a, b, c],
                     two_sided: true,
+                    rim: [false; 3],
                 });
                 out.push(CandidateTriangle {
                     vertices: [a, c, d],
                     two_sided: true,
+                    rim: [false; 3],
                 });
             }
         }
@@ -214,6 +225,7 @@ mod tests {
                 .map(|t| CandidateTriangle {
                     vertices: t.map(|i| v[i]),
                     two_sided: false,
+                    rim: [false; 3],
                 })
                 .collect()
         };
@@ -228,6 +240,7 @@ mod tests {
         let edge_on = [CandidateTriangle {
             vertices: [DVec3::ZERO, DVec3::X, DVec3::X + DVec3::Z],
             two_sided: true,
+            rim: [false; 3],
         }];
         assert!(!has_boundary_edge(&frame, &params, &edge_on, &mut keys));
         // Warm scratch: no reallocation on a second call of the same size.

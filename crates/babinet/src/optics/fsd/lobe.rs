@@ -386,6 +386,7 @@ mod tests {
             [[c[0], c[1], c[2]], [c[0], c[2], c[3]]].map(|v| CandidateTriangle {
                 vertices: v,
                 two_sided: true,
+                rim: [false; 3],
             })
         };
         let tris: Vec<_> = quad(-m, 5.0).into_iter().chain(quad(15.0, m)).collect();

@@ -1,0 +1,84 @@
+//! Free-space diffraction at a scene hit (FSD Alg. 1 on real geometry): the BVH's ball query
+//! gathers the triangles around O, the meshes' welded edge adjacency marks the cuts the search
+//! region makes through continuing surfaces (so they are not mistaken for edges), and
+//! `optics::fsd` builds the BSDF. Open meshes are thin sheets (both sides diffract); closed
+//! meshes cull back faces.
+
+use super::Scene;
+use crate::geometry::adjacency::NO_EDGE;
+use crate::optics::fsd::{
+    construct_at_hit, ApertureParams, CandidateTriangle, FsdLobe, FsdScratch, ScreenFrame,
+};
+
+/// Reusable per-thread buffers: once warm, a hit without diffracting edges allocates nothing.
+#[derive(Debug, Default)]
+pub struct FsdRegionScratch {
+    region: Vec<u32>,
+    fsd: FsdScratch,
+}
+
+impl FsdRegionScratch {
+    pub fn new() -> Self {
+        Self::default()
+    }
+}
+
+/// The ball query runs in f32: pad its radius so no triangle the f64 region touches is missed.
+const BALL_RADIUS_PADDING: f64 = 1.0 + 1e-5;
+
+impl Scene {
+    /// The FSD BSDF at `frame.origin` for light travelling along `frame.z`, from every triangle
+    /// within `search_radius`; `None` when no diffracting edge is within reach of the beam (the
+    /// surface material then takes all the light).
+    pub fn fsd_lobe(
+        &self,
+        frame: ScreenFrame,
+        params: ApertureParams,
+        search_radius: f64,
+        scratch: &mut FsdRegionScratch,
+    ) -> Option<FsdLobe> {
+        let FsdRegionScratch { region, fsd } = scratch;
+        region.clear();
+        self.bvh().ball_query(
+            frame.origin.as_vec3(),
+            (search_radius * BALL_RADIUS_PADDING) as f32,
+            region,
+        );
+        if region.is_empty() {
+            return None;
+        }
+        region.sort_unstable();
+        let region: &[u32] = region;
+        construct_at_hit(
+            frame,
+            params,
+            search_radius,
+            |_, _, out| out.extend_from_slice(region),
+            |prim| self.fsd_candidate(prim, &frame, region),
+            fsd,
+        )
+    }
+
+    /// Triangle `prim` with its region cuts: an edge whose neighbour across it (same mesh,
+    /// welded) faces the beam but lies outside the region is a cut, not an edge.
+    fn fsd_candidate(&self, prim: u32, frame: &ScreenFrame, region: &[u32]) -> CandidateTriangle {
+        let (shape, tri) = self.locate_primitive(prim);
+        let mesh = &self.shapes[shape].mesh;
+        let two_sided = self.is_open(shape);
+        let adjacency = self.adjacency(shape);
+        let first = self.first_primitive(shape);
+        let mut c = CandidateTriangle::new(mesh.vertices(tri), two_sided);
+        for (k, &edge) in adjacency.edges_of_triangle(tri as u32).iter().enumerate() {
+            if edge == NO_EDGE {
+                continue;
+            }
+            c.rim[k] = adjacency.triangles_of_edge(edge).iter().any(|&n| {
+                n as usize != tri
+                    && region.binary_search(&(first + n)).is_err()
+                    && CandidateTriangle::new(mesh.vertices(n as usize), two_sided)
+                        .faces_beam(frame)
+            });
+        }
+        c
+    }
+}
