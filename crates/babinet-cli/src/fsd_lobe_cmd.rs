@@ -1,0 +1,210 @@
+//! `babinet fsd-lobe`: build the free-space-diffraction BSDF at one hit of a mesh and write what
+//! babinet builds — the lobe on a grid of the ξ-plane, the powers, and optionally samples.
+//! The interface is fixed by issue 3 (other tooling depends on it).
+
+use anyhow::{bail, Context, Result};
+use babinet::io::write_npy_f64;
+use babinet::optics::bsdf::Bsdf;
+use babinet::optics::fsd::{ApertureParams, FsdLobe, ScreenFrame, DIRECTION_MAP};
+use babinet::rng::SampleStream;
+use babinet::scene::{meshio, FsdRegionScratch, Scene, SceneBuilder};
+use babinet::spectrum::units::parse_wavelength;
+use clap::Args;
+use glam::DVec3;
+use std::fmt::Write as _;
+use std::path::{Path, PathBuf};
+
+/// Grid resolution of the quadrature that gives P_diffracted = ∫ŵ d²ξ (`FsdLobe::powers`):
+/// converged to ~0.5 % on the validation apertures (docs/fsd.md).
+const POWER_QUADRATURE_RESOLUTION: usize = 4096;
+
+#[derive(Args, Debug)]
+pub struct FsdLobeArgs {
+    /// Mesh file (PLY or OBJ), coordinates in metres.
+    pub mesh: PathBuf,
+    /// Hit point O: X,Y,Z in metres.
+    #[arg(long, value_parser = parse_vec3, allow_hyphen_values = true)]
+    pub origin: DVec3,
+    /// Propagation direction ẑ of the incident light: X,Y,Z (normalised).
+    #[arg(long, value_parser = parse_vec3, allow_hyphen_values = true)]
+    pub direction: DVec3,
+    /// Up vector: the screen's ŷ is its part orthogonal to ẑ; x̂ = ŷ × ẑ.
+    #[arg(long, value_parser = parse_vec3, allow_hyphen_values = true)]
+    pub up: DVec3,
+    /// Wavelength (500nm, 0.5um, 10cm, …) or frequency (3.5GHz, …).
+    #[arg(long, allow_hyphen_values = true)]
+    pub wavelength: String,
+    /// Beam σ (amplitude standard deviation) in wavelengths.
+    #[arg(long, default_value_t = 25.0)]
+    pub beam_sigma: f64,
+    /// Search radius in beam σ.
+    #[arg(long, default_value_t = 3.0)]
+    pub search_radius: f64,
+    /// Half-width T of the ξ grid: ξ ∈ [−T, T]².
+    #[arg(long, default_value_t = 1.0)]
+    pub extent: f64,
+    /// Grid resolution N (N×N cells).
+    #[arg(long, default_value_t = 512)]
+    pub resolution: usize,
+    /// Number of importance samples to write to PREFIX.samples.npy.
+    #[arg(long)]
+    pub samples: Option<usize>,
+    /// Seed of the samples.
+    #[arg(long, default_value_t = 0)]
+    pub seed: u64,
+    /// Output prefix: writes PREFIX.lobe.npy, PREFIX.json[, PREFIX.samples.npy].
+    #[arg(long)]
+    pub out: PathBuf,
+}
+
+fn parse_vec3(s: &str) -> Result<DVec3, String> {
+    let v: Vec<f64> = s
+        .split(',')
+        .map(|c| {
+            c.trim()
+                .parse::<f64>()
+                .map_err(|_| format!("'{c}' in '{s}' is not a number"))
+        })
+        .collect::<Result<_, _>>()?;
+    match v[..] {
+        [x, y, z] if x.is_finite() && y.is_finite() && z.is_finite() => Ok(DVec3::new(x, y, z)),
+        [_, _, _] => Err(format!("'{s}' has a non-finite component")),
+        _ => Err(format!(
+            "expected X,Y,Z (three comma-separated numbers), got '{s}'"
+        )),
+    }
+}
+
+fn with_suffix(prefix: &Path, suffix: &str) -> PathBuf {
+    let mut s = prefix.as_os_str().to_owned();
+    s.push(suffix);
+    PathBuf::from(s)
+}
+
+fn json_vec(v: DVec3) -> String {
+    format!("[{:e}, {:e}, {:e}]", v.x, v.y, v.z)
+}
+
+pub fn run(a: FsdLobeArgs) -> Result<()> {
+    let wavelength =
+        parse_wavelength(&a.wavelength).map_err(|e| anyhow::anyhow!("--wavelength: {e}"))?;
+    if a.direction.length() == 0.0 {
+        bail!("--direction must be a non-zero vector");
+    }
+    if a.up.cross(a.direction).length() <= 1e-12 * a.up.length() * a.direction.length() {
+        bail!("--up must not be parallel to --direction (or zero)");
+    }
+    for (name, v) in [
+        ("--beam-sigma", a.beam_sigma),
+        ("--search-radius", a.search_radius),
+        ("--extent", a.extent),
+    ] {
+        if !(v.is_finite() && v > 0.0) {
+            bail!("{name} must be a positive number, got {v}");
+        }
+    }
+    if a.resolution == 0 {
+        bail!("--resolution must be at least 1");
+    }
+    let mesh = meshio::load_mesh(&a.mesh)?;
+    let mut builder = SceneBuilder::new();
+    builder.add_mesh("mesh", mesh, Bsdf::default(), None);
+    let scene =
+        Scene::new(builder.build()).with_context(|| format!("preparing {}", a.mesh.display()))?;
+
+    let frame = ScreenFrame::new(a.origin, a.direction.normalize(), a.up);
+    let mut params = ApertureParams::new(wavelength);
+    params.beam_sigma = a.beam_sigma * wavelength;
+    params.max_edge_length = params.beam_sigma;
+    let radius = a.search_radius * params.beam_sigma;
+    let lobe = scene.fsd_lobe(frame, params, radius, &mut FsdRegionScratch::new());
+
+    let n = a.resolution;
+    let grid = match &lobe {
+        Some(l) => l.intensity_grid(a.extent, n),
+        None => vec![0.0; n * n],
+    };
+    let lobe_path = with_suffix(&a.out, ".lobe.npy");
+    if let Some(dir) = lobe_path.parent().filter(|d| !d.as_os_str().is_empty()) {
+        std::fs::create_dir_all(dir).with_context(|| format!("creating {}", dir.display()))?;
+    }
+    write_npy_f64(&lobe_path, &[n, n], &grid)?;
+    let json = summary_json(
+        &a,
+        &frame,
+        wavelength,
+        params.beam_sigma,
+        radius,
+        lobe.as_ref(),
+    );
+    let json_path = with_suffix(&a.out, ".json");
+    std::fs::write(&json_path, json).with_context(|| format!("writing {}", json_path.display()))?;
+
+    if let Some(m) = a.samples {
+        let mut rows = Vec::with_capacity(m * 5);
+        for i in 0..m {
+            let mut rng = SampleStream::new(a.seed, 0, i as u64);
+            let u = [rng.next_f64(), rng.next_f64(), rng.next_f64()];
+            // A failed draw (no lobe, or outside the support) is a zero-weight sample, which
+            // keeps the mean weight an unbiased estimate of the diffracted albedo.
+            match lobe.as_ref().and_then(|l| l.sample(u)) {
+                Some(s) => rows.extend_from_slice(&[
+                    s.direction.x,
+                    s.direction.y,
+                    s.direction.z,
+                    s.pdf,
+                    s.weight,
+                ]),
+                None => rows.extend_from_slice(&[0.0; 5]),
+            }
+        }
+        write_npy_f64(&with_suffix(&a.out, ".samples.npy"), &[m, 5], &rows)?;
+    }
+    Ok(())
+}
+
+fn summary_json(
+    a: &FsdLobeArgs,
+    frame: &ScreenFrame,
+    wavelength: f64,
+    sigma: f64,
+    radius: f64,
+    lobe: Option<&FsdLobe>,
+) -> String {
+    let (edges, powers) = match lobe {
+        Some(l) => (
+            l.aperture().diffracting_edge_count(),
+            Some(l.powers(POWER_QUADRATURE_RESOLUTION)),
+        ),
+        None => (0, None),
+    };
+    let p = |f: fn(&babinet::optics::fsd::FsdPowers) -> f64| powers.as_ref().map_or(0.0, f);
+    let mut s = String::from("{\n");
+    let _ = writeln!(s, "  \"mesh\": {:?},", a.mesh.display().to_string());
+    let _ = writeln!(s, "  \"fsd\": {},", lobe.is_some());
+    let _ = writeln!(s, "  \"edge_count\": {edges},");
+    let _ = writeln!(s, "  \"P_obstacle\": {:e},", p(|q| q.obstacle));
+    let _ = writeln!(s, "  \"P_diffracted\": {:e},", p(|q| q.diffracted));
+    let _ = writeln!(s, "  \"P_central\": {:e},", p(|q| q.central));
+    let _ = writeln!(
+        s,
+        "  \"surface_fraction\": {:e},",
+        powers.as_ref().map_or(1.0, |q| q.surface_fraction)
+    );
+    let _ = writeln!(s, "  \"wavelength_m\": {wavelength:e},");
+    let _ = writeln!(s, "  \"beam_sigma_m\": {sigma:e},");
+    let _ = writeln!(s, "  \"search_radius_m\": {radius:e},");
+    let _ = writeln!(s, "  \"extent\": {:e},", a.extent);
+    let _ = writeln!(s, "  \"resolution\": {},", a.resolution);
+    let _ = writeln!(
+        s,
+        "  \"frame\": {{\"origin\": {}, \"x\": {}, \"y\": {}, \"z\": {}}},",
+        json_vec(frame.origin),
+        json_vec(frame.x),
+        json_vec(frame.y),
+        json_vec(frame.z)
+    );
+    let _ = writeln!(s, "  \"direction_map\": \"{DIRECTION_MAP}\"");
+    s.push_str("}\n");
+    s
+}
