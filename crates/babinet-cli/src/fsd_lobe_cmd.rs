@@ -186,6 +186,18 @@ fn summary_json(
     let _ = writeln!(s, "  \"P_obstacle\": {:e},", p(|q| q.obstacle));
     let _ = writeln!(s, "  \"P_diffracted\": {:e},", p(|q| q.diffracted));
     let _ = writeln!(s, "  \"P_central\": {:e},", p(|q| q.central));
+    // FSD Eq. 35 as printed, and ψ̄(0) (Eq. 34) it is built from: for comparison only
+    // (docs/fsd.md §8, Figures).
+    let _ = writeln!(
+        s,
+        "  \"P_central_paper_eq35\": {:e},",
+        lobe.map_or(0.0, FsdLobe::paper_central_lobe_power)
+    );
+    let _ = writeln!(
+        s,
+        "  \"field_at_zero\": {:e},",
+        lobe.map_or(0.0, |l| l.aperture().field_at_zero)
+    );
     let _ = writeln!(
         s,
         "  \"surface_fraction\": {:e},",
