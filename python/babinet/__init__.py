@@ -1,0 +1,39 @@
+"""babinet — a spectral, wave-optical path tracer (Python API).
+
+Load a Mitsuba 3 XML scene or build one from NumPy arrays, render it to NumPy images, split
+renders into sample ranges and merge them (locally or over Dask: :mod:`babinet.distributed`),
+and plot the results (:mod:`babinet.plot`). Wavelengths are in nanometres, lengths in metres.
+"""
+
+from ._babinet import SceneError
+from ._bsdf import Bsdf
+from ._film import Film
+from ._render import (
+    RenderInterrupted,
+    RenderResult,
+    RenderStats,
+    merge,
+    plan_chunks,
+    render_chunked,
+    render_partial,
+)
+from ._scene import Scene, load_scene
+from ._spectra import Spectrum, SpectrumLike, as_spectrum
+
+__all__ = [
+    "Bsdf",
+    "Film",
+    "RenderInterrupted",
+    "RenderResult",
+    "RenderStats",
+    "Scene",
+    "SceneError",
+    "Spectrum",
+    "SpectrumLike",
+    "as_spectrum",
+    "load_scene",
+    "merge",
+    "plan_chunks",
+    "render_chunked",
+    "render_partial",
+]
