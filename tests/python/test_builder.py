@@ -1,0 +1,144 @@
+"""Scenes built from NumPy: closed-form renders, spectra and BSDF variants, pickling."""
+
+from __future__ import annotations
+
+import pickle
+
+import numpy as np
+import pytest
+
+import babinet
+from conftest import cube, quad
+
+
+def furnace(albedo: float, le: float, wavelength_nm=500.0, spp=64) -> babinet.Scene:
+    s = babinet.Scene()
+    s.add_mesh(*cube(inward=True), babinet.Bsdf.diffuse(albedo), emission=le)
+    s.add_camera((0.1, -0.2, 0.05), (0.5, 0.3, -0.2), (0, 0, 1), 90, 16, 16,
+                 wavelength_nm=wavelength_nm, spp=spp)
+    return s
+
+
+@pytest.mark.parametrize("albedo", [0.0, 0.5])
+def test_furnace_matches_closed_form(albedo):
+    le = 0.7
+    r = furnace(albedo, le).render(seed=1)
+    img = r.image
+    assert img.shape == (16, 16) and img.dtype == np.float64
+    expected = le / (1.0 - albedo)
+    sem = img.std(ddof=1) / np.sqrt(img.size)
+    assert abs(img.mean() - expected) < max(4 * sem, 1e-12) + 0.01 * expected
+    if albedo == 0.0:
+        np.testing.assert_allclose(img, le, rtol=1e-12)  # only the emitter is seen: no noise
+    assert r.stats.samples == 16 * 16 * 64
+    assert not r.interrupted
+
+
+def test_rgb_furnace_luminance():
+    r = furnace(0.5, 0.7, wavelength_nm=None, spp=32).render(seed=2)
+    assert r.image.shape == (16, 16, 3)
+    y = r.image @ np.array([0.2126729, 0.7151522, 0.0721750])
+    assert abs(y.mean() / 1.4 - 1) < 0.03
+
+
+def point_light_scene(intensity=2.0, h=0.5, spp=16, n=16, fov=20.0) -> babinet.Scene:
+    s = babinet.Scene()
+    s.add_mesh(*quad(10.0), babinet.Bsdf.diffuse(0.5))
+    s.add_point_light((0, 0, h), intensity)
+    s.add_camera((0, 0, 1), (0, 0, 0), (0, 1, 0), fov, n, n, wavelength_nm=550,
+                 measure="irradiance", spp=spp)
+    return s
+
+
+def test_point_light_irradiance_closed_form():
+    intensity, h, n, fov = 2.0, 0.5, 16, 20.0
+    img = point_light_scene(intensity, h, 16, n, fov).render(seed=0).image
+    t = np.tan(np.radians(fov / 2))
+    c = (1 - 2 * (np.arange(n) + 0.5) / n) * t  # pixel-centre offsets on the plane (height 1)
+    rho2 = c[:, None] ** 2 + c[None, :] ** 2
+    expected = intensity * h / (h * h + rho2) ** 1.5  # I cos θ / r²
+    np.testing.assert_allclose(img, expected, rtol=0.01)
+
+
+def test_render_does_not_depend_on_threads():
+    s = point_light_scene(spp=4)
+    a = s.render(seed=5, threads=1)
+    b = s.render(seed=5, threads=2)
+    assert np.array_equal(a.film.sums, b.film.sums)
+    assert np.array_equal(a.image, b.image)
+    assert a.stats.threads == 1 and b.stats.threads == 2
+
+
+def test_seed_changes_noise_only():
+    s = furnace(0.5, 0.7, spp=8)
+    a, b = s.render(seed=1).image, s.render(seed=2).image
+    assert not np.array_equal(a, b)
+    assert abs(a.mean() - b.mean()) < 0.1
+
+
+@pytest.mark.parametrize(
+    "emission",
+    [
+        1.0,
+        (1.0, 0.5, 0.25),
+        (np.array([400.0, 700.0]), np.array([1.0, 2.0])),
+        babinet.Spectrum.blackbody(3000.0, 1e-6),
+        babinet.Spectrum.lines([450.0, 600.0], [1.0, 2.0]),
+    ],
+)
+def test_emission_spectra_render(emission):
+    s = babinet.Scene()
+    s.add_mesh(*quad(1.0), babinet.Bsdf.diffuse(0.5))
+    s.add_area_light(*quad(0.2, 1.0), radiance=1.0, bsdf=babinet.Bsdf.diffuse(0.0))
+    s.add_point_light((0, 0, 0.5), emission)
+    s.add_camera((0, -2, 2), (0, 0, 0), (0, 0, 1), 40, 8, 8, spp=4)
+    img = s.render().image
+    assert img.shape == (8, 8, 3) and np.isfinite(img).all() and img.mean() > 0
+
+
+def test_bsdf_variants_and_lights_render():
+    s = babinet.Scene()
+    s.add_mesh(*quad(2.0), babinet.Bsdf.twosided(babinet.Bsdf.diffuse((0.8, 0.2, 0.2))))
+    p, i = cube()
+    s.add_mesh(p * 0.2 + np.float32([-0.5, 0, 0.2]), i, babinet.Bsdf.conductor("Cu"))
+    s.add_mesh(p * 0.2 + np.float32([0.5, 0, 0.2]), i, babinet.Bsdf.dielectric(1.5, 1.0))
+    s.add_mesh(p * 0.1 + np.float32([0, 0.6, 0.1]), i,
+               babinet.Bsdf.conductor(eta=0.2, k=3.0, specular_reflectance=0.9))
+    s.add_spot_light((0, -1, 2), (0, 0, 0), 5.0, cutoff_deg=30, beam_width_deg=20)
+    s.add_directional_light((0.2, 0.1, -1), 0.5)
+    s.add_camera((0, -3, 2), (0, 0, 0), (0, 0, 1), 45, 12, 8, spp=4)
+    s.set_integrator(max_depth=6)
+    img = s.render().image
+    assert img.shape == (8, 12, 3) and np.isfinite(img).all() and img.mean() > 0
+    assert s.sensors[0]["width"] == 12 and s.sensors[0]["height"] == 8
+
+
+def test_max_depth_one_sees_only_emitters():
+    s = furnace(0.9, 0.7, spp=4)
+    s.set_integrator(max_depth=1)
+    np.testing.assert_allclose(s.render().image, 0.7, rtol=1e-12)
+
+
+def test_monochrome_and_rgb_sensors_in_one_scene():
+    s = furnace(0.5, 0.7, spp=4)
+    s.add_camera((0, 0, 0), (1, 0, 0), (0, 0, 1), 60, 6, 4, spp=2)
+    rs = s.render_all(seed=3)
+    assert [r.image.shape for r in rs] == [(16, 16), (4, 6, 3)]
+    assert [r.sensor for r in rs] == [0, 1]
+    assert rs[1].stats.samples == 6 * 4 * 2
+
+
+def test_pickled_scene_renders_identically():
+    s = point_light_scene(spp=4)
+    s2 = pickle.loads(pickle.dumps(s))
+    assert np.array_equal(s.render(seed=9).image, s2.render(seed=9).image)
+
+
+def test_indices_accept_any_integer_dtype_without_changing_the_image():
+    p, i = cube(inward=True)
+    a = babinet.Scene()
+    b = babinet.Scene()
+    for s, idx in ((a, i), (b, i.astype(np.int64))):
+        s.add_mesh(p.astype(np.float64), idx, babinet.Bsdf.diffuse(0.5), emission=1.0)
+        s.add_camera((0, 0, 0), (1, 0.2, 0.1), (0, 0, 1), 60, 4, 4, wavelength_nm=600, spp=2)
+    assert np.array_equal(a.render().image, b.render().image)
