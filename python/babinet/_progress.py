@@ -14,7 +14,9 @@ ProgressLike = Union[bool, None, Callable[[int, int], None]]
 class Progress:
     """Adapts :data:`ProgressLike` to ``update(done, total)`` calls; ``close()`` when done."""
 
-    def __init__(self, progress: ProgressLike, description: str = "render") -> None:
+    def __init__(
+        self, progress: ProgressLike, description: str = "render", unit: str = "sample"
+    ) -> None:
         self._callback: Optional[Callable[[int, int], None]] = None
         self._bar = None
         self._description = description
@@ -25,7 +27,7 @@ class Progress:
             try:
                 from tqdm.auto import tqdm
 
-                self._bar = tqdm(total=0, desc=description, unit="spl", unit_scale=True)
+                self._bar = tqdm(total=0, desc=description, unit=unit, unit_scale=unit == "sample")
             except ImportError:
                 self._text = True
 

@@ -83,7 +83,7 @@ def render(
             key=f"babinet-chunk-{run}-{index}", pure=False,
         )
         futures[f] = index
-    bar = Progress(progress, "chunks")
+    bar = Progress(progress, "chunks", unit="chunk")
     done: Dict[int, RenderResult] = {}
     acc: Optional[RenderResult] = None
     next_index = finished = 0
