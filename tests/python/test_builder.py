@@ -8,7 +8,7 @@ import numpy as np
 import pytest
 
 import babinet
-from conftest import cube, quad
+from conftest import CORNELL, cube, quad
 
 
 def furnace(albedo: float, le: float, wavelength_nm=500.0, spp=64) -> babinet.Scene:
@@ -52,7 +52,7 @@ def point_light_scene(intensity=2.0, h=0.5, spp=16, n=16, fov=20.0) -> babinet.S
 
 def test_point_light_irradiance_closed_form():
     intensity, h, n, fov = 2.0, 0.5, 16, 20.0
-    img = point_light_scene(intensity, h, 16, n, fov).render(seed=0).image
+    img = point_light_scene(intensity, h, 64, n, fov).render(seed=0).image
     t = np.tan(np.radians(fov / 2))
     c = (1 - 2 * (np.arange(n) + 0.5) / n) * t  # pixel-centre offsets on the plane (height 1)
     rho2 = c[:, None] ** 2 + c[None, :] ** 2
@@ -142,3 +142,22 @@ def test_indices_accept_any_integer_dtype_without_changing_the_image():
         s.add_mesh(p.astype(np.float64), idx, babinet.Bsdf.diffuse(0.5), emission=1.0)
         s.add_camera((0, 0, 0), (1, 0.2, 0.1), (0, 0, 1), 60, 4, 4, wavelength_nm=600, spp=2)
     assert np.array_equal(a.render().image, b.render().image)
+
+
+def test_progress_callable_reaches_the_total(capsys):
+    calls = []
+    s = furnace(0.5, 0.7, spp=8)
+    s.render(progress=lambda done, total: calls.append((done, total)))
+    assert calls and calls[-1] == (16 * 16 * 8, 16 * 16 * 8)
+    assert all(a[0] <= b[0] for a, b in zip(calls, calls[1:]))
+    s.render(progress=True)  # a tqdm bar on stderr
+    assert "100%" in capsys.readouterr().err
+
+
+def test_progress_errors_stop_the_render_and_propagate():
+    def boom(done, total):
+        raise RuntimeError("stop here")
+
+    s = babinet.load_scene(CORNELL, spp=4096, resx=64, resy=64)
+    with pytest.raises(RuntimeError, match="stop here"):
+        s.render(progress=boom, threads=1)
