@@ -5,6 +5,8 @@ renders into sample ranges and merge them (locally or over Dask: :mod:`babinet.d
 and plot the results (:mod:`babinet.plot`). Wavelengths are in nanometres, lengths in metres.
 """
 
+from importlib.metadata import PackageNotFoundError, version
+
 from ._babinet import SceneError
 from ._bsdf import Bsdf
 from ._film import Film
@@ -20,7 +22,13 @@ from ._render import (
 from ._scene import Scene, load_scene
 from ._spectra import Spectrum, SpectrumLike, as_spectrum
 
+try:
+    __version__ = version("babinet")
+except PackageNotFoundError:  # imported from a source tree without installing
+    __version__ = "0.0.0"
+
 __all__ = [
+    "__version__",
     "Bsdf",
     "Film",
     "RenderInterrupted",
