@@ -10,6 +10,7 @@ from importlib.metadata import PackageNotFoundError, version
 from ._babinet import SceneError
 from ._bsdf import Bsdf
 from ._film import Film
+from ._mesh import Mesh, load_mesh
 from ._render import (
     RenderInterrupted,
     RenderResult,
@@ -31,6 +32,7 @@ __all__ = [
     "__version__",
     "Bsdf",
     "Film",
+    "Mesh",
     "RenderInterrupted",
     "RenderResult",
     "RenderStats",
@@ -39,6 +41,7 @@ __all__ = [
     "Spectrum",
     "SpectrumLike",
     "as_spectrum",
+    "load_mesh",
     "load_scene",
     "merge",
     "plan_chunks",

@@ -120,7 +120,7 @@ class Scene:
         defaults to ``Bsdf.diffuse(0.5)``; with ``emission`` (radiance, W·m⁻²·sr⁻¹·nm⁻¹) the
         mesh is also an area light, emitting on the side of its winding normal. Returns the
         shape index. float32 C-contiguous positions and uint32 indices are read without copies
-        on the Python side."""
+        on the Python side. ``babinet.load_mesh`` reads PLY/OBJ files into such arrays."""
         self._check_open()
         bsdf = Bsdf.diffuse() if bsdf is None else bsdf
         if not isinstance(bsdf, Bsdf):

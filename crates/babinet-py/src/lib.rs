@@ -5,6 +5,7 @@ mod bsdfs;
 mod builder;
 mod errors;
 mod film;
+mod meshes;
 mod render;
 mod scene;
 mod spectra;
@@ -30,5 +31,6 @@ fn _babinet(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_function(wrap_pyfunction!(render::render, m)?)?;
     m.add_function(wrap_pyfunction!(film::resolve_rgb, m)?)?;
     m.add_function(wrap_pyfunction!(film::resolve_mono, m)?)?;
+    m.add_function(wrap_pyfunction!(meshes::load_mesh, m)?)?;
     Ok(())
 }
