@@ -46,7 +46,8 @@ def render(
     **defines: Any,
 ) -> RenderResult:
     """Renders ``spp`` samples per pixel of ``sensor`` on the Dask cluster of ``client`` (a
-    ``distributed.Client``; a scheduler address string connects one).
+    ``distributed.Client``; a scheduler address string connects one; None starts a local
+    cluster).
 
     ``scene_or_path`` is a :class:`babinet.Scene` or a Mitsuba 3 XML path (``defines`` override
     its ``<default>``s). Workers read a path from their own filesystem; ``send_file=True`` sends
