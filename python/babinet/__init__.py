@@ -2,11 +2,12 @@
 
 Load a Mitsuba 3 XML scene or build one from NumPy arrays, render it to NumPy images, split
 renders into sample ranges and merge them (locally or over Dask: :mod:`babinet.distributed`),
-and plot the results (:mod:`babinet.plot`). Wavelengths are in nanometres, lengths in metres.
+and plot the results (:mod:`babinet.plot`), and inspect free-space-diffraction lobes (:mod:`babinet.fsd`). Wavelengths are in nanometres, lengths in metres.
 """
 
 from importlib.metadata import PackageNotFoundError, version
 
+from . import fsd
 from ._babinet import SceneError
 from ._bsdf import Bsdf
 from ._film import Film
@@ -41,6 +42,7 @@ __all__ = [
     "Spectrum",
     "SpectrumLike",
     "as_spectrum",
+    "fsd",
     "load_mesh",
     "load_scene",
     "merge",

@@ -107,3 +107,16 @@ def resolve_mono(
     sums: npt.NDArray[np.float64], counts: npt.NDArray[np.uint32]
 ) -> npt.NDArray[np.float64]: ...
 def load_mesh(path: Union[str, PathLike[str]]) -> Dict[str, Optional[npt.NDArray[Any]]]: ...
+def fsd_probe_mesh(
+    mesh_path: str,
+    origin: List[float],
+    direction: List[float],
+    up: List[float],
+    wavelength_value: Union[str, float],
+    beam_sigma: float,
+    search_radius: float,
+    extent: float,
+    resolution: int,
+    samples: int,
+    seed: int,
+) -> Dict[str, Any]: ...

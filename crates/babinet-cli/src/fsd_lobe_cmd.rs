@@ -2,21 +2,15 @@
 //! babinet builds — the lobe on a grid of the ξ-plane, the powers, and optionally samples.
 //! The interface is fixed by issue 3 (other tooling depends on it).
 
-use anyhow::{bail, Context, Result};
+use anyhow::{Context, Result};
 use babinet::io::write_npy_f64;
-use babinet::optics::bsdf::Bsdf;
-use babinet::optics::fsd::{ApertureParams, FsdLobe, ScreenFrame, DIRECTION_MAP};
-use babinet::rng::SampleStream;
-use babinet::scene::{meshio, FsdRegionScratch, Scene, SceneBuilder};
+use babinet::optics::fsd::{FsdLobe, DIRECTION_MAP};
+use babinet::scene::{fsd_probe, meshio, FsdProbe, FsdProbeSettings};
 use babinet::spectrum::units::parse_wavelength;
 use clap::Args;
 use glam::DVec3;
 use std::fmt::Write as _;
 use std::path::{Path, PathBuf};
-
-/// Grid resolution of the quadrature that gives P_diffracted = ∫ŵ d²ξ (`FsdLobe::powers`):
-/// converged to ~0.5 % on the validation apertures (docs/fsd.md).
-const POWER_QUADRATURE_RESOLUTION: usize = 4096;
 
 #[derive(Args, Debug)]
 pub struct FsdLobeArgs {
@@ -88,96 +82,62 @@ fn json_vec(v: DVec3) -> String {
 pub fn run(a: FsdLobeArgs) -> Result<()> {
     let wavelength =
         parse_wavelength(&a.wavelength).map_err(|e| anyhow::anyhow!("--wavelength: {e}"))?;
-    if a.direction.length() == 0.0 {
-        bail!("--direction must be a non-zero vector");
-    }
-    if a.up.cross(a.direction).length() <= 1e-12 * a.up.length() * a.direction.length() {
-        bail!("--up must not be parallel to --direction (or zero)");
-    }
-    for (name, v) in [
-        ("--beam-sigma", a.beam_sigma),
-        ("--search-radius", a.search_radius),
-        ("--extent", a.extent),
-    ] {
-        if !(v.is_finite() && v > 0.0) {
-            bail!("{name} must be a positive number, got {v}");
-        }
-    }
-    if a.resolution == 0 {
-        bail!("--resolution must be at least 1");
-    }
+    let settings = FsdProbeSettings {
+        beam_sigma_wavelengths: a.beam_sigma,
+        search_radius_sigmas: a.search_radius,
+        extent: a.extent,
+        resolution: a.resolution,
+        samples: a.samples.unwrap_or(0),
+        seed: a.seed,
+        ..FsdProbeSettings::new(a.origin, a.direction, a.up, wavelength)
+    };
     let mesh = meshio::load_mesh(&a.mesh)?;
-    let mut builder = SceneBuilder::new();
-    builder.add_mesh("mesh", mesh, Bsdf::default(), None);
-    let scene =
-        Scene::new(builder.build()).with_context(|| format!("preparing {}", a.mesh.display()))?;
-
-    let frame = ScreenFrame::new(a.origin, a.direction.normalize(), a.up);
-    let mut params = ApertureParams::new(wavelength);
-    params.beam_sigma = a.beam_sigma * wavelength;
-    params.max_edge_length = params.beam_sigma;
-    let radius = a.search_radius * params.beam_sigma;
-    let lobe = scene.fsd_lobe(frame, params, radius, &mut FsdRegionScratch::new());
+    let probe = fsd_probe(mesh, &settings).map_err(|e| anyhow::anyhow!("{}", option_name(e)))?;
 
     let n = a.resolution;
-    let grid = match &lobe {
-        Some(l) => l.intensity_grid(a.extent, n),
-        None => vec![0.0; n * n],
-    };
     let lobe_path = with_suffix(&a.out, ".lobe.npy");
     if let Some(dir) = lobe_path.parent().filter(|d| !d.as_os_str().is_empty()) {
         std::fs::create_dir_all(dir).with_context(|| format!("creating {}", dir.display()))?;
     }
-    write_npy_f64(&lobe_path, &[n, n], &grid)?;
-    let json = summary_json(
-        &a,
-        &frame,
-        wavelength,
-        params.beam_sigma,
-        radius,
-        lobe.as_ref(),
-    );
+    write_npy_f64(&lobe_path, &[n, n], &probe.grid)?;
     let json_path = with_suffix(&a.out, ".json");
-    std::fs::write(&json_path, json).with_context(|| format!("writing {}", json_path.display()))?;
-
+    std::fs::write(&json_path, summary_json(&a, &probe))
+        .with_context(|| format!("writing {}", json_path.display()))?;
     if let Some(m) = a.samples {
-        let mut rows = Vec::with_capacity(m * 5);
-        for i in 0..m {
-            let mut rng = SampleStream::new(a.seed, 0, i as u64);
-            let u = [rng.next_f64(), rng.next_f64(), rng.next_f64()];
-            // A failed draw (no lobe, or outside the support) is a zero-weight sample, which
-            // keeps the mean weight an unbiased estimate of the diffracted albedo.
-            match lobe.as_ref().and_then(|l| l.sample(u)) {
-                Some(s) => rows.extend_from_slice(&[
-                    s.direction.x,
-                    s.direction.y,
-                    s.direction.z,
-                    s.pdf,
-                    s.weight,
-                ]),
-                None => rows.extend_from_slice(&[0.0; 5]),
-            }
-        }
+        let rows: Vec<f64> = probe.samples.iter().flatten().copied().collect();
         write_npy_f64(&with_suffix(&a.out, ".samples.npy"), &[m, 5], &rows)?;
     }
     Ok(())
 }
 
-fn summary_json(
-    a: &FsdLobeArgs,
-    frame: &ScreenFrame,
-    wavelength: f64,
-    sigma: f64,
-    radius: f64,
-    lobe: Option<&FsdLobe>,
-) -> String {
-    let (edges, powers) = match lobe {
-        Some(l) => (
-            l.aperture().diffracting_edge_count(),
-            Some(l.powers(POWER_QUADRATURE_RESOLUTION)),
-        ),
-        None => (0, None),
-    };
+/// Names the CLI option behind a settings error (the library speaks of "beam sigma", the user
+/// typed `--beam-sigma`).
+fn option_name(e: babinet::Error) -> String {
+    let text = e.to_string();
+    for (what, option) in [
+        ("invalid beam sigma", "--beam-sigma"),
+        ("invalid search radius", "--search-radius"),
+        ("invalid extent", "--extent"),
+        ("invalid resolution", "--resolution"),
+        ("invalid up", "--up"),
+        ("invalid direction", "--direction"),
+        ("invalid wavelength", "--wavelength"),
+    ] {
+        if let Some(rest) = text.strip_prefix(what) {
+            return format!("{option}{rest}");
+        }
+    }
+    text
+}
+
+fn summary_json(a: &FsdLobeArgs, probe: &FsdProbe) -> String {
+    let (frame, lobe, powers) = (&probe.frame, probe.lobe.as_ref(), &probe.powers);
+    let (wavelength, sigma, radius) = (
+        probe.params.wavelength,
+        probe.params.beam_sigma,
+        probe.search_radius,
+    );
+    let edges = probe.edge_count();
     let p = |f: fn(&babinet::optics::fsd::FsdPowers) -> f64| powers.as_ref().map_or(0.0, f);
     let mut s = String::from("{\n");
     let _ = writeln!(s, "  \"mesh\": {:?},", a.mesh.display().to_string());

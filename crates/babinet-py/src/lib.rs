@@ -5,6 +5,7 @@ mod bsdfs;
 mod builder;
 mod errors;
 mod film;
+mod fsd;
 mod meshes;
 mod render;
 mod scene;
@@ -32,5 +33,6 @@ fn _babinet(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_function(wrap_pyfunction!(film::resolve_rgb, m)?)?;
     m.add_function(wrap_pyfunction!(film::resolve_mono, m)?)?;
     m.add_function(wrap_pyfunction!(meshes::load_mesh, m)?)?;
+    m.add_function(wrap_pyfunction!(fsd::fsd_probe_mesh, m)?)?;
     Ok(())
 }

@@ -67,3 +67,12 @@ fn errors_say_what_is_wrong() {
         );
     }
 }
+
+#[test]
+fn decimal_wavelengths_round_like_literals() {
+    use babinet::spectrum::units::parse_wavelength;
+    assert_eq!(parse_wavelength("500nm").unwrap(), 500e-9);
+    assert_eq!(parse_wavelength("532nm").unwrap(), 532e-9);
+    assert_eq!(parse_wavelength("0.5um").unwrap(), 0.5e-6);
+    assert_eq!(parse_wavelength("10cm").unwrap(), 10e-2);
+}

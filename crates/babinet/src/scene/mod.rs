@@ -70,3 +70,5 @@ mod builder;
 pub use builder::SceneBuilder;
 mod fsd_region;
 pub use fsd_region::FsdRegionScratch;
+mod fsd_probe;
+pub use fsd_probe::{fsd_probe, FsdProbe, FsdProbeSettings, POWER_QUADRATURE_RESOLUTION};

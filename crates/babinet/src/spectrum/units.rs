@@ -89,6 +89,9 @@ pub fn parse_wavelength(text: &str) -> Result<f64, String> {
         ));
     };
     let lambda = match kind {
+        // Dividing by the exact power of ten 1/scale rounds correctly ("500nm" → 5e-7 exactly
+        // as the literal 500e-9 does), where multiplying by the inexact 1e-9 is off by an ulp.
+        Unit::Length(scale) if *scale < 1.0 => value / (1.0 / scale).round(),
         Unit::Length(scale) => value * scale,
         Unit::Frequency(scale) => SPEED_OF_LIGHT / (value * scale),
     };
