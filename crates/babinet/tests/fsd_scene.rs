@@ -182,3 +182,31 @@ fn slit_lobe_equals_the_aperture_built_from_all_triangles() {
     );
     assert!((a - b).abs() / b < 0.02, "{a} vs {b}");
 }
+
+#[test]
+fn closed_box_diffracts_only_near_its_edges() {
+    // Mitsuba's cube scaled to ±500λ (20σ): a hit in the middle of a face sees only that face's
+    // two triangles, whose border is far beyond the beam; near an edge the side face is edge-on
+    // to the beam (a silhouette) and the box diffracts.
+    let mut cube = babinet::geometry::shapes::cube();
+    for p in &mut cube.positions {
+        *p *= 500.0;
+    }
+    let scene = scene_of(vec![cube]);
+    let params = ApertureParams::new(LAMBDA);
+    let mut scratch = FsdRegionScratch::new();
+    // Light travelling −z onto the +z face (z = 500).
+    let at = |x: f64, y: f64| ScreenFrame::new(DVec3::new(x, y, 500.0), DVec3::NEG_Z, DVec3::Y);
+    assert!(scene
+        .fsd_lobe(
+            at(10.0, -20.0),
+            params,
+            params.search_radius(),
+            &mut scratch
+        )
+        .is_none());
+    let near_edge = scene
+        .fsd_lobe(at(480.0, 0.0), params, params.search_radius(), &mut scratch)
+        .expect("edge");
+    assert!(near_edge.aperture().diffracting_edge_count() > 0);
+}

@@ -7,7 +7,8 @@
 use super::Scene;
 use crate::geometry::adjacency::NO_EDGE;
 use crate::optics::fsd::{
-    construct_at_hit, ApertureParams, CandidateTriangle, FsdLobe, FsdScratch, ScreenFrame,
+    construct_at_hit, segment_distance_to_origin, ApertureParams, CandidateTriangle, FsdLobe,
+    FsdScratch, ScreenFrame, EDGE_REACH_SIGMAS,
 };
 
 /// Reusable per-thread buffers: once warm, a hit without diffracting edges allocates nothing.
@@ -49,6 +50,9 @@ impl Scene {
         }
         region.sort_unstable();
         let region: &[u32] = region;
+        if !self.region_may_diffract(&frame, &params, region) {
+            return None;
+        }
         construct_at_hit(
             frame,
             params,
@@ -57,6 +61,49 @@ impl Scene {
             |prim| self.fsd_candidate(prim, &frame, region),
             fsd,
         )
+    }
+
+    /// Fast, conservative early exit from the meshes' adjacency: `false` only if every edge of
+    /// every beam-facing region triangle is out of the beam's reach, or joins two beam-facing
+    /// triangles of the same mesh (an interior edge, or a cut if the neighbour is outside the
+    /// region) — then Alg. 1 finds no boundary either. Mesh borders, silhouettes (the neighbour
+    /// faces away) and non-manifold edges defer to the full construction, which also welds
+    /// across meshes.
+    fn region_may_diffract(
+        &self,
+        frame: &ScreenFrame,
+        params: &ApertureParams,
+        region: &[u32],
+    ) -> bool {
+        let reach = EDGE_REACH_SIGMAS * params.beam_sigma;
+        for &prim in region {
+            let (shape, tri) = self.locate_primitive(prim);
+            let mesh = &self.shapes[shape].mesh;
+            let two_sided = self.is_open(shape);
+            let vertices = mesh.vertices(tri);
+            if !CandidateTriangle::new(vertices, two_sided).faces_beam(frame) {
+                continue;
+            }
+            let adjacency = self.adjacency(shape);
+            let screen = vertices.map(|v| frame.project(v).0);
+            for (k, &edge) in adjacency.edges_of_triangle(tri as u32).iter().enumerate() {
+                if edge == NO_EDGE
+                    || segment_distance_to_origin(screen[k], screen[(k + 1) % 3]) > reach
+                {
+                    continue;
+                }
+                let &[a, b] = adjacency.triangles_of_edge(edge) else {
+                    return true; // a mesh border or a non-manifold edge
+                };
+                let other = if a as usize == tri { b } else { a };
+                if !CandidateTriangle::new(mesh.vertices(other as usize), two_sided)
+                    .faces_beam(frame)
+                {
+                    return true; // a silhouette
+                }
+            }
+        }
+        false
     }
 
     /// Triangle `prim` with its region cuts: an edge whose neighbour across it (same mesh,

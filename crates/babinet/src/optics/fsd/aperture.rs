@@ -40,7 +40,7 @@ pub const AMPLITUDE_CUTOFF: f64 = 1e-6;
 pub const EDGE_REACH_SIGMAS: f64 = 5.257_1;
 
 /// Closest distance from the screen origin (the hit point O) to the segment [a, b].
-pub(super) fn segment_distance_to_origin(a: DVec2, b: DVec2) -> f64 {
+pub fn segment_distance_to_origin(a: DVec2, b: DVec2) -> f64 {
     let e = b - a;
     let len2 = e.length_squared();
     let t = if len2 > 0.0 {

@@ -18,7 +18,10 @@ pub mod screen;
 pub mod tables;
 mod weld;
 
-pub use aperture::{has_diffracting_edge, Aperture, ApertureParams, CandidateTriangle};
+pub use aperture::{
+    has_diffracting_edge, segment_distance_to_origin, Aperture, ApertureParams, CandidateTriangle,
+    EDGE_REACH_SIGMAS,
+};
 pub use complex::Complex;
 pub use construct::{construct_at_hit, FsdScratch};
 pub use edge_field::DiffractingEdge;
