@@ -196,7 +196,7 @@ const UM: f64 = 1e-6;
 /// (η, κ) spectra of a named conductor (Mitsuba 3's `material` names), if known.
 ///
 /// The measured tables cover about 350–890 nm; outside they hold their end values
-/// ([`Spectrum::Tabulated`]), which is a placeholder, not physics, for UV, IR and radio use.
+/// ([`Spectrum::Tabulated`]), a constant extrapolation, not physics, for UV, IR and radio use.
 /// `"none"` is Mitsuba 3's default (`src/bsdfs/conductor.cpp`: material "none", eta/k 0/1): η = 0, κ = 1, i.e. a complex IOR of i, for which the
 /// conductor Fresnel reflectance |(cos θ − i)/(cos θ + i)|² is 1 at every angle: a perfect mirror.
 pub fn named_conductor(name: &str) -> Option<(Spectrum, Spectrum)> {
