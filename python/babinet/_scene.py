@@ -253,7 +253,7 @@ class Scene:
 
     @property
     def sensors(self) -> List[Dict[str, Any]]:
-        """Per sensor: id, width, height, wavelength_nm (None = RGB), measure, spp, seed."""
+        """Per sensor: id, kind, width, height, wavelength_nm (None = RGB), measure, spp, seed."""
         return self._native_scene().sensors()
 
     def __repr__(self) -> str:

@@ -233,3 +233,53 @@ fn irradiance_sensor_from_xml_matches_inverse_square_law() {
         "E = {centre}, expected {expected}"
     );
 }
+
+/// Plane sensors through the CLI: an irradiancemeter on a rectangle and a virtual irradiance plane
+/// each write their image (one file per sensor, named by id), with E = I·cosθ/r² per pixel.
+#[test]
+fn plane_sensors_write_images() {
+    let dir = tmp("plane_sensors");
+    let scene = dir.join("walls.xml");
+    std::fs::write(
+        &scene,
+        r#"<scene version="3.0.0">
+    <sensor type="irradiancemeter" id="meter">
+        <string name="shape" value="floor"/>
+        <sampler type="independent"><integer name="sample_count" value="64"/></sampler>
+        <film type="hdrfilm"><integer name="width" value="4"/><integer name="height" value="3"/>
+            <string name="wavelength" value="500nm"/></film>
+    </sensor>
+    <sensor type="irradianceplane" id="plane">
+        <transform name="to_world"><scale value="0.01"/><translate z="0.5"/></transform>
+        <sampler type="independent"><integer name="sample_count" value="4"/></sampler>
+        <film type="hdrfilm"><integer name="width" value="1"/><integer name="height" value="1"/>
+            <string name="wavelength" value="500nm"/></film>
+    </sensor>
+    <shape type="rectangle" id="floor"/>
+    <emitter type="point">
+        <point name="position" x="0" y="0" z="1"/>
+        <spectrum name="intensity" type="uniform"><float name="value" value="2"/></spectrum>
+    </emitter>
+</scene>
+"#,
+    )
+    .unwrap();
+    let o = babinet()
+        .args([
+            "render",
+            scene.to_str().unwrap(),
+            "-o",
+            dir.to_str().unwrap(),
+            "--quiet",
+        ])
+        .output()
+        .unwrap();
+    assert!(o.status.success(), "{}", stderr(&o));
+    let meter = read_npy_f64(&dir.join("walls_meter.npy"));
+    assert_eq!(meter.len(), 12);
+    assert!(meter.iter().all(|&v| v > 0.0 && v < 2.0), "{meter:?}");
+    // The 2 cm virtual plane (one pixel) half a metre below the light: E ≈ I/r² = 8.
+    let plane = read_npy_f64(&dir.join("walls_plane.npy"));
+    assert_eq!(plane.len(), 1);
+    assert!((plane[0] - 8.0).abs() < 0.01, "{}", plane[0]);
+}

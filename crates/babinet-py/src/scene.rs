@@ -3,7 +3,7 @@
 
 use crate::errors::{catch, convert};
 use babinet::scene::{mitsuba, Scene as EngineScene};
-use babinet::sensors::Measure;
+use babinet::sensors::{Measure, SensorKind};
 use babinet::spectrum::SensorResponse;
 use pyo3::exceptions::PyFileNotFoundError;
 use pyo3::prelude::*;
@@ -74,8 +74,8 @@ impl Scene {
         self.inner.emitters.len()
     }
 
-    /// One dict per sensor: id, width, height, wavelength_nm (None for RGB), measure
-    /// ("radiance" | "irradiance"), spp, seed.
+    /// One dict per sensor: id, kind ("perspective" | "irradiancemeter" | "irradianceplane"),
+    /// width, height, wavelength_nm (None for RGB), measure ("radiance" | "irradiance"), spp, seed.
     fn sensors<'py>(&self, py: Python<'py>) -> PyResult<Vec<Bound<'py, PyDict>>> {
         self.inner
             .sensors
@@ -83,6 +83,12 @@ impl Scene {
             .map(|s| {
                 let d = PyDict::new(py);
                 d.set_item("id", s.id.clone())?;
+                let kind = match s.kind {
+                    SensorKind::Perspective { .. } => "perspective",
+                    SensorKind::ShapeIrradiance { .. } => "irradiancemeter",
+                    SensorKind::VirtualPlane { .. } => "irradianceplane",
+                };
+                d.set_item("kind", kind)?;
                 d.set_item("width", s.film.width)?;
                 d.set_item("height", s.film.height)?;
                 let wl = match s.film.response {

@@ -3,10 +3,11 @@
 
 use babinet::emitters::Emitter;
 use babinet::geometry::shapes::surface_area;
+use babinet::geometry::Transform;
 use babinet::optics::bsdf::Bsdf;
 use babinet::scene::mitsuba::{load_scene, load_scene_str};
 use babinet::scene::SceneDescription;
-use babinet::sensors::{FovAxis, Measure};
+use babinet::sensors::{FovAxis, Measure, SensorDesc, SensorKind};
 use babinet::spectrum::materials::{named_conductor, named_ior};
 use babinet::spectrum::units::parse_wavelength;
 use babinet::spectrum::{SensorResponse, Spectrum};
@@ -67,12 +68,40 @@ fn rows(r: [[f64; 4]; 4]) -> DMat4 {
     )
 }
 
+/// A perspective sensor's camera parameters.
+struct Cam {
+    to_world: Transform,
+    fov_deg: f64,
+    fov_axis: FovAxis,
+    near_clip: f64,
+    far_clip: f64,
+}
+
+fn cam(s: &SensorDesc) -> Cam {
+    match s.kind {
+        SensorKind::Perspective {
+            to_world,
+            fov_deg,
+            fov_axis,
+            near_clip,
+            far_clip,
+        } => Cam {
+            to_world,
+            fov_deg,
+            fov_axis,
+            near_clip,
+            far_clip,
+        },
+        ref k => panic!("not a perspective sensor: {k:?}"),
+    }
+}
+
 /// The camera-to-world matrix of a sensor with the given transform ops.
 fn sensor_matrix(ops: &str) -> DMat4 {
     let d = ok(&format!(
         "<sensor type=\"perspective\"><transform name=\"to_world\">{ops}</transform></sensor>"
     ));
-    d.sensors[0].to_world.matrix
+    cam(&d.sensors[0]).to_world.matrix
 }
 
 #[test]
@@ -133,9 +162,9 @@ fn cornell_box_loads_with_defaults_and_refs() {
     assert_eq!((s.film.width, s.film.height), (256, 256));
     assert_eq!(s.sampler.sample_count, 64);
     assert_eq!(s.film.response, SensorResponse::Rgb);
-    assert!((s.fov_deg - 39.3077).abs() < 1e-12 && s.fov_axis == FovAxis::X);
+    assert!((cam(s).fov_deg - 39.3077).abs() < 1e-12 && cam(s).fov_axis == FovAxis::X);
     assert!(close(
-        s.to_world.point(DVec3::ZERO),
+        cam(s).to_world.point(DVec3::ZERO),
         DVec3::new(0.0, 0.0, 3.9)
     ));
     assert_eq!(d.integrator.max_depth, 8);
@@ -386,19 +415,23 @@ fn sensor_parameters_and_defaults() {
     let d = ok(r#"<sensor type="perspective"/>"#);
     let s = &d.sensors[0];
     // Mitsuba: 50 mm lens on 36×24 mm film, diagonal fov = 2·atan(√(36²+24²)/100) = 46.7930°.
-    assert!((s.fov_deg - 46.79300).abs() < 1e-4, "{}", s.fov_deg);
-    assert_eq!(s.fov_axis, FovAxis::Diagonal);
+    assert!(
+        (cam(s).fov_deg - 46.79300).abs() < 1e-4,
+        "{}",
+        cam(s).fov_deg
+    );
+    assert_eq!(cam(s).fov_axis, FovAxis::Diagonal);
     assert_eq!((s.film.width, s.film.height), (768, 576));
     assert_eq!((s.sampler.sample_count, s.sampler.seed), (4, 0));
-    assert_eq!((s.near_clip, s.far_clip), (1e-2, 1e4));
+    assert_eq!((cam(s).near_clip, cam(s).far_clip), (1e-2, 1e4));
     assert_eq!(s.measure, Measure::Radiance);
     assert_eq!(s.id, None);
     // focal_length 35mm → 2·atan(43.2666/70) = 63.4400°.
     let d = ok(r#"<sensor type="perspective"><string name="focal_length" value="35mm"/></sensor>"#);
     assert!(
-        (d.sensors[0].fov_deg - 63.4400).abs() < 1e-3,
+        (cam(&d.sensors[0]).fov_deg - 63.4400).abs() < 1e-3,
         "{}",
-        d.sensors[0].fov_deg
+        cam(&d.sensors[0]).fov_deg
     );
     for (axis, want) in [
         ("x", FovAxis::X),
@@ -417,8 +450,8 @@ fn sensor_parameters_and_defaults() {
                  <rfilter type="gaussian"><float name="stddev" value="0.5"/></rfilter></film></sensor>"#
         ));
         let s = &d.sensors[0];
-        assert_eq!((s.fov_deg, s.fov_axis), (30.0, want));
-        assert_eq!((s.near_clip, s.far_clip), (0.5, 50.0));
+        assert_eq!((cam(s).fov_deg, cam(s).fov_axis), (30.0, want));
+        assert_eq!((cam(s).near_clip, cam(s).far_clip), (0.5, 50.0));
         assert_eq!(s.measure, Measure::Irradiance);
         assert_eq!((s.sampler.sample_count, s.sampler.seed), (128, 7));
         assert_eq!((s.film.width, s.film.height), (32, 16));

@@ -32,7 +32,8 @@ fn power_heuristic(pdf_a: f64, pdf_b: f64) -> f64 {
 }
 
 /// What a path can do at a surface hit. Today: the surface BSDF, or — for the first hit of an
-/// irradiance sensor — an ideal cosine probe (f·cos = cos θ, so the estimate is irradiance).
+/// irradiance camera, or a plane sensor's sample point — an ideal cosine probe (f·cos = cos θ, so
+/// the estimate is irradiance).
 /// Free-space diffraction joins here as another interaction (next issue).
 enum Interaction<'a> {
     Surface(&'a Bsdf),
@@ -111,28 +112,100 @@ impl PathIntegrator {
         rng: &mut SampleStream,
         rays: &mut RayCount,
     ) -> f64 {
-        let lambda = vertex.wavelength;
-        let max_depth = self.max_depth();
-        let light_pmf = if scene.emitters.is_empty() {
+        let origin = camera_ray.origin + camera_ray.dir * camera_ray.t_min;
+        let mut walk = Walk {
+            radiance: 0.0,
+            beta: 1.0,
+            origin,
+            dir: camera_ray.dir,
+            t_max: camera_ray.t_max - camera_ray.t_min,
+            prev_pdf: 0.0,
+            prev_delta: true,
+            prev_p: origin,
+        };
+        self.trace(scene, &mut walk, 0, vertex, measure, rng, rays);
+        walk.radiance
+    }
+
+    /// Irradiance (W/m², per unit wavelength for continuous spectra) at point `p` on the side of
+    /// unit normal `n`: `p` is an ideal cosine probe (the first path vertex, like the first hit of
+    /// an irradiance camera, same depth convention: `max_depth` 2 = direct light only). If
+    /// `on_surface`, `p` lies on scene geometry and rays leave from it offset along `n`
+    /// ([`Scene::spawn_origin`]); otherwise (a virtual plane) from `p` itself.
+    #[allow(clippy::too_many_arguments)]
+    pub fn estimate_from_point(
+        &self,
+        scene: &Scene,
+        p: DVec3,
+        n: DVec3,
+        on_surface: bool,
+        vertex: &PathVertex,
+        measure: SpectralMeasure,
+        rng: &mut SampleStream,
+        rays: &mut RayCount,
+    ) -> f64 {
+        let mut walk = Walk {
+            radiance: 0.0,
+            beta: 1.0,
+            origin: p,
+            dir: -n,
+            t_max: 0.0,
+            prev_pdf: 0.0,
+            prev_delta: true,
+            prev_p: p,
+        };
+        if self.max_depth() < 2 {
+            return 0.0;
+        }
+        let frame = Frame::from_normal(n);
+        let spawn = on_surface.then_some(n);
+        let wo = DVec3::Z;
+        if self.scatter(
+            scene,
+            &mut walk,
+            &Interaction::IrradianceProbe,
+            &frame,
+            p,
+            spawn,
+            wo,
+            0,
+            vertex.wavelength,
+            measure,
+            rng,
+            rays,
+        ) {
+            self.trace(scene, &mut walk, 1, vertex, measure, rng, rays);
+        }
+        walk.radiance
+    }
+
+    fn light_pmf(scene: &Scene) -> f64 {
+        if scene.emitters.is_empty() {
             0.0
         } else {
             1.0 / scene.emitters.len() as f64
-        };
-        let mut radiance = 0.0;
-        let mut beta = 1.0;
-        let mut origin = camera_ray.origin + camera_ray.dir * camera_ray.t_min;
-        let mut dir = camera_ray.dir;
-        let mut t_max = camera_ray.t_max - camera_ray.t_min;
-        // State of the previous scattering event, for MIS on emitter hits.
-        let mut prev_pdf = 0.0;
-        let mut prev_delta = true;
-        let mut prev_p = origin;
+        }
+    }
 
+    /// Follows `walk` from its current ray, whose next hit has index `depth`.
+    #[allow(clippy::too_many_arguments)]
+    fn trace(
+        &self,
+        scene: &Scene,
+        walk: &mut Walk,
+        mut depth: u32,
+        vertex: &PathVertex,
+        measure: SpectralMeasure,
+        rng: &mut SampleStream,
+        rays: &mut RayCount,
+    ) {
+        let lambda = vertex.wavelength;
+        let max_depth = self.max_depth();
+        let light_pmf = Self::light_pmf(scene);
         // `depth` = index of the current hit; the path to it has depth + 1 segments.
-        let mut depth: u32 = 0;
         while depth < max_depth {
             rays.0 += 1;
-            let Some(hit) = scene.intersect(origin, dir, t_max) else {
+            let Some(hit) = scene.intersect(walk.origin, walk.dir, walk.t_max) else {
                 break;
             };
             let SurfaceInteraction {
@@ -140,6 +213,7 @@ impl PathIntegrator {
             } = hit;
             let shape = &scene.shapes[shape];
             let probe = depth == 0 && self.measure == Measure::Irradiance;
+            let dir = walk.dir;
 
             // Emission seen at this hit (path of depth + 1 segments).
             if let Some(ei) = shape.emitter {
@@ -148,15 +222,15 @@ impl PathIntegrator {
                     let emitter = &scene.emitters[ei];
                     let le = emitter.eval_area(lambda, measure, sp.ng, -dir);
                     if le > 0.0 {
-                        let w = if prev_delta {
+                        let w = if walk.prev_delta {
                             1.0
                         } else {
                             power_heuristic(
-                                prev_pdf,
-                                light_pmf * emitter.pdf_direct(prev_p, sp.p, sp.ng),
+                                walk.prev_pdf,
+                                light_pmf * emitter.pdf_direct(walk.prev_p, sp.p, sp.ng),
                             )
                         };
-                        radiance += beta * w * le;
+                        walk.radiance += walk.beta * w * le;
                     }
                 }
             }
@@ -175,69 +249,122 @@ impl PathIntegrator {
                 )
             };
             let wo = frame.to_local(-dir);
-
-            // Next-event estimation (path of depth + 2 segments).
-            if !interaction.is_delta() && light_pmf > 0.0 {
-                let u_light = rng.next_f64();
-                let u_pos = rng.next_2d();
-                let li = ((u_light * scene.emitters.len() as f64) as usize)
-                    .min(scene.emitters.len() - 1);
-                let emitter = &scene.emitters[li];
-                if let Some(es) = emitter.sample_direct(sp.p, lambda, measure, u_pos) {
-                    let wi = frame.to_local(es.wi);
-                    let f = interaction.eval(lambda, wo, wi);
-                    if f > 0.0 && es.value > 0.0 {
-                        let o = scene.spawn_origin(sp.p, sp.ng, es.wi);
-                        let dist = if es.dist.is_finite() {
-                            (es.p - o).length() * (1.0 - SHADOW_EPSILON)
-                        } else {
-                            f64::INFINITY
-                        };
-                        rays.0 += 1;
-                        if dist > 0.0 && !scene.occluded(o, es.wi, dist) {
-                            let w = if es.delta {
-                                1.0
-                            } else {
-                                power_heuristic(light_pmf * es.pdf, interaction.pdf(lambda, wo, wi))
-                            };
-                            radiance += beta * f * es.value / light_pmf * w;
-                        }
-                    }
-                }
-            } else {
-                // Keep the random-number dimensions aligned across paths.
-                rng.next_f64();
-                rng.next_2d();
-            }
-
-            // Continue the path by sampling the interaction.
-            let u_lobe = rng.next_f64();
-            let u_dir = rng.next_2d();
-            let Some(bs) = interaction.sample(lambda, wo, u_lobe, u_dir) else {
+            if !self.scatter(
+                scene,
+                walk,
+                &interaction,
+                &frame,
+                sp.p,
+                Some(sp.ng),
+                wo,
+                depth,
+                lambda,
+                measure,
+                rng,
+                rays,
+            ) {
                 break;
-            };
-            if !(bs.weight > 0.0 && bs.weight.is_finite()) {
-                break;
-            }
-            beta *= bs.weight;
-            let wi_world = frame.to_world(bs.wi);
-            prev_pdf = bs.pdf;
-            prev_delta = bs.delta;
-            prev_p = sp.p;
-            origin = scene.spawn_origin(sp.p, sp.ng, wi_world);
-            dir = wi_world;
-            t_max = f64::INFINITY;
-
-            // Russian roulette from rr_depth on (counted in path segments, like Mitsuba).
-            if depth + 1 >= self.settings.rr_depth {
-                let q = beta.min(RR_MAX_SURVIVAL);
-                if rng.next_f64() >= q {
-                    break;
-                }
-                beta /= q;
             }
             depth += 1;
         }
-        radiance
     }
+
+    /// At vertex `p` (index `depth`): next-event estimation (a path of depth + 2 segments), then
+    /// the continuation ray sampled from `interaction` and Russian roulette. `spawn_normal` is the
+    /// geometric normal rays are offset along (None: leave from `p`). False ends the path.
+    #[allow(clippy::too_many_arguments)]
+    fn scatter(
+        &self,
+        scene: &Scene,
+        walk: &mut Walk,
+        interaction: &Interaction,
+        frame: &Frame,
+        p: DVec3,
+        spawn_normal: Option<DVec3>,
+        wo: DVec3,
+        depth: u32,
+        lambda: f64,
+        measure: SpectralMeasure,
+        rng: &mut SampleStream,
+        rays: &mut RayCount,
+    ) -> bool {
+        let light_pmf = Self::light_pmf(scene);
+        let spawn = |d: DVec3| match spawn_normal {
+            Some(ng) => scene.spawn_origin(p, ng, d),
+            None => p,
+        };
+        if !interaction.is_delta() && light_pmf > 0.0 {
+            let u_light = rng.next_f64();
+            let u_pos = rng.next_2d();
+            let li =
+                ((u_light * scene.emitters.len() as f64) as usize).min(scene.emitters.len() - 1);
+            let emitter = &scene.emitters[li];
+            if let Some(es) = emitter.sample_direct(p, lambda, measure, u_pos) {
+                let wi = frame.to_local(es.wi);
+                let f = interaction.eval(lambda, wo, wi);
+                if f > 0.0 && es.value > 0.0 {
+                    let o = spawn(es.wi);
+                    let dist = if es.dist.is_finite() {
+                        (es.p - o).length() * (1.0 - SHADOW_EPSILON)
+                    } else {
+                        f64::INFINITY
+                    };
+                    rays.0 += 1;
+                    if dist > 0.0 && !scene.occluded(o, es.wi, dist) {
+                        let w = if es.delta {
+                            1.0
+                        } else {
+                            power_heuristic(light_pmf * es.pdf, interaction.pdf(lambda, wo, wi))
+                        };
+                        walk.radiance += walk.beta * f * es.value / light_pmf * w;
+                    }
+                }
+            }
+        } else {
+            // Keep the random-number dimensions aligned across paths.
+            rng.next_f64();
+            rng.next_2d();
+        }
+
+        // Continue the path by sampling the interaction.
+        let u_lobe = rng.next_f64();
+        let u_dir = rng.next_2d();
+        let Some(bs) = interaction.sample(lambda, wo, u_lobe, u_dir) else {
+            return false;
+        };
+        if !(bs.weight > 0.0 && bs.weight.is_finite()) {
+            return false;
+        }
+        walk.beta *= bs.weight;
+        let wi_world = frame.to_world(bs.wi);
+        walk.prev_pdf = bs.pdf;
+        walk.prev_delta = bs.delta;
+        walk.prev_p = p;
+        walk.origin = spawn(wi_world);
+        walk.dir = wi_world;
+        walk.t_max = f64::INFINITY;
+
+        // Russian roulette from rr_depth on (counted in path segments, like Mitsuba).
+        if depth + 1 >= self.settings.rr_depth {
+            let q = walk.beta.min(RR_MAX_SURVIVAL);
+            if rng.next_f64() >= q {
+                return false;
+            }
+            walk.beta /= q;
+        }
+        true
+    }
+}
+
+/// The state of a path between vertices: what it has gathered, its throughput, the next ray, and
+/// the previous scattering event (for MIS on emitter hits).
+struct Walk {
+    radiance: f64,
+    beta: f64,
+    origin: DVec3,
+    dir: DVec3,
+    t_max: f64,
+    prev_pdf: f64,
+    prev_delta: bool,
+    prev_p: DVec3,
 }

@@ -8,8 +8,8 @@ use crate::integrators::path::RayCount;
 use crate::integrators::{PathIntegrator, PathVertex};
 use crate::rng::SampleStream;
 use crate::scene::Scene;
-use crate::sensors::PerspectiveCamera;
-use crate::spectrum::WavelengthSampler;
+use crate::sensors::{Sensor, SensorDesc};
+use crate::spectrum::{SpectralMeasure, WavelengthSampler};
 use rayon::prelude::*;
 use std::sync::atomic::{AtomicBool, AtomicU64, Ordering};
 use std::time::Instant;
@@ -68,7 +68,8 @@ pub struct RenderOutput {
 /// Called from worker threads with (samples done, samples total).
 pub type ProgressFn<'a> = dyn Fn(u64, u64) + Sync + 'a;
 
-/// Renders sensor `sensor` of `scene`.
+/// Renders sensor `sensor` of `scene`: one match arm per (sensor, integrator) pair, each giving
+/// the per-sample estimate that the shared pass loop accumulates.
 pub fn render(
     scene: &Scene,
     sensor: usize,
@@ -82,16 +83,68 @@ pub fn render(
             format!("index {sensor}, the scene has {}", scene.sensors.len()),
         )
     })?;
-    let camera = PerspectiveCamera::new(desc)?;
+    let integrator = PathIntegrator::new(scene.integrator, desc.measure);
+    match Sensor::new(desc, scene)? {
+        Sensor::Perspective(camera) => render_pixels(
+            scene,
+            desc,
+            camera.resolution(),
+            options,
+            cancel,
+            progress,
+            &|x, y, vertex, measure, rng, rays| {
+                let jitter = rng.next_2d();
+                let ray = camera.ray(glam::DVec2::new(x as f64 + jitter.x, y as f64 + jitter.y));
+                integrator.estimate(scene, &ray, vertex, measure, rng, rays)
+            },
+        ),
+        Sensor::Plane(plane) => render_pixels(
+            scene,
+            desc,
+            plane.resolution(),
+            options,
+            cancel,
+            progress,
+            &|x, y, vertex, measure, rng, rays| {
+                let p = plane.sample_in_pixel(x, y, rng.next_2d());
+                let on_surface = plane.shape().is_some();
+                integrator.estimate_from_point(
+                    scene,
+                    p,
+                    plane.normal(),
+                    on_surface,
+                    vertex,
+                    measure,
+                    rng,
+                    rays,
+                )
+            },
+        ),
+    }
+}
+
+/// One sample's estimate for pixel (x, y): (x, y, path vertex, spectral measure, rng, ray count).
+type PixelEstimate<'a> = dyn Fn(u32, u32, &PathVertex, SpectralMeasure, &mut SampleStream, &mut RayCount) -> f64
+    + Sync
+    + 'a;
+
+/// The pass loop shared by every backward estimator: passes × rows in parallel, per pixel and
+/// sample a counter-based stream and a wavelength, `estimate` weighted into the film.
+fn render_pixels(
+    scene: &Scene,
+    desc: &SensorDesc,
+    (width, height): (u32, u32),
+    options: &RenderOptions,
+    cancel: &AtomicBool,
+    progress: &ProgressFn<'_>,
+    estimate: &PixelEstimate<'_>,
+) -> Result<RenderOutput> {
     let spp = options.spp.unwrap_or(desc.sampler.sample_count);
     let seed = options.seed.unwrap_or(desc.sampler.seed);
     let emission: Vec<_> = scene.emitters.iter().map(|e| e.spectrum()).collect();
     let wavelengths = WavelengthSampler::new(desc.film.response, &emission)?;
-    let integrator = PathIntegrator::new(scene.integrator, desc.measure);
-    let (width, height) = camera.resolution();
     let mut film = Film::new(width, height, desc.film.response);
     let channels = film.channels();
-
     let threads = if options.threads == 0 {
         rayon::current_num_threads().max(1)
     } else {
@@ -131,13 +184,10 @@ pub fn render(
                         for s in first..first + count as u64 {
                             let mut rng = SampleStream::new(seed, pixel, s);
                             let wl = wavelengths.sample(stratified_wavelength_u(seed, pixel, s));
-                            let jitter = rng.next_2d();
-                            let ray = camera
-                                .ray(glam::DVec2::new(x as f64 + jitter.x, y as f64 + jitter.y));
                             let vertex = PathVertex::new(wl.lambda);
-                            let value = integrator.estimate(
-                                scene,
-                                &ray,
+                            let value = estimate(
+                                x as u32,
+                                y as u32,
                                 &vertex,
                                 wl.measure,
                                 &mut rng,

@@ -6,7 +6,7 @@ use crate::emitters::{AreaEmitter, Emitter};
 use crate::error::Location;
 use crate::geometry::{Transform, TriangleMesh};
 use crate::optics::bsdf::Bsdf;
-use crate::sensors::{FilmDesc, FovAxis, Measure, SamplerDesc, SensorDesc};
+use crate::sensors::{FilmDesc, FovAxis, Measure, SamplerDesc, SensorDesc, SensorKind};
 use crate::spectrum::{SensorResponse, Spectrum};
 use glam::DVec3;
 
@@ -72,11 +72,13 @@ impl SceneBuilder {
             .expect("look_at: up parallel to the view direction");
         self.desc.sensors.push(SensorDesc {
             id: None,
-            to_world,
-            fov_deg,
-            fov_axis: FovAxis::X,
-            near_clip: 1e-4,
-            far_clip: 1e4,
+            kind: SensorKind::Perspective {
+                to_world,
+                fov_deg,
+                fov_axis: FovAxis::X,
+                near_clip: 1e-4,
+                far_clip: 1e4,
+            },
             film: FilmDesc {
                 width,
                 height,

@@ -37,17 +37,33 @@ pub struct SamplerDesc {
     pub seed: u64,
 }
 
+/// What kind of sensor, with its geometry.
+#[derive(Debug, Clone, PartialEq)]
+pub enum SensorKind {
+    /// Mitsuba's `perspective` pinhole camera.
+    Perspective {
+        /// Camera-to-world (Mitsuba: local +z forward, +y up, +x left).
+        to_world: Transform,
+        /// Field of view in degrees along `fov_axis`.
+        fov_deg: f64,
+        fov_axis: FovAxis,
+        near_clip: f64,
+        far_clip: f64,
+    },
+    /// Irradiance over a planar rectangular scene shape (index into `Scene::shapes`), on the side
+    /// of its geometric normal; the film is mapped over the rectangle (see [`super::PlaneSensor`]).
+    ShapeIrradiance { shape: usize },
+    /// Irradiance over the local square [−1, 1]² at z = 0 mapped by `to_world`, on its +z side;
+    /// not geometry (light passes through it).
+    VirtualPlane { to_world: Transform },
+}
+
 #[derive(Debug, Clone, PartialEq)]
 pub struct SensorDesc {
     pub id: Option<String>,
-    /// Camera-to-world (Mitsuba: local +z forward, +y up, +x left).
-    pub to_world: Transform,
-    /// Field of view in degrees along `fov_axis`.
-    pub fov_deg: f64,
-    pub fov_axis: FovAxis,
-    pub near_clip: f64,
-    pub far_clip: f64,
+    pub kind: SensorKind,
     pub film: FilmDesc,
     pub sampler: SamplerDesc,
+    /// What each pixel records; always `Irradiance` for the plane sensors.
     pub measure: Measure,
 }

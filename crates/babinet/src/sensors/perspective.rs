@@ -1,10 +1,10 @@
 //! Pinhole camera in Mitsuba 3's conventions: camera space has +z forward, +y up and +x to the
 //! *left* of the image, so image column 0 looks toward +x. Pixel (0, 0) is the top-left corner.
 
-use super::{FovAxis, SensorDesc};
+use super::{FovAxis, SensorDesc, SensorKind};
 use crate::error::{Error, Result};
 use crate::geometry::Transform;
-use glam::{DVec2, DVec3};
+use glam::{DMat3, DVec2, DVec3};
 
 /// A primary ray: unit direction, valid for t in (t_min, t_max).
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -13,6 +13,19 @@ pub struct CameraRay {
     pub dir: DVec3,
     pub t_min: f64,
     pub t_max: f64,
+}
+
+/// A world point seen by the camera (light tracing's connection to the sensor).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct CameraConnection {
+    /// Pixel index y·W + x the point projects to.
+    pub pixel: usize,
+    /// Film position in pixel units ((0,0) top-left), as [`PerspectiveCamera::ray`] takes it.
+    pub raster: DVec2,
+    /// The camera (pinhole) position in world space.
+    pub position: DVec3,
+    /// Importance factor: see [`PerspectiveCamera::connect`].
+    pub importance: f64,
 }
 
 #[derive(Debug, Clone)]
@@ -28,6 +41,16 @@ pub struct PerspectiveCamera {
 
 impl PerspectiveCamera {
     pub fn new(desc: &SensorDesc) -> Result<Self> {
+        let SensorKind::Perspective {
+            to_world,
+            fov_deg,
+            fov_axis,
+            near_clip,
+            far_clip,
+        } = desc.kind
+        else {
+            return Err(Error::invalid("sensor", "not a perspective camera"));
+        };
         let (w, h) = (desc.film.width, desc.film.height);
         if w == 0 || h == 0 {
             return Err(Error::invalid(
@@ -35,24 +58,24 @@ impl PerspectiveCamera {
                 format!("size {w}×{h} must be at least 1×1"),
             ));
         }
-        if !(desc.fov_deg > 0.0 && desc.fov_deg < 180.0) {
+        if !(fov_deg > 0.0 && fov_deg < 180.0) {
             return Err(Error::invalid(
                 "sensor",
-                format!("fov {}° must lie in (0°, 180°)", desc.fov_deg),
+                format!("fov {}° must lie in (0°, 180°)", fov_deg),
             ));
         }
-        if !(desc.near_clip > 0.0 && desc.far_clip > desc.near_clip) {
+        if !(near_clip > 0.0 && far_clip > near_clip) {
             return Err(Error::invalid(
                 "sensor",
                 format!(
                     "clip planes near={} far={} need 0 < near < far",
-                    desc.near_clip, desc.far_clip
+                    near_clip, far_clip
                 ),
             ));
         }
         let (wf, hf) = (w as f64, h as f64);
-        let t = (0.5 * desc.fov_deg.to_radians()).tan();
-        let axis = match desc.fov_axis {
+        let t = (0.5 * fov_deg.to_radians()).tan();
+        let axis = match fov_axis {
             FovAxis::Smaller if w <= h => FovAxis::X,
             FovAxis::Smaller => FovAxis::Y,
             FovAxis::Larger if w >= h => FovAxis::X,
@@ -68,12 +91,12 @@ impl PerspectiveCamera {
             }
         };
         Ok(PerspectiveCamera {
-            to_world: desc.to_world,
+            to_world,
             width: w,
             height: h,
             tan_half,
-            near_clip: desc.near_clip,
-            far_clip: desc.far_clip,
+            near_clip,
+            far_clip,
         })
     }
 
@@ -99,5 +122,59 @@ impl PerspectiveCamera {
             t_min: self.near_clip * len,
             t_max: self.far_clip * len,
         }
+    }
+
+    /// Light-tracing connection (pbrt-v3 `PerspectiveCamera::Sample_Wi`, Mitsuba
+    /// `sample_direction`): for a world point `p`, the pixel it projects to (None if outside the
+    /// image, behind the camera or outside the clip range), the camera position, and the
+    /// importance factor such that splatting
+    ///
+    /// ```text
+    ///     beta · f · |cos θ_p| / dist² · importance
+    /// ```
+    ///
+    /// into that pixel, for N = spp · W · H light paths, with pixel value = splat sum / spp,
+    /// estimates the same pixel mean radiance the path tracer computes.
+    ///
+    /// Derivation. The path tracer's pixel j is V_j = (1/A_pix) ∫_pixel L(s) ds over film
+    /// positions s on the local plane z = 1 (A_film = 4 tan(fov_x/2) tan(fov_y/2), A_pix =
+    /// A_film/(W·H)). For a rigid camera ds = dω / cos³θ (θ from the optical axis), and
+    /// dω = |cos θ_p| dA_p / dist², so V_j = ∫ L(p→camera) |cos θ_p| / dist² · 1/(A_pix cos³θ) dA_p
+    /// over the points seen in pixel j. pbrt's We = 1/(A_film cos⁴θ) is per unit film area with
+    /// the camera-side cos θ of the measurement equation left out: We·cos θ = 1/(A_film cos³θ).
+    /// Spreading the 1/A_pix = W·H/A_film over W·H pixels' worth of light paths (N = spp·W·H,
+    /// divided by spp) gives importance = 1/(A_film cos³θ). For a general (non-rigid) linear part
+    /// M of `to_world`, ds/dω = |M (s, 1)|³ / |det M| replaces 1/cos³θ (which it equals when M is
+    /// a rotation).
+    pub fn connect(&self, p: DVec3) -> Option<CameraConnection> {
+        let position = self.to_world.point(DVec3::ZERO);
+        let local = self.to_world.inverse.transform_point3(p);
+        if local.z.is_nan() || local.z <= 0.0 {
+            return None;
+        }
+        // The same clip test as `ray`: world distance within (near, far)·|local dir at z = 1|.
+        let dist = (p - position).length();
+        let len = local.length() / local.z;
+        if !(dist > self.near_clip * len && dist < self.far_clip * len) {
+            return None;
+        }
+        let s = DVec2::new(local.x / local.z, local.y / local.z);
+        let fx = 0.5 * (1.0 - s.x / self.tan_half.x);
+        let fy = 0.5 * (1.0 - s.y / self.tan_half.y);
+        if !((0.0..1.0).contains(&fx) && (0.0..1.0).contains(&fy)) {
+            return None;
+        }
+        let raster = DVec2::new(fx * self.width as f64, fy * self.height as f64);
+        let x = (raster.x as u32).min(self.width - 1);
+        let y = (raster.y as u32).min(self.height - 1);
+        let m = DMat3::from_mat4(self.to_world.matrix);
+        let a_film = 4.0 * self.tan_half.x * self.tan_half.y;
+        let ds_domega = (m * DVec3::new(s.x, s.y, 1.0)).length().powi(3) / m.determinant().abs();
+        Some(CameraConnection {
+            pixel: y as usize * self.width as usize + x as usize,
+            raster,
+            position,
+            importance: ds_domega / a_film,
+        })
     }
 }

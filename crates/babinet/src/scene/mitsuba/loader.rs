@@ -19,6 +19,9 @@ pub(crate) struct Loader<'a> {
     resolving: Vec<String>,
     default_bsdf: Option<usize>,
     integrator_seen: bool,
+    /// Top-level irradiancemeters naming their shape by id: (sensor index, id, the `shape` element),
+    /// resolved once every shape is loaded (the shape may come later in the file).
+    pub sensor_shapes: Vec<(usize, String, &'a Element)>,
     pub desc: SceneDescription,
 }
 
@@ -44,6 +47,7 @@ impl<'a> Loader<'a> {
             resolving: Vec::new(),
             default_bsdf: None,
             integrator_seen: false,
+            sensor_shapes: Vec::new(),
             desc: SceneDescription::default(),
         })
     }
@@ -66,8 +70,7 @@ impl<'a> Loader<'a> {
                     self.desc.emitters.push(e);
                 }
                 "sensor" => {
-                    let s = self.sensor(el)?;
-                    self.desc.sensors.push(s);
+                    self.sensor(el)?;
                 }
                 "integrator" => {
                     if self.integrator_seen {
@@ -91,6 +94,7 @@ impl<'a> Loader<'a> {
                 }
             }
         }
+        self.resolve_sensor_shapes()?;
         Ok(self.desc)
     }
 

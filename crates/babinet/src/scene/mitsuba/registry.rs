@@ -88,7 +88,11 @@ pub(crate) const EMITTERS: PluginTable<EmitterCtor> = PluginTable {
 
 pub(crate) const SENSORS: PluginTable<SensorCtor> = PluginTable {
     tag: "sensor",
-    entries: &[("perspective", sensors::perspective)],
+    entries: &[
+        ("perspective", sensors::perspective),
+        ("irradiancemeter", sensors::irradiancemeter),
+        ("irradianceplane", sensors::irradianceplane),
+    ],
 };
 
 pub(crate) const FILMS: PluginTable<FilmCtor> = PluginTable {

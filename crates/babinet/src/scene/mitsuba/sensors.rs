@@ -1,20 +1,27 @@
 //! Sensor plugins: `perspective` with its nested `hdrfilm` and `independent` sampler, Mitsuba 3
 //! defaults (`src/sensors/perspective.cpp`, `include/mitsuba/render/sensor.h: parse_fov`,
 //! `src/films/hdrfilm.cpp`, `src/samplers/independent.cpp`), plus babinet's `measure` and
-//! monochrome `wavelength` extensions.
+//! monochrome `wavelength` extensions; `irradiancemeter` (Mitsuba's, nested in a `<shape>`, or
+//! babinet's top-level form naming the shape by id) with a W×H film mapped over a planar
+//! rectangular shape, and babinet's `irradianceplane` (a virtual plane).
 
 use super::element::Element;
 use super::loader::Loader;
+use super::properties::Child;
 use super::properties::Props;
 use super::registry::{FILMS, FILTERS, SAMPLERS, SENSORS};
 use crate::error::Result;
-use crate::sensors::{FilmDesc, FovAxis, Measure, SamplerDesc, SensorDesc};
+use crate::sensors::{
+    FilmDesc, FovAxis, Measure, PlaneSensor, SamplerDesc, SensorDesc, SensorKind,
+};
 use crate::spectrum::units::parse_wavelength;
 use crate::spectrum::SensorResponse;
 
 /// Mitsuba's hdrfilm default resolution.
 const DEFAULT_WIDTH: u32 = 768;
 const DEFAULT_HEIGHT: u32 = 576;
+/// Default film of the irradiance sensors (Mitsuba's irradiancemeter is 1×1).
+const DEFAULT_IRRADIANCE_SIZE: u32 = 1;
 /// Mitsuba's independent-sampler defaults.
 const DEFAULT_SAMPLE_COUNT: u32 = 4;
 const DEFAULT_SEED: u64 = 0;
@@ -30,20 +37,102 @@ const FILM_HEIGHT_MM: f64 = 24.0;
 const MAX_RESOLUTION: i64 = 1 << 16;
 
 impl<'a> Loader<'a> {
-    pub(crate) fn sensor(&mut self, el: &'a Element) -> Result<SensorDesc> {
+    /// A top-level `<sensor>`, appended to the scene's sensors.
+    pub(crate) fn sensor(&mut self, el: &'a Element) -> Result<()> {
         let ctor = SENSORS.lookup(el)?;
         el.check_attrs(&["type", "id", "name"], &[])?;
         let mut props = self.props(el)?;
         let s = ctor(self, &mut props)?;
+        if matches!(s.kind, SensorKind::ShapeIrradiance { .. }) {
+            let Some(name) = props.string("shape")? else {
+                return Err(el.err(
+                    "a top-level irradiancemeter names the shape it measures on with \
+                     <string name=\"shape\" value=\"<shape id>\"/> (or nest it inside the <shape>)",
+                ));
+            };
+            let site = props.element("shape").unwrap_or(el);
+            self.sensor_shapes
+                .push((self.desc.sensors.len(), name, site));
+        }
         props.finish()?;
-        Ok(s)
+        self.desc.sensors.push(s);
+        Ok(())
     }
 
-    fn film(&mut self, props: &mut Props<'a>) -> Result<FilmDesc> {
+    /// A `<sensor>` nested in shape `shape` (already loaded): Mitsuba's irradiancemeter.
+    pub(crate) fn shape_sensor(&mut self, child: Child<'a>, shape: usize) -> Result<()> {
+        if child.via.is_some() {
+            return Err(child
+                .site()
+                .err("a sensor must be written inside its shape, not referenced"));
+        }
+        let el = child.el;
+        let ctor = SENSORS.lookup(el)?;
+        let ty = el.plugin_type()?;
+        if ty != "irradiancemeter" {
+            return Err(el.err(format!(
+                "only an irradiancemeter can be nested inside a <shape> (write a '{ty}' sensor at scene level)"
+            )));
+        }
+        el.check_attrs(&["type", "id", "name"], &[])?;
+        let mut props = self.props(el)?;
+        let mut s = ctor(self, &mut props)?;
+        if let Some(site) = props.element("shape") {
+            return Err(site
+                .err("a nested irradiancemeter measures on its enclosing shape; remove 'shape'"));
+        }
+        props.finish()?;
+        s.kind = SensorKind::ShapeIrradiance { shape };
+        self.check_on_shape(&s, shape, el)?;
+        self.desc.sensors.push(s);
+        Ok(())
+    }
+
+    /// Resolves the shape ids of top-level irradiancemeters (after every shape is loaded).
+    pub(crate) fn resolve_sensor_shapes(&mut self) -> Result<()> {
+        for (i, name, site) in std::mem::take(&mut self.sensor_shapes) {
+            match self.ids.get(name.as_str()) {
+                Some(e) if e.tag != "shape" => {
+                    return Err(site.err(format!(
+                        "'{name}' is the id of a <{}>, not of a <shape>",
+                        e.tag
+                    )))
+                }
+                _ => {}
+            }
+            let Some(shape) = self.desc.shapes.iter().position(|s| s.id == name) else {
+                return Err(site.err(format!(
+                    "no shape has id '{name}' (the irradiancemeter's 'shape')"
+                )));
+            };
+            self.desc.sensors[i].kind = SensorKind::ShapeIrradiance { shape };
+            let s = self.desc.sensors[i].clone();
+            self.check_on_shape(&s, shape, site)?;
+        }
+        Ok(())
+    }
+
+    /// Checks at load time that shape `shape` is a planar rectangle (reported at `site`).
+    fn check_on_shape(&self, s: &SensorDesc, shape: usize, site: &Element) -> Result<()> {
+        let sh = &self.desc.shapes[shape];
+        PlaneSensor::on_shape(shape, &sh.mesh, s.film.width, s.film.height)
+            .map(|_| ())
+            .map_err(|m| {
+                site.err(format!(
+                    "an irradiancemeter needs a planar rectangular shape, but shape '{}' ({}:{} {}) does not qualify: {m}",
+                    sh.id,
+                    sh.source.file.display(),
+                    sh.source.line,
+                    sh.source.element
+                ))
+            })
+    }
+
+    fn film(&mut self, props: &mut Props<'a>, default: (u32, u32)) -> Result<FilmDesc> {
         let Some(child) = props.child("film")? else {
             return Ok(FilmDesc {
-                width: DEFAULT_WIDTH,
-                height: DEFAULT_HEIGHT,
+                width: default.0,
+                height: default.1,
                 response: SensorResponse::Rgb,
             });
         };
@@ -150,18 +239,53 @@ pub(crate) fn perspective<'a>(l: &mut Loader<'a>, p: &mut Props<'a>) -> Result<S
             )))
         }
     };
-    let film = l.film(p)?;
+    let film = l.film(p, (DEFAULT_WIDTH, DEFAULT_HEIGHT))?;
     let sampler = l.sampler(p)?;
     Ok(SensorDesc {
         id: p.el.attr("id").map(str::to_string),
-        to_world,
-        fov_deg,
-        fov_axis,
-        near_clip,
-        far_clip,
+        kind: SensorKind::Perspective {
+            to_world,
+            fov_deg,
+            fov_axis,
+            near_clip,
+            far_clip,
+        },
         film,
         sampler,
         measure,
+    })
+}
+
+/// Mitsuba's `irradiancemeter`: film and sampler only; the shape is the enclosing `<shape>` or
+/// (top level, babinet) the `shape` string, both resolved by the caller.
+pub(crate) fn irradiancemeter<'a>(l: &mut Loader<'a>, p: &mut Props<'a>) -> Result<SensorDesc> {
+    let size = (DEFAULT_IRRADIANCE_SIZE, DEFAULT_IRRADIANCE_SIZE);
+    let film = l.film(p, size)?;
+    let sampler = l.sampler(p)?;
+    Ok(SensorDesc {
+        id: p.el.attr("id").map(str::to_string),
+        kind: SensorKind::ShapeIrradiance { shape: usize::MAX },
+        film,
+        sampler,
+        measure: Measure::Irradiance,
+    })
+}
+
+/// babinet's `irradianceplane`: the local square [−1, 1]² at z = 0 under `to_world`, measuring
+/// on its +z side, not part of the geometry.
+pub(crate) fn irradianceplane<'a>(l: &mut Loader<'a>, p: &mut Props<'a>) -> Result<SensorDesc> {
+    let to_world = p.transform("to_world")?.unwrap_or_default();
+    let size = (DEFAULT_IRRADIANCE_SIZE, DEFAULT_IRRADIANCE_SIZE);
+    let film = l.film(p, size)?;
+    let sampler = l.sampler(p)?;
+    let (w, h) = (film.width, film.height);
+    PlaneSensor::virtual_plane(&to_world, w, h).map_err(|m| p.el.err(m))?;
+    Ok(SensorDesc {
+        id: p.el.attr("id").map(str::to_string),
+        kind: SensorKind::VirtualPlane { to_world },
+        film,
+        sampler,
+        measure: Measure::Irradiance,
     })
 }
 

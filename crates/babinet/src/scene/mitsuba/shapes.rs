@@ -27,6 +27,7 @@ impl<'a> Loader<'a> {
         }
         let bsdf_child = props.child("bsdf")?;
         let emitter_child = props.child("emitter")?;
+        let sensor_children = props.children("sensor");
         props.finish()?;
         let index = self.desc.shapes.len();
         let id = match el.attr("id") {
@@ -69,6 +70,9 @@ impl<'a> Loader<'a> {
             emitter,
             source: el.location(),
         });
+        for c in sensor_children {
+            self.shape_sensor(c, index)?;
+        }
         Ok(())
     }
 
