@@ -293,6 +293,7 @@ impl SceneBuilder {
             max_depth,
             rr_depth,
             hide_emitters,
+            ..IntegratorDesc::default()
         };
         Ok(())
     }

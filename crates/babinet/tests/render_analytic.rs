@@ -54,6 +54,7 @@ fn furnace(albedo: f64, le: f64, response: SensorResponse) -> Scene {
         max_depth: -1,
         rr_depth: 5,
         hide_emitters: false,
+        ..IntegratorDesc::default()
     });
     Scene::new(b.build()).unwrap()
 }

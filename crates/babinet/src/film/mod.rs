@@ -61,6 +61,16 @@ impl Film {
         &self.counts
     }
 
+    /// Adds `values` (the film's channels) to pixel `pixel`'s sums and `samples` to its count:
+    /// splats from light tracing and rows of the bidirectional jobs.
+    pub fn add(&mut self, pixel: usize, values: &[f64], samples: u32) {
+        let c = self.channels();
+        for (a, v) in self.sums[pixel * c..(pixel + 1) * c].iter_mut().zip(values) {
+            *a += v;
+        }
+        self.counts[pixel] += samples;
+    }
+
     /// Adds another film's sums and counts (e.g. a partial render of other samples).
     pub fn merge(&mut self, other: &Film) {
         assert_eq!(

@@ -2,8 +2,12 @@
 //! wave interactions (free-space diffraction, later Gaussian beams) can be added as interactions
 //! rather than as new integrators.
 
+pub mod bdpt;
+pub mod fsd_event;
 pub mod path;
 
+pub use bdpt::BidirIntegrator;
+pub use fsd_event::{FsdEvent, FsdSettings};
 pub use path::PathIntegrator;
 
 /// Default beam footprint of a ray: the FSD paper's fixed Gaussian σ = 25 λ (FSD §6; amplitude

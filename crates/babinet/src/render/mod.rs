@@ -4,6 +4,8 @@
 
 use crate::error::{Error, Result};
 use crate::film::Film;
+use crate::integrators::bdpt::BidirIntegrator;
+use crate::scene::IntegratorKind;
 use crate::integrators::path::RayCount;
 use crate::integrators::{PathIntegrator, PathVertex};
 use crate::rng::SampleStream;
@@ -11,6 +13,8 @@ use crate::scene::Scene;
 use crate::sensors::{Sensor, SensorDesc};
 use crate::spectrum::{SpectralMeasure, WavelengthSampler};
 use rayon::prelude::*;
+
+mod bidir;
 use std::sync::atomic::{AtomicBool, AtomicU64, Ordering};
 use std::time::Instant;
 
@@ -83,8 +87,23 @@ pub fn render(
             format!("index {sensor}, the scene has {}", scene.sensors.len()),
         )
     })?;
+    let sensor_model = Sensor::new(desc, scene)?;
+    match scene.integrator.kind {
+        IntegratorKind::Path => {}
+        kind => {
+            return bidir::render_bidirectional(
+                scene,
+                desc,
+                &sensor_model,
+                BidirIntegrator::new(scene.integrator, kind == IntegratorKind::LightTracer),
+                options,
+                cancel,
+                progress,
+            );
+        }
+    }
     let integrator = PathIntegrator::new(scene.integrator, desc.measure);
-    match Sensor::new(desc, scene)? {
+    match sensor_model {
         Sensor::Perspective(camera) => render_pixels(
             scene,
             desc,

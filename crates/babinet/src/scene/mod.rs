@@ -32,22 +32,39 @@ pub struct NamedBsdf {
     pub bsdf: Bsdf,
 }
 
-/// Path-tracer settings (Mitsuba `path`).
+/// Which light-transport algorithm renders the scene.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+pub enum IntegratorKind {
+    /// Backward path tracing with NEE and MIS (Mitsuba `path`); ray optics only.
+    #[default]
+    Path,
+    /// Forward light tracing, splatting into the sensor (Mitsuba `ptracer`).
+    LightTracer,
+    /// Bidirectional path tracing with MIS (Veach 1997 ch. 10), the FSD paper's choice.
+    Bdpt,
+}
+
+/// Integrator settings (Mitsuba `path`, `ptracer`, babinet `bdpt`).
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct IntegratorDesc {
+    pub kind: IntegratorKind,
     /// Longest path in segments; −1 = unbounded (Mitsuba's convention; 1 = emitters seen directly).
     pub max_depth: i32,
     /// Depth from which Russian roulette starts (Mitsuba default 5).
     pub rr_depth: u32,
     pub hide_emitters: bool,
+    /// Free-space diffraction (FSD paper) at light-subpath vertices; `ptracer` and `bdpt` only.
+    pub fsd: crate::integrators::FsdSettings,
 }
 
 impl Default for IntegratorDesc {
     fn default() -> Self {
         IntegratorDesc {
+            kind: IntegratorKind::Path,
             max_depth: -1,
             rr_depth: 5,
             hide_emitters: false,
+            fsd: crate::integrators::FsdSettings::disabled(),
         }
     }
 }

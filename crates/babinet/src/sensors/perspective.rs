@@ -146,6 +146,24 @@ impl PerspectiveCamera {
     /// divided by spp) gives importance = 1/(A_film cos³θ). For a general (non-rigid) linear part
     /// M of `to_world`, ds/dω = |M (s, 1)|³ / |det M| replaces 1/cos³θ (which it equals when M is
     /// a rotation).
+    /// Density over solid angle, normalised over the whole film, with which pixel-uniform camera
+    /// rays take world direction `dir` (pbrt-v3 `PerspectiveCamera::Pdf_We`): (ds/dω)/A_film,
+    /// the same factor as [`PerspectiveCamera::connect`]'s importance; 0 outside the image.
+    /// BDPT's MIS compares it with light-tracing densities per light path.
+    pub fn direction_pdf(&self, dir: DVec3) -> f64 {
+        let local = self.to_world.inverse.transform_vector3(dir);
+        if !(local.z > 0.0) {
+            return 0.0;
+        }
+        let s = DVec2::new(local.x / local.z, local.y / local.z);
+        if s.x.abs() > self.tan_half.x || s.y.abs() > self.tan_half.y {
+            return 0.0;
+        }
+        let m = DMat3::from_mat4(self.to_world.matrix);
+        let a_film = 4.0 * self.tan_half.x * self.tan_half.y;
+        (m * DVec3::new(s.x, s.y, 1.0)).length().powi(3) / m.determinant().abs() / a_film
+    }
+
     pub fn connect(&self, p: DVec3) -> Option<CameraConnection> {
         let position = self.to_world.point(DVec3::ZERO);
         let local = self.to_world.inverse.transform_point3(p);

@@ -116,7 +116,11 @@ pub(crate) const FILTERS: PluginTable<FilterCtor> = PluginTable {
 
 pub(crate) const INTEGRATORS: PluginTable<IntegratorCtor> = PluginTable {
     tag: "integrator",
-    entries: &[("path", integrators::path)],
+    entries: &[
+        ("bdpt", integrators::bdpt),
+        ("path", integrators::path),
+        ("ptracer", integrators::ptracer),
+    ],
 };
 
 pub(crate) const SPECTRA: PluginTable<SpectrumCtor> = PluginTable {

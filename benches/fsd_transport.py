@@ -1,0 +1,90 @@
+#!/usr/bin/env python3
+"""Free-space diffraction in light transport: convergence and cost (issue 4 §6, §7).
+
+Convergence (FSD paper Fig. 5's claim: fringes appear at few spp): renders the Fig. 8 double
+slit (scenes/fsd/fig8-double-slit.xml) at a reduced film with BDPT at 1 … 256 spp (seeds
+independent of the reference) and a 1024-spp reference, and reports the relative RMSE
+‖I_n − I_ref‖₂ / ‖I_ref‖₂ over the pattern (the direct-term strip through the slits is
+excluded: it is ray optics) and the spp where it first falls below 5 %.
+
+Cost: wall-clock seconds per spp of the double slit with FSD on and off (`-D fsd=false`), and
+of the same box with ≈ 200 k-triangle walls (fig8-double-slit-dense.xml: many triangles, few
+diffracting edges: the early exit). Both runs of a pair alternate on the same machine.
+
+    python3 benches/fsd_transport.py [--res 64] [--ref-spp 1024] [--threads 2]
+
+Prints a Markdown table; docs/performance.md records a run.
+"""
+import argparse
+import os
+import subprocess
+import sys
+import tempfile
+import time
+
+import numpy as np
+
+ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
+CLI = os.path.join(ROOT, "target", "release", "babinet")
+
+
+def render(scene, spp, seed, res, threads, extra=()):
+    with tempfile.TemporaryDirectory() as out:
+        cmd = [CLI, "render", os.path.join(ROOT, scene), "-o", out, "--spp", str(spp),
+               "--seed", str(seed), "--threads", str(threads), "--formats", "npy", "--quiet",
+               "-D", f"res={res}", *extra]
+        t0 = time.perf_counter()
+        subprocess.run(cmd, check=True)
+        seconds = time.perf_counter() - t0
+        npy = [f for f in os.listdir(out) if f.endswith(".npy")][0]
+        return np.load(os.path.join(out, npy)), seconds
+
+
+def main():
+    ap = argparse.ArgumentParser(description=__doc__.split("\n")[0])
+    ap.add_argument("--res", type=int, default=64)
+    ap.add_argument("--ref-spp", type=int, default=1024)
+    ap.add_argument("--threads", type=int, default=2)
+    ap.add_argument("--cost-spp", type=int, default=16)
+    args = ap.parse_args()
+    subprocess.run(["cargo", "build", "--release", "-p", "babinet-cli"], cwd=ROOT, check=True)
+
+    scene = "scenes/fsd/fig8-double-slit.xml"
+    ref, ref_s = render(scene, args.ref_spp, 1_000_003, args.res, args.threads)
+    # Exclude the central columns: the direct term (rays through the slits) and the beam's
+    # central lobe are ray optics, not the FSD pattern.
+    cols = np.arange(args.res)
+    mask = np.abs(cols - (args.res - 1) / 2) > args.res / 32
+    r = ref[:, mask]
+    print(f"reference: {args.ref_spp} spp at {args.res}x{args.res} in {ref_s:.1f} s")
+    print()
+    print("| spp | relative RMSE vs reference | seconds |")
+    print("|---|---|---|")
+    reached = None
+    spp = 1
+    while spp <= min(256, args.ref_spp // 4):
+        img, s = render(scene, spp, 7 + spp, args.res, args.threads)
+        rmse = np.sqrt(np.mean((img[:, mask] - r) ** 2)) / np.sqrt(np.mean(r ** 2))
+        print(f"| {spp} | {rmse:.4f} | {s:.2f} |")
+        if reached is None and rmse < 0.05:
+            reached = spp
+        spp *= 2
+    print()
+    print(f"spp to reach 5 % relative RMSE: {reached if reached else '> 256'}")
+    print()
+
+    print("| scene | FSD on s/spp | FSD off s/spp | on / off |")
+    print("|---|---|---|---|")
+    for name in ["scenes/fsd/fig8-double-slit.xml", "scenes/fsd/fig8-double-slit-dense.xml"]:
+        best = {"true": float("inf"), "false": float("inf")}
+        for _ in range(2):
+            for fsd in ["true", "false"]:
+                _, s = render(name, args.cost_spp, 1, args.res, args.threads, ["-D", f"fsd={fsd}"])
+                best[fsd] = min(best[fsd], s / args.cost_spp)
+        print(f"| {os.path.basename(name)} | {best['true']:.4f} | {best['false']:.4f} | "
+              f"{best['true'] / best['false']:.2f} |")
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())

@@ -1,0 +1,148 @@
+//! Free-space diffraction as a light-transport interaction (FSD paper §4.1, §6 "Practical
+//! considerations", "Direct and diffracted terms"): at a hit of light travelling along ẑ, the
+//! FSD BSDF of the triangles around the hit, the exit point moved into the opening, and the
+//! share of the intercepted power left to the surface material.
+//!
+//! Energy bookkeeping (docs/transport.md §2). The kernel at a hit is
+//! K(ẑ → ω) = f_FSD(ẑ; ω) + s·f_mat(ω), with the diffracted albedo a = P_diffracted/P_Ā =
+//! E[FSD sample weight] and s = 1 − a, so diffracted + material share = intercepted power for a
+//! white material (the paper only requires the material albedo to be low enough, §6). a is not
+//! known in closed form (∫ŵ has no closed form for a polygon), so s is replaced by the unbiased
+//! estimate ŝ = 1 − â with â the weight of one independent FSD sample: E[ŝ·X] = s·E[X] for any
+//! X independent of â. ŝ can be negative when â > 1 (rare: weights are ≈ a with the paper's
+//! importance sampling); it is never clamped, which would bias.
+
+use crate::optics::fsd::{ApertureParams, FsdLobe, ScreenFrame};
+use crate::rng::SampleStream;
+use crate::scene::{FsdRegionScratch, Scene};
+use glam::{DVec2, DVec3};
+
+/// How an integrator applies free-space diffraction.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct FsdSettings {
+    pub enabled: bool,
+    /// Probability of choosing the FSD lobe over the surface material where a lobe exists
+    /// (FSD §6: "constant probability of 0.9 (chosen ad hoc)").
+    pub probability: f64,
+    /// Beam amplitude σ in wavelengths (FSD §6: 25λ).
+    pub beam_sigma_wavelengths: f64,
+    /// Ball-query radius in beam sigmas (FSD Alg. 1; 3σ).
+    pub search_radius_sigmas: f64,
+}
+
+/// The paper's choice of FSD probability (FSD §6).
+pub const DEFAULT_FSD_PROBABILITY: f64 = 0.9;
+/// Trials of the exit-point rejection sampler before falling back to the hit point itself
+/// (offset through the surface): a thin sheet then still lets the ray through; only thick
+/// screens with a tiny opening inside the beam reach this.
+pub const EXIT_POINT_TRIALS: u32 = 32;
+
+impl Default for FsdSettings {
+    fn default() -> Self {
+        FsdSettings {
+            enabled: true,
+            probability: DEFAULT_FSD_PROBABILITY,
+            beam_sigma_wavelengths: super::DEFAULT_FOOTPRINT_SIGMA_WAVELENGTHS,
+            search_radius_sigmas: 3.0,
+        }
+    }
+}
+
+impl FsdSettings {
+    pub fn disabled() -> Self {
+        FsdSettings {
+            enabled: false,
+            ..Self::default()
+        }
+    }
+
+    /// Aperture parameters at wavelength `lambda` (edges tessellated to ≤ σ, FSD §4.2).
+    pub fn aperture_params(&self, lambda: f64) -> ApertureParams {
+        let mut p = ApertureParams::new(lambda);
+        p.beam_sigma = self.beam_sigma_wavelengths * lambda;
+        p.max_edge_length = p.beam_sigma;
+        p
+    }
+}
+
+/// The FSD interaction at one hit for one direction of incidence.
+#[derive(Debug, Clone)]
+pub struct FsdEvent {
+    pub lobe: FsdLobe,
+    /// Unbiased estimate ŝ of the material share 1 − P_diffracted/P_Ā (see the module docs).
+    pub material_share: f64,
+    /// The search radius the lobe was built with (the exit-point sampler stays inside it).
+    radius: f64,
+}
+
+impl FsdEvent {
+    /// Builds the FSD BSDF at `p` for light travelling along unit `z`; `None` where no
+    /// diffracting edge is within reach (the early exit: the material then takes everything and
+    /// no random numbers are consumed, so scenes without edges render exactly as with FSD off).
+    pub fn at(
+        scene: &Scene,
+        settings: &FsdSettings,
+        lambda: f64,
+        p: DVec3,
+        z: DVec3,
+        scratch: &mut FsdRegionScratch,
+        rng: &mut SampleStream,
+    ) -> Option<FsdEvent> {
+        if !settings.enabled {
+            return None;
+        }
+        let params = settings.aperture_params(lambda);
+        let radius = settings.search_radius_sigmas * params.beam_sigma;
+        let frame = ScreenFrame::new(p, z, any_orthogonal(z));
+        let lobe = scene.fsd_lobe(frame, params, radius, scratch)?;
+        let u = [rng.next_f64(), rng.next_f64(), rng.next_f64()];
+        let albedo = lobe.sample(u).map_or(0.0, |s| s.weight);
+        Some(FsdEvent {
+            lobe,
+            material_share: 1.0 - albedo,
+            radius,
+        })
+    }
+
+    /// f·cos θ_z toward unit `w` (the FSD lobe's projected value: f = ŵ/P_Ā, FSD Eq. 37 with
+    /// direction sines, d²ξ = cos θ_z dω).
+    pub fn eval_projected(&self, w: DVec3) -> f64 {
+        let c = w.dot(self.lobe.aperture().frame.z);
+        if c <= 0.0 {
+            0.0
+        } else {
+            self.lobe.eval(w) * c
+        }
+    }
+
+    /// Moves the exit point into the opening (FSD §6 "Practical considerations"): draws offsets
+    /// q on the virtual screen from the beam intensity exp(−|q|²/σ²) until the line through
+    /// O + q along ẑ crosses no geometry within the search radius, so the diffracted ray leaves
+    /// through the aperture and cannot re-hit the diffracting mesh. Falls back to `fallback`
+    /// after [`EXIT_POINT_TRIALS`].
+    pub fn exit_point(&self, scene: &Scene, rng: &mut SampleStream, fallback: DVec3) -> DVec3 {
+        let frame = &self.lobe.aperture().frame;
+        let sigma = self.lobe.aperture().params.beam_sigma;
+        let reach = self.radius;
+        for _ in 0..EXIT_POINT_TRIALS {
+            // Box–Muller: intensity exp(−|q|²/σ²) is a normal law of std σ/√2 per axis.
+            let u = rng.next_2d();
+            let r = sigma * (-(1.0 - u.x).ln()).sqrt();
+            let q = r * DVec2::from_angle(std::f64::consts::TAU * u.y);
+            if r > reach {
+                continue;
+            }
+            let c = frame.origin + frame.x * q.x + frame.y * q.y;
+            if !scene.occluded(c - frame.z * reach, frame.z, 2.0 * reach) {
+                return c;
+            }
+        }
+        fallback
+    }
+}
+
+/// A unit vector orthogonal to unit `z` (the lobe does not depend on the screen's rotation).
+fn any_orthogonal(z: DVec3) -> DVec3 {
+    let a = if z.x.abs() < 0.9 { DVec3::X } else { DVec3::Y };
+    a.cross(z).normalize()
+}

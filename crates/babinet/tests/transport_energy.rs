@@ -1,0 +1,167 @@
+//! Issue 4 §1, §5: energy bookkeeping of free-space diffraction in light transport, and no bias
+//! from the early exit.
+//!
+//! - **Flux balance.** An isotropic point light (power Φ = 4πI) 60λ in front of a lossless
+//!   screen (white two-sided diffuse, a square hole, FSD on), inside a closed box of six virtual
+//!   irradiance planes facing inward. Nothing absorbs, nothing comes back, so the flux through
+//!   the box, Σ_faces (mean irradiance × area), must equal Φ — with the diffracted power and the
+//!   material's share (1 − P_diffracted/P_Ā) together equal to what the screen intercepts. If
+//!   FSD added its lobe without taking the material's share, the flux would exceed Φ by the
+//!   diffracted power (≈ 15 % here, printed).
+//! - **Early exit.** A closed box seen from inside has no diffracting edge (every triangle faces
+//!   away from light inside it): BDPT with FSD on and off give bitwise-identical films.
+
+use babinet::render::{render, RenderOptions};
+use babinet::scene::{mitsuba, Scene};
+use std::f64::consts::PI;
+use std::sync::atomic::AtomicBool;
+
+const LAMBDA: f64 = 1e-6;
+
+fn load(xml: &str, name: &str, defines: &[(&str, &str)]) -> Scene {
+    let dir = std::env::temp_dir().join(format!("babinet-energy-{}-{name}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let defines: Vec<(String, String)> = defines
+        .iter()
+        .map(|(a, b)| (a.to_string(), b.to_string()))
+        .collect();
+    let desc = mitsuba::load_scene_str(xml, &dir.join("scene.xml"), &defines).unwrap();
+    Scene::new(desc).unwrap()
+}
+
+fn mean(scene: &Scene, spp: u32) -> f64 {
+    let out = render(
+        scene,
+        0,
+        &RenderOptions {
+            spp: Some(spp),
+            ..Default::default()
+        },
+        &AtomicBool::new(false),
+        &|_, _| {},
+    )
+    .unwrap();
+    let m = out.film.means();
+    m.iter().sum::<f64>() / m.len() as f64
+}
+
+/// The screen: a 400λ square sheet in z = 0 with a 40λ square hole, as one welded grid mesh.
+fn screen_ply() -> String {
+    let c = [-200.0, -20.0, 20.0, 200.0];
+    let mut v = Vec::new();
+    for &y in &c {
+        for &x in &c {
+            v.push(format!("{:e} {:e} 0", x * LAMBDA, y * LAMBDA));
+        }
+    }
+    let mut f = Vec::new();
+    for j in 0..3 {
+        for i in 0..3 {
+            if i == 1 && j == 1 {
+                continue;
+            }
+            let (a, b, cc, d) = (j * 4 + i, j * 4 + i + 1, (j + 1) * 4 + i + 1, (j + 1) * 4 + i);
+            f.push(format!("3 {a} {b} {cc}"));
+            f.push(format!("3 {a} {cc} {d}"));
+        }
+    }
+    format!(
+        "ply\nformat ascii 1.0\nelement vertex {}\nproperty float x\nproperty float y\nproperty float z\nelement face {}\nproperty list uchar int vertex_indices\nend_header\n{}\n{}\n",
+        v.len(),
+        f.len(),
+        v.join("\n"),
+        f.join("\n")
+    )
+}
+
+#[test]
+fn flux_through_a_closed_surface_equals_the_emitted_power_with_fsd_on() {
+    let dir = std::env::temp_dir().join(format!("babinet-energy-{}-flux", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let ply = dir.join("screen.ply");
+    std::fs::write(&ply, screen_ply()).unwrap();
+    let half = 1000.0 * LAMBDA;
+    let intensity = 1.0;
+    // Face centres and inward normals of the enclosing cube; lookat aims local +z inward.
+    let faces = [
+        ([half, 0.0, 0.0], "0,1,0"),
+        ([-half, 0.0, 0.0], "0,1,0"),
+        ([0.0, half, 0.0], "1,0,0"),
+        ([0.0, -half, 0.0], "1,0,0"),
+        ([0.0, 0.0, half], "0,1,0"),
+        ([0.0, 0.0, -half], "0,1,0"),
+    ];
+    let mut flux = [0.0; 2];
+    for (k, fsd) in ["true", "false"].iter().enumerate() {
+        for (i, (c, up)) in faces.iter().enumerate() {
+            let xml = format!(
+                r#"<scene version="3.0.0">
+  <integrator type="bdpt"><integer name="max_depth" value="6"/><boolean name="fsd" value="{fsd}"/></integrator>
+  <emitter type="point"><point name="position" x="0" y="0" z="{lz:e}"/><spectrum name="intensity" value="{intensity}"/></emitter>
+  <shape type="ply"><string name="filename" value="{ply}"/>
+    <bsdf type="twosided"><bsdf type="diffuse"><rgb name="reflectance" value="1"/></bsdf></bsdf></shape>
+  <sensor type="irradianceplane">
+    <transform name="to_world"><scale x="{half:e}" y="{half:e}"/><lookat origin="{cx:e},{cy:e},{cz:e}" target="0,0,0" up="{up}"/></transform>
+    <film type="hdrfilm"><integer name="width" value="1"/><integer name="height" value="1"/><string name="wavelength" value="1000nm"/></film>
+  </sensor>
+</scene>"#,
+                lz = -60.0 * LAMBDA,
+                ply = ply.display(),
+                cx = c[0],
+                cy = c[1],
+                cz = c[2],
+            );
+            let scene = load(&xml, &format!("flux-{fsd}-{i}"), &[]);
+            flux[k] += mean(&scene, 2048) * (2.0 * half) * (2.0 * half);
+        }
+    }
+    let power = 4.0 * PI * intensity;
+    eprintln!(
+        "flux with FSD {:.5}, without {:.5}, emitted {:.5}",
+        flux[0], flux[1], power
+    );
+    for (f, what) in flux.iter().zip(["FSD on", "FSD off"]) {
+        assert!(
+            (f / power - 1.0).abs() < 0.03,
+            "{what}: flux {f} vs emitted {power}"
+        );
+    }
+}
+
+#[test]
+fn a_scene_without_diffracting_edges_renders_identically_with_fsd_on_and_off() {
+    // A welded cube seen from inside: every face points away from light inside it, so the
+    // FSD early exit fires at every hit.
+    let inside = r#"<scene version="3.0.0">
+  <default name="fsd" value="true"/>
+  <integrator type="bdpt"><integer name="max_depth" value="4"/><boolean name="fsd" value="$fsd"/></integrator>
+  <emitter type="point"><point name="position" x="0" y="0" z="0"/><spectrum name="intensity" value="1"/></emitter>
+  <shape type="cube">
+    <transform name="to_world"><scale value="2e-4"/></transform>
+    <bsdf type="diffuse"><rgb name="reflectance" value="0.5"/></bsdf>
+  </shape>
+  <sensor type="irradianceplane">
+    <transform name="to_world"><scale value="1e-4"/><lookat origin="0,0,-1e-4" target="0,0,1" up="0,1,0"/></transform>
+    <film type="hdrfilm"><integer name="width" value="8"/><integer name="height" value="8"/><string name="wavelength" value="500nm"/></film>
+  </sensor>
+</scene>"#;
+    let render_with = |fsd: &str| {
+        let scene = load(inside, &format!("noedge-{fsd}"), &[("fsd", fsd)]);
+        render(
+            &scene,
+            0,
+            &RenderOptions {
+                spp: Some(16),
+                ..Default::default()
+            },
+            &AtomicBool::new(false),
+            &|_, _| {},
+        )
+        .unwrap()
+        .film
+    };
+    let on = render_with("true");
+    let off = render_with("false");
+    assert!(on.means().iter().all(|v| *v > 0.0));
+    assert_eq!(on.sums(), off.sums(), "FSD on changed a scene without edges");
+}
