@@ -1,12 +1,15 @@
-//! Emitters in Mitsuba 3's conventions: point, spot, directional and area lights.
+//! Emitters in Mitsuba 3's conventions: point, spot, directional, area and directional-area
+//! (collimated beam) lights.
 //! Quantities are spectral (per unit wavelength for continuous spectra, integrated for lines).
 
 pub mod area;
 pub mod directional;
+pub mod directional_area;
 pub mod point;
 pub mod spot;
 
 pub use area::AreaEmitter;
+pub use directional_area::DirectionalAreaEmitter;
 pub use spot::SpotProfile;
 
 use crate::geometry::Transform;
@@ -81,6 +84,9 @@ pub enum Emitter {
         irradiance: Spectrum,
     },
     Area(AreaEmitter),
+    /// Collimated beam leaving a flat shape along its normal (Mitsuba `directionalarea`); the
+    /// spectrum is the exitance (W/m² per unit wavelength).
+    DirectionalArea(DirectionalAreaEmitter),
 }
 
 impl Emitter {
@@ -90,6 +96,7 @@ impl Emitter {
             Emitter::Point { intensity, .. } | Emitter::Spot { intensity, .. } => intensity,
             Emitter::Directional { irradiance, .. } => irradiance,
             Emitter::Area(a) => &a.radiance,
+            Emitter::DirectionalArea(d) => d.exitance(),
         }
     }
 
@@ -99,8 +106,9 @@ impl Emitter {
 
     /// Samples direct illumination at `reference` (world space): `value` is the incident
     /// radiance over the solid-angle pdf for area lights, I·falloff/r² for point and spot
-    /// lights, E for directional lights (those three are deltas, pdf 1). Area lights return
-    /// `None` when the sampled point faces away from `reference`.
+    /// lights, E for directional and directional-area lights (those four are deltas, pdf 1). Area
+    /// lights return `None` when the sampled point faces away from `reference`, directional-area
+    /// lights when `reference` is outside the beam.
     pub fn sample_direct(
         &self,
         reference: DVec3,
@@ -126,6 +134,7 @@ impl Emitter {
                 directional::sample_direct(*direction, q, reference)
             }
             Emitter::Area(a) => a.sample_direct(q, reference, u),
+            Emitter::DirectionalArea(d) => d.sample_direct(q, reference),
         }
     }
 
@@ -176,6 +185,7 @@ impl Emitter {
                 directional::sample_emission(*direction, q, bounds, u_pos)
             }
             Emitter::Area(a) => a.sample_emission(q, u_pos, u_dir),
+            Emitter::DirectionalArea(d) => d.sample_emission(q, u_pos),
         }
     }
 
@@ -219,6 +229,7 @@ impl Emitter {
                     crate::math::warp::cosine_hemisphere_pdf(normal.dot(direction)),
                 )
             }
+            Emitter::DirectionalArea(d) => d.pdf_emission(),
         }
     }
 
@@ -239,6 +250,7 @@ impl Emitter {
             ),
             Emitter::Directional { .. } => directional::power(q, bounds),
             Emitter::Area(a) => a.power(q),
+            Emitter::DirectionalArea(d) => d.power(q),
         }
     }
 }

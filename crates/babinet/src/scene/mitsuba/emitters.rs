@@ -1,11 +1,11 @@
-//! Emitter plugins: `point`, `spot`, `directional`, `area`, with Mitsuba 3's parameters and
-//! defaults (`src/emitters/*.cpp`; every emission spectrum defaults to a D65 illuminant of scale 1,
+//! Emitter plugins: `point`, `spot`, `directional`, `area`, `directionalarea`, with Mitsuba 3's
+//! parameters and defaults (`src/emitters/*.cpp`; every emission spectrum defaults to a D65 illuminant of scale 1,
 //! Mitsuba's `texture_d65(…, 1)`).
 
 use super::loader::Loader;
 use super::properties::Props;
 use super::spectra::Role;
-use crate::emitters::{AreaEmitter, Emitter};
+use crate::emitters::{AreaEmitter, DirectionalAreaEmitter, Emitter};
 use crate::error::Result;
 use crate::geometry::TriangleMesh;
 use glam::DVec3;
@@ -18,7 +18,9 @@ const MAX_CUTOFF_DEG: f64 = 90.0;
 
 fn not_in_shape(p: &Props, shape: Option<(usize, &TriangleMesh)>) -> Result<()> {
     match shape {
-        Some(_) => Err(p.el.err("only an 'area' emitter can be nested in a shape")),
+        Some(_) => Err(p
+            .el
+            .err("only an 'area' emitter (or 'directionalarea') can be nested in a shape")),
         None => Ok(()),
     }
 }
@@ -121,4 +123,27 @@ pub(crate) fn area<'a>(
     }
     let radiance = l.spectrum_or(p, "radiance", Role::Emission, 1.0)?;
     Ok(Emitter::Area(AreaEmitter::new(index, mesh, radiance)))
+}
+
+/// `radiance` (the exitance, W/m² per unit wavelength); only inside a flat shape, along whose
+/// normal it emits.
+pub(crate) fn directional_area<'a>(
+    l: &mut Loader<'a>,
+    p: &mut Props<'a>,
+    shape: Option<(usize, &TriangleMesh)>,
+) -> Result<Emitter> {
+    let Some((index, mesh)) = shape else {
+        return Err(p
+            .el
+            .err("a directionalarea emitter must be nested inside a <shape>"));
+    };
+    if p.has("to_world") {
+        return Err(p.element("to_world").unwrap_or(p.el).err(
+            "a directionalarea emitter inherits its shape's transform; 'to_world' is not allowed",
+        ));
+    }
+    let radiance = l.spectrum_or(p, "radiance", Role::Emission, 1.0)?;
+    DirectionalAreaEmitter::new(index, mesh, radiance)
+        .map(Emitter::DirectionalArea)
+        .map_err(|e| p.el.err(format!("directionalarea: {e}")))
 }

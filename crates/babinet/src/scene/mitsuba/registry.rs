@@ -83,6 +83,7 @@ pub(crate) const EMITTERS: PluginTable<EmitterCtor> = PluginTable {
         ("spot", emitters::spot),
         ("directional", emitters::directional),
         ("area", emitters::area),
+        ("directionalarea", emitters::directional_area),
     ],
 };
 
