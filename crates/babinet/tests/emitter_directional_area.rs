@@ -119,7 +119,10 @@ fn irradiance_inside_the_footprint_and_none_outside() {
                     .unwrap_or_else(|| panic!("h {h}, k {k}: inside the beam"));
                 assert!(s.delta && s.pdf == 1.0);
                 assert_eq!(s.value, E);
-                assert!((s.wi + n).length() < 1e-12, "wi = −normal (toward the emitter)");
+                assert!(
+                    (s.wi + n).length() < 1e-12,
+                    "wi = −normal (toward the emitter)"
+                );
                 assert!(
                     (s.dist - h).abs() < 1e-7 * (1.0 + h),
                     "dist {} vs {h}",
@@ -393,5 +396,8 @@ fn rendered_irradiance_of_an_oblique_beam_on_a_floor() {
             }
         }
     }
-    assert!(inside > 100 && outside > 300, "{inside} inside, {outside} outside");
+    assert!(
+        inside > 100 && outside > 300,
+        "{inside} inside, {outside} outside"
+    );
 }
