@@ -1,6 +1,6 @@
 //! Emitter plugins: `point`, `spot`, `directional`, `area`, `directionalarea`, with Mitsuba 3's
-//! parameters and defaults (`src/emitters/*.cpp`; every emission spectrum defaults to a D65 illuminant of scale 1,
-//! Mitsuba's `texture_d65(…, 1)`).
+//! parameters and defaults (`src/emitters/*.cpp`; every emission spectrum defaults to a D65
+//! illuminant of scale 1, Mitsuba's `texture_d65(…, 1)`).
 
 use super::loader::Loader;
 use super::properties::Props;
