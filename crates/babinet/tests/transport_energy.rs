@@ -7,7 +7,7 @@
 //!   the box, Σ_faces (mean irradiance × area), must equal Φ — with the diffracted power and the
 //!   material's share (1 − P_diffracted/P_Ā) together equal to what the screen intercepts. If
 //!   FSD added its lobe without taking the material's share, the flux would exceed Φ by the
-//!   diffracted power (≈ 15 % here, printed).
+//!   diffracted power. Tolerance 3 %: the Monte Carlo error of 6 × 2048 samples is ≈ 1 %.
 //! - **Early exit.** A closed box seen from inside has no diffracting edge (every triangle faces
 //!   away from light inside it): BDPT with FSD on and off give bitwise-identical films.
 
@@ -97,7 +97,7 @@ fn flux_through_a_closed_surface_equals_the_emitted_power_with_fsd_on() {
             let xml = format!(
                 r#"<scene version="3.0.0">
   <integrator type="bdpt"><integer name="max_depth" value="6"/><boolean name="fsd" value="{fsd}"/></integrator>
-  <emitter type="point"><point name="position" x="0" y="0" z="{lz:e}"/><spectrum name="intensity" value="{intensity}"/></emitter>
+  <emitter type="point"><point name="position" x="0" y="0" z="{lz:e}"/><spectrum name="intensity" type="uniform"><float name="value" value="{intensity}"/></spectrum></emitter>
   <shape type="ply"><string name="filename" value="{ply}"/>
     <bsdf type="twosided"><bsdf type="diffuse"><rgb name="reflectance" value="1"/></bsdf></bsdf></shape>
   <sensor type="irradianceplane">
@@ -135,7 +135,7 @@ fn a_scene_without_diffracting_edges_renders_identically_with_fsd_on_and_off() {
     let inside = r#"<scene version="3.0.0">
   <default name="fsd" value="true"/>
   <integrator type="bdpt"><integer name="max_depth" value="4"/><boolean name="fsd" value="$fsd"/></integrator>
-  <emitter type="point"><point name="position" x="0" y="0" z="0"/><spectrum name="intensity" value="1"/></emitter>
+  <emitter type="point"><point name="position" x="0" y="0" z="0"/><spectrum name="intensity" type="uniform"><float name="value" value="1"/></spectrum></emitter>
   <shape type="cube">
     <transform name="to_world"><scale value="2e-4"/></transform>
     <bsdf type="diffuse"><rgb name="reflectance" value="0.5"/></bsdf>

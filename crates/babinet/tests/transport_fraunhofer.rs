@@ -22,7 +22,7 @@ const SENSOR_DISTANCE: f64 = 5_000.0;
 /// aperture with nearly the same beam weight (low variance per pixel).
 const CUTOFF_DEG: f64 = 0.04;
 const SCREEN_HALF: f64 = 400.0;
-const SENSOR_HALF_HEIGHT: f64 = 25.0;
+const SENSOR_HALF_HEIGHT: f64 = 5.0;
 const PIXELS: usize = 200;
 
 /// A screen in the plane x = 0 (screen coordinates (u, v) = world (z, y), in wavelengths) cut
@@ -48,7 +48,8 @@ fn screen_obj(u: &[f64], v: &[f64], open: impl Fn(usize, usize) -> bool) -> Stri
 }
 
 /// The scene: spot light at x = −15 000λ aimed at the aperture, screen at x = 0, virtual plane
-/// at x = 5 000λ facing the screen, spanning ±`half_width` along z (columns) and ±25λ along y.
+/// at x = 5 000λ facing the screen, spanning ±`half_width` along z (columns) and ±5λ along y
+/// (thin: the line pattern of a slit falls off within tens of λ across it).
 fn scene(obj: &str, name: &str, half_width: f64, integrator: &str) -> Scene {
     let dir = std::env::temp_dir().join(format!("babinet-transport-{}-{name}", std::process::id()));
     std::fs::create_dir_all(&dir).unwrap();
@@ -60,7 +61,7 @@ fn scene(obj: &str, name: &str, half_width: f64, integrator: &str) -> Scene {
   <integrator type="{integrator}"><integer name="max_depth" value="2"/></integrator>
   <emitter type="spot">
     <transform name="to_world"><lookat origin="{lx},0,0" target="0,0,0" up="0,1,0"/></transform>
-    <spectrum name="intensity" value="1"/>
+    <spectrum name="intensity" type="uniform"><float name="value" value="1"/></spectrum>
     <float name="cutoff_angle" value="{CUTOFF_DEG}"/>
     <float name="beam_width" value="{CUTOFF_DEG}"/>
   </emitter>
@@ -161,7 +162,15 @@ fn reference_profile(rects: &[[f64; 4]], xs: &[f64]) -> Vec<f64> {
     let k = 2.0 * PI; // wavelengths as the length unit
     let light = DVec3::new(-LIGHT_DISTANCE, 0.0, 0.0);
     let footprint = LIGHT_DISTANCE * CUTOFF_DEG.to_radians().tan();
-    let q = aperture_points(rects, 6, 24);
+    // Gauss–Legendre orders per rectangle: the phase k ξ·q varies by up to 2π·width across
+    // it (|ξ| < 1), so ~3 nodes per wavelength plus a margin integrate it to ≪ 1 %.
+    let q: Vec<(f64, f64, f64)> = rects
+        .iter()
+        .flat_map(|r| {
+            let n = |w: f64| (3.0 * w).ceil() as usize + 8;
+            aperture_points(&[*r], n(r[1] - r[0]), n(r[3] - r[2]).max(24))
+        })
+        .collect();
     let inside = |u: f64, v: f64| rects.iter().any(|r| u > r[0] && u < r[1] && v > r[2] && v < r[3]);
     let h = 0.5;
     let n = (footprint / h).ceil() as i64;
@@ -274,8 +283,15 @@ fn fold(f: &[f64]) -> Vec<f64> {
 fn check_orders(name: &str, rects: &[[f64; 4]], obj: &str, half_width: f64, min_x: f64, w: usize) {
     let xs = columns(half_width);
     let scene = scene(obj, name, half_width, "bdpt");
-    let rendered = fold(&render_profile(&scene, 24, 0));
+    let spp = std::env::var("BABINET_TRANSPORT_SPP").ok().and_then(|s| s.parse().ok()).unwrap_or(48);
+    let rendered = fold(&render_profile(&scene, spp, 0));
     let reference = fold(&reference_profile(rects, &xs));
+    if std::env::var_os("BABINET_PROFILE_DUMP").is_some() {
+        let scale = rendered[PIXELS * 3 / 4] / reference[PIXELS * 3 / 4];
+        for ((x, r), m) in xs.iter().zip(&reference).zip(&rendered) {
+            eprintln!("{name} {x:.1} {:.5e} {m:.5e}", r * scale);
+        }
+    }
     let pr = peaks(&xs, &reference, min_x, w);
     eprintln!("{name}: reference orders {pr:?}");
     assert!(pr.len() >= 3, "{name}: reference has {} orders", pr.len());
@@ -313,7 +329,7 @@ fn double_slit_fringes_match_fraunhofer() {
     let v = [-SCREEN_HALF, -20.0, 20.0, SCREEN_HALF];
     let obj = screen_obj(&u, &v, |i, j| j == 1 && (i == 1 || i == 3));
     let rects = [[-3.0, -2.0, -20.0, 20.0], [2.0, 3.0, -20.0, 20.0]];
-    check_orders("double-slit", &rects, &obj, 4_500.0, 500.0, 4);
+    check_orders("double-slit", &rects, &obj, 4_500.0, 500.0, 6);
 }
 
 #[test]
@@ -322,7 +338,7 @@ fn square_aperture_side_lobes_match_fraunhofer() {
     let u = [-SCREEN_HALF, -4.0, 4.0, SCREEN_HALF];
     let obj = screen_obj(&u, &u, |i, j| i == 1 && j == 1);
     let rects = [[-4.0, 4.0, -4.0, 4.0]];
-    check_orders("square", &rects, &obj, 3_000.0, 500.0, 3);
+    check_orders("square", &rects, &obj, 3_600.0, 500.0, 3);
 }
 
 #[test]
@@ -340,8 +356,8 @@ fn light_tracer_and_bdpt_agree_and_threads_do_not_matter() {
     assert_eq!(l1, l2, "light-tracer film depends on the thread count");
     // Both estimate the same irradiance: compare totals over the pattern away from the centre
     // (the light tracer splats, so compare sums over many pixels).
-    let lt = fold(&render_profile(&light, 64, 0));
-    let bd = fold(&render_profile(&bdpt, 16, 0));
+    let lt = fold(&render_profile(&light, 32, 0));
+    let bd = fold(&render_profile(&bdpt, 8, 0));
     let xs = columns(4_500.0);
     let sum = |f: &[f64]| -> f64 { xs.iter().zip(f).filter(|(x, _)| **x > 500.0).map(|(_, v)| v).sum() };
     let (a, b) = (sum(&lt), sum(&bd));

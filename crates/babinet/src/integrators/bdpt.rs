@@ -277,7 +277,8 @@ impl BidirIntegrator {
         if !(es.weight > 0.0 && es.weight.is_finite()) {
             return;
         }
-        let area = matches!(emitter, Emitter::Area(_));
+        // Emitters with a surface (their rays start on geometry and must be offset).
+        let area = matches!(emitter, Emitter::Area(_) | Emitter::DirectionalArea(_));
         let ng = if area { es.normal } else { DVec3::ZERO };
         path.push(Vertex {
             kind: Kind::Light {
@@ -453,7 +454,15 @@ impl BidirIntegrator {
                 FirstDensity::Solid(pdf) => to_area(pdf, path[prev].p, &v),
                 FirstDensity::ParallelBeam(pdf_pos) => pdf_pos * s.ng.dot(dir).abs(),
             };
+            // Light side: the FSD event for this incident direction, also needed when the
+            // subpath ends here (its connections evaluate the lobe).
+            let event = if mode == TransportMode::Importance {
+                FsdEvent::at(scene, &fsd, sp.lambda, s.p, dir, &mut scratch.fsd, rng)
+            } else {
+                None
+            };
             if path.len() + 1 >= max_vertices {
+                v.fsd = event;
                 path.push(v);
                 break;
             }
@@ -468,7 +477,6 @@ impl BidirIntegrator {
             let weight;
             match mode {
                 TransportMode::Importance => {
-                    let event = FsdEvent::at(scene, &fsd, sp.lambda, s.p, dir, &mut scratch.fsd, rng);
                     let p_fsd = if event.is_some() { fsd.probability } else { 0.0 };
                     if let (Some(ev), true) = (&event, u_sel < p_fsd) {
                         let Some(fs) = ev.lobe.sample([u_lobe, u_dir.x, u_dir.y]) else {
@@ -1218,7 +1226,7 @@ fn scene_sphere(scene: &Scene) -> SceneSphere {
 }
 
 fn is_delta_direction(e: &Emitter) -> bool {
-    matches!(e, Emitter::Directional { .. })
+    matches!(e, Emitter::Directional { .. } | Emitter::DirectionalArea(_))
 }
 
 fn light_is_delta(v: &Vertex) -> bool {
