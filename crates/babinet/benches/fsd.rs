@@ -8,7 +8,12 @@
 //!   (time per edge = time / (64 · diffracting edges), printed by the bench for each case);
 //! - `sample/*`: one `FsdLobe::sample`;
 //! - `early_exit/*`: `Scene::fsd_lobe` at a hit in the middle of a tessellated wall (returns
-//!   `None`), for quads of 4λ (≈2 000 triangles in the 3σ ball) and 25λ = σ (≈60 triangles);
+//!   `None`), for 800λ walls of quads of 4λ (≈2 300 triangles in the 3σ ball), 25λ = σ (≈76)
+//!   and 2λ (≈9 300; 320 000 triangles in all), and on a face of a closed 800λ box of 8λ quads
+//!   1σ from a crease whose two faces both face the light (not a silhouette: `None` too);
+//!   `early_exit_unindexed/*`: the same hits without the diffracting-edge index (ball query and
+//!   adjacency pre-check: the path before the index). The one-off index build time and size
+//!   are printed per case;
 //! - `scene_construct/slit`: `Scene::fsd_lobe` near a real slit (ball query + adjacency + build).
 //!
 //! Run: `cargo bench -p babinet --bench fsd` (add `-- --quick` for a fast pass).
@@ -18,11 +23,12 @@ use babinet::optics::bsdf::Bsdf;
 use babinet::optics::fsd::{
     tables, Aperture, ApertureParams, CandidateTriangle, FsdLobe, ScreenFrame,
 };
-use babinet::scene::{FsdRegionScratch, Scene, SceneBuilder};
+use babinet::scene::{DiffractingEdges, FsdEarlyExit, FsdRegionScratch, Scene, SceneBuilder};
 use criterion::{criterion_group, criterion_main, BenchmarkId, Criterion, Throughput};
 use glam::{DVec2, DVec3, Vec3};
 use std::f64::consts::PI;
 use std::hint::black_box;
+use std::time::{Duration, Instant};
 
 const LAMBDA: f64 = 1.0;
 /// Outer half-size of every screen: 8σ (beam amplitude e⁻³² there).
@@ -210,29 +216,124 @@ fn hit_frames(n: usize, spacing: f64) -> Vec<ScreenFrame> {
         .collect()
 }
 
+/// A closed box of half-size `s` (outward winding), `n` (even) quads per face edge; vertices on
+/// shared face borders are computed identically, so they weld: a closed, one-sided mesh.
+fn tessellated_box(n: u32, s: f64) -> TriangleMesh {
+    let half = n as i64 / 2;
+    let coord = |k: f64| (k * s / half as f64) as f32;
+    let faces = [
+        (DVec3::X, DVec3::Y, DVec3::Z),
+        (DVec3::NEG_X, DVec3::Z, DVec3::Y),
+        (DVec3::Y, DVec3::Z, DVec3::X),
+        (DVec3::NEG_Y, DVec3::X, DVec3::Z),
+        (DVec3::Z, DVec3::X, DVec3::Y),
+        (DVec3::NEG_Z, DVec3::Y, DVec3::X),
+    ];
+    let mut mesh = TriangleMesh::default();
+    for (nrm, a, b) in faces {
+        let base = mesh.positions.len() as u32;
+        for v in 0..=half * 2 {
+            for u in 0..=half * 2 {
+                let k = nrm * half as f64 + a * (u - half) as f64 + b * (v - half) as f64;
+                mesh.positions
+                    .push(Vec3::new(coord(k.x), coord(k.y), coord(k.z)));
+            }
+        }
+        let id = |u: u32, v: u32| base + v * (n + 1) + u;
+        for v in 0..n {
+            for u in 0..n {
+                mesh.indices
+                    .push([id(u, v), id(u + 1, v), id(u + 1, v + 1)]);
+                mesh.indices
+                    .push([id(u, v), id(u + 1, v + 1), id(u, v + 1)]);
+            }
+        }
+    }
+    mesh
+}
+
+/// Hits on the +x face of a box of half-size 400λ, 1σ from its crease with the +y face, light
+/// along (−1, −0.7, −0.2): both faces face it, so the crease is no silhouette.
+fn crease_frames(n: usize) -> Vec<ScreenFrame> {
+    (0..n)
+        .map(|k| {
+            let p = DVec3::new(400.0, 375.0, -100.0 + 4.0 * k as f64 + 0.37);
+            ScreenFrame::new(p, DVec3::new(-1.0, -0.7, -0.2), DVec3::Z)
+        })
+        .collect()
+}
+
+/// Median wall time of `f` over `n` runs (one-off costs: index build).
+fn median_time(n: usize, mut f: impl FnMut()) -> Duration {
+    let mut t: Vec<Duration> = (0..n)
+        .map(|_| {
+            let t0 = Instant::now();
+            f();
+            t0.elapsed()
+        })
+        .collect();
+    t.sort();
+    t[n / 2]
+}
+
 fn bench_early_exit(c: &mut Criterion) {
     let p = params();
-    let mut g = c.benchmark_group("early_exit");
-    // 800λ walls: 4λ quads (the fsd_scene test's wall) and σ = 25λ quads.
-    for (name, quads) in [("wall_quad4", 200u32), ("wall_quad25", 32u32)] {
-        let scene = scene_of(vec![wall(quads, 400.0)]);
-        let hits = hit_frames(50, 4.0);
-        let mut scratch = FsdRegionScratch::new();
-        for f in &hits {
-            // Warm the scratch buffers and the lazily built adjacency; check the premise.
-            assert!(scene
-                .fsd_lobe(*f, p, p.search_radius(), &mut scratch)
-                .is_none());
-        }
-        let mut k = 0usize;
-        g.bench_function(name, |b| {
-            b.iter(|| {
-                k = (k + 1) % hits.len();
-                scene.fsd_lobe(black_box(hits[k]), p, p.search_radius(), &mut scratch)
-            })
+    // 800λ walls: 4λ quads (the fsd_scene test's wall), σ = 25λ quads, 2λ quads; an 800λ box.
+    let cases: [(&str, fn() -> TriangleMesh, fn(usize) -> Vec<ScreenFrame>); 4] = [
+        ("wall_quad4", || wall(200, 400.0), |n| hit_frames(n, 4.0)),
+        ("wall_quad25", || wall(32, 400.0), |n| hit_frames(n, 4.0)),
+        ("wall_quad2", || wall(400, 400.0), |n| hit_frames(n, 4.0)),
+        ("box_crease", || tessellated_box(100, 400.0), crease_frames),
+    ];
+    for (name, mesh, frames) in cases {
+        let scene = scene_of(vec![mesh()]);
+        let hits = frames(50);
+        // One-off costs: the adjacency (needed by the full path anyway), then the index.
+        let t0 = Instant::now();
+        scene.adjacency(0);
+        let t_adjacency = t0.elapsed();
+        let (adjacency, open) = (scene.adjacency(0), scene.is_open(0));
+        let mesh = &scene.shapes[0].mesh;
+        let t_index = median_time(5, || {
+            black_box(DiffractingEdges::build(&[(mesh, adjacency, open)]));
         });
+        let s = scene.diffracting_edges().stats();
+        eprintln!(
+            "early_exit/{name}: {} triangles, {} edges; adjacency {t_adjacency:.2?}, edge index \
+             build {t_index:.2?} (median of 5), {} bytes = {:.1} B/triangle; {s:?}",
+            scene.triangle_count(),
+            adjacency.edge_count(),
+            s.bytes,
+            s.bytes as f64 / scene.triangle_count() as f64,
+        );
+        for (group, mode) in [
+            ("early_exit", FsdEarlyExit::EdgeIndex),
+            ("early_exit_unindexed", FsdEarlyExit::Adjacency),
+        ] {
+            let mut scratch = FsdRegionScratch::new();
+            for f in &hits {
+                // Warm the scratch buffers and the lazy structures; check the premise.
+                assert!(scene
+                    .fsd_lobe_with(*f, p, p.search_radius(), &mut scratch, mode)
+                    .is_none());
+            }
+            let mut g = c.benchmark_group(group);
+            let mut k = 0usize;
+            g.bench_function(name, |b| {
+                b.iter(|| {
+                    k = (k + 1) % hits.len();
+                    scene.fsd_lobe_with(
+                        black_box(hits[k]),
+                        p,
+                        p.search_radius(),
+                        &mut scratch,
+                        mode,
+                    )
+                })
+            });
+            g.finish();
+        }
     }
-    g.finish();
 }
 
 fn bench_scene_construct(c: &mut Criterion) {

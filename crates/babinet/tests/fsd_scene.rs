@@ -6,7 +6,7 @@
 use babinet::geometry::TriangleMesh;
 use babinet::optics::bsdf::Bsdf;
 use babinet::optics::fsd::{Aperture, ApertureParams, CandidateTriangle, FsdLobe, ScreenFrame};
-use babinet::scene::{FsdRegionScratch, Scene, SceneBuilder};
+use babinet::scene::{FsdEarlyExit, FsdRegionScratch, Scene, SceneBuilder};
 use glam::{DVec2, DVec3, Vec3};
 use std::alloc::{GlobalAlloc, Layout, System};
 use std::cell::Cell;
@@ -111,29 +111,50 @@ fn middle_of_a_tessellated_wall_has_no_edge() {
 
 #[test]
 fn early_exit_allocates_nothing_once_warm() {
-    let scene = scene_of(vec![grid(200, (-400.0, 400.0), (-400.0, 400.0))]);
+    let wall = scene_of(vec![grid(200, (-400.0, 400.0), (-400.0, 400.0))]);
     let params = ApertureParams::new(LAMBDA);
-    let mut scratch = FsdRegionScratch::new();
-    let hits: Vec<ScreenFrame> = (0..50)
+    let wall_hits: Vec<ScreenFrame> = (0..50)
         .map(|k| frame_at(-100.0 + 4.0 * k as f64 + 0.37, 11.0))
         .collect();
-    // Warm the buffers (they grow to the largest region) and the lazily built adjacency.
-    for f in &hits {
-        assert!(scene
-            .fsd_lobe(*f, params, params.search_radius(), &mut scratch)
-            .is_none());
+    // A closed 1000λ box, hit on its +x face 1σ from the crease with +y; both faces face the
+    // light, so the crease is no silhouette (the index's crease test, not a far-away exit).
+    let mut cube = babinet::geometry::shapes::cube();
+    for p in &mut cube.positions {
+        *p *= 500.0;
     }
-    let before = allocations();
-    for f in &hits {
-        assert!(scene
-            .fsd_lobe(*f, params, params.search_radius(), &mut scratch)
-            .is_none());
+    let cube = scene_of(vec![cube]);
+    let crease_hits: Vec<ScreenFrame> = (0..20)
+        .map(|k| {
+            let p = DVec3::new(500.0, 475.0, -100.0 + 10.0 * k as f64);
+            ScreenFrame::new(p, DVec3::new(-1.0, -0.7, -0.2), DVec3::Z)
+        })
+        .collect();
+    for (scene, hits) in [(&wall, &wall_hits), (&cube, &crease_hits)] {
+        for early_exit in [FsdEarlyExit::EdgeIndex, FsdEarlyExit::Adjacency] {
+            let mut scratch = FsdRegionScratch::new();
+            let run = |scratch: &mut FsdRegionScratch| {
+                for f in hits {
+                    assert!(scene
+                        .fsd_lobe_with(*f, params, params.search_radius(), scratch, early_exit)
+                        .is_none());
+                }
+            };
+            // Warm the buffers (they grow to the largest region) and the lazily built
+            // adjacency and diffracting-edge index.
+            run(&mut scratch);
+            let before = allocations();
+            run(&mut scratch);
+            assert_eq!(
+                allocations() - before,
+                0,
+                "the no-FSD path ({early_exit:?}) must not allocate"
+            );
+        }
+        // The index alone decides these hits (no ball query needed).
+        for f in hits {
+            assert!(!scene.fsd_edges_within_reach(f, &params, params.search_radius()));
+        }
     }
-    assert_eq!(
-        allocations() - before,
-        0,
-        "the no-FSD path must not allocate"
-    );
 }
 
 #[test]

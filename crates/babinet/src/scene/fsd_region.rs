@@ -3,6 +3,11 @@
 //! region makes through continuing surfaces (so they are not mistaken for edges), and
 //! `optics::fsd` builds the BSDF. Open meshes are thin sheets (both sides diffract); closed
 //! meshes cull back faces.
+//!
+//! Before any of that, the scene's diffracting-edge index (`scene::diffracting_edges`) is asked
+//! whether any edge that can diffract for this beam is near: on a wall, however finely
+//! tessellated, the answer far from its borders is one small tree query (issue 3 item 4:
+//! ≤ 1 µs, no allocation).
 
 use super::Scene;
 use crate::geometry::adjacency::NO_EDGE;
@@ -27,6 +32,20 @@ impl FsdRegionScratch {
 /// The ball query runs in f32: pad its radius so no triangle the f64 region touches is missed.
 const BALL_RADIUS_PADDING: f64 = 1.0 + 1e-5;
 
+/// Which early exits run before FSD Alg. 1. Each only skips hits where Alg. 1's boundary test
+/// finds no edge, so all three give the same result (tested in tests/fsd_early_exit.rs); the
+/// others exist for that test and for the benchmarks.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+pub enum FsdEarlyExit {
+    /// The diffracting-edge index, then the adjacency pre-check ([`Scene::fsd_lobe`]).
+    #[default]
+    EdgeIndex,
+    /// Ball query and the adjacency pre-check only (the path before the index).
+    Adjacency,
+    /// None: ball query, region cuts and Alg. 1's boundary test (the reference).
+    Off,
+}
+
 impl Scene {
     /// The FSD BSDF at `frame.origin` for light travelling along `frame.z`, from every triangle
     /// within `search_radius`; `None` when no diffracting edge is within reach of the beam (the
@@ -38,6 +57,29 @@ impl Scene {
         search_radius: f64,
         scratch: &mut FsdRegionScratch,
     ) -> Option<FsdLobe> {
+        self.fsd_lobe_with(
+            frame,
+            params,
+            search_radius,
+            scratch,
+            FsdEarlyExit::EdgeIndex,
+        )
+    }
+
+    /// [`Scene::fsd_lobe`] with a chosen early exit (same result for every choice).
+    pub fn fsd_lobe_with(
+        &self,
+        frame: ScreenFrame,
+        params: ApertureParams,
+        search_radius: f64,
+        scratch: &mut FsdRegionScratch,
+        early_exit: FsdEarlyExit,
+    ) -> Option<FsdLobe> {
+        if early_exit == FsdEarlyExit::EdgeIndex
+            && !self.fsd_edges_within_reach(&frame, &params, search_radius)
+        {
+            return None;
+        }
         let FsdRegionScratch { region, fsd } = scratch;
         region.clear();
         self.bvh().ball_query(
@@ -50,7 +92,7 @@ impl Scene {
         }
         region.sort_unstable();
         let region: &[u32] = region;
-        if !self.region_may_diffract(&frame, &params, region) {
+        if early_exit != FsdEarlyExit::Off && !self.region_may_diffract(&frame, &params, region) {
             return None;
         }
         construct_at_hit(
@@ -60,6 +102,25 @@ impl Scene {
             |_, _, out| out.extend_from_slice(region),
             |prim| self.fsd_candidate(prim, &frame, region),
             fsd,
+        )
+    }
+
+    /// The index early exit: could any edge of a triangle in the ball query's region (same f32
+    /// centre and padded radius) diffract for this beam within reach? `false` ⇒ Alg. 1's
+    /// boundary test over that region finds nothing, so `fsd_lobe` is `None`. Builds the index
+    /// on first use; allocation-free afterwards.
+    pub fn fsd_edges_within_reach(
+        &self,
+        frame: &ScreenFrame,
+        params: &ApertureParams,
+        search_radius: f64,
+    ) -> bool {
+        let radius = (search_radius * BALL_RADIUS_PADDING) as f32;
+        self.diffracting_edges().any_within_reach(
+            frame,
+            frame.origin.as_vec3().as_dvec3(),
+            radius as f64,
+            EDGE_REACH_SIGMAS * params.beam_sigma,
         )
     }
 

@@ -1,6 +1,7 @@
 //! The render-ready scene: shapes concatenated into one BVH, with the maps from BVH primitives
 //! back to shapes, the light-selection distribution and ray offsets scaled to the scene.
 
+use super::diffracting_edges::DiffractingEdges;
 use super::{IntegratorDesc, SceneDescription, Shape};
 use crate::accel::{Bvh, Ray};
 use crate::emitters::Emitter;
@@ -53,6 +54,9 @@ pub struct Scene {
     /// Welded edge adjacency per shape, built on first use (free-space diffraction needs it;
     /// plain path tracing does not pay for it).
     adjacency: Vec<OnceLock<ShapeTopology>>,
+    /// Index of the edges that can ever diffract (borders, non-manifold edges, creases) over
+    /// all shapes, built on first use from the adjacency: the FSD early exit's one query.
+    diffracting_edges: OnceLock<DiffractingEdges>,
 }
 
 impl Scene {
@@ -104,6 +108,7 @@ impl Scene {
         let adjacency = desc.shapes.iter().map(|_| OnceLock::new()).collect();
         Ok(Scene {
             adjacency,
+            diffracting_edges: OnceLock::new(),
             shapes: desc.shapes,
             bsdfs: desc.bsdfs.into_iter().map(|b| b.bsdf).collect(),
             emitters: desc.emitters,
@@ -193,6 +198,21 @@ impl Scene {
             let adjacency = EdgeAdjacency::new(&self.shapes[shape].mesh);
             let open = adjacency.boundary_edges().next().is_some();
             ShapeTopology { adjacency, open }
+        })
+    }
+
+    /// The diffracting-edge index over all shapes (see [`DiffractingEdges`]), built once, on
+    /// first request, thread-safely, after every shape's adjacency. Serial on purpose: a rayon
+    /// build inside `get_or_init` could steal a render task that re-enters this `OnceLock`.
+    pub fn diffracting_edges(&self) -> &DiffractingEdges {
+        self.diffracting_edges.get_or_init(|| {
+            let shapes: Vec<_> = (0..self.shapes.len())
+                .map(|s| {
+                    let t = self.topology(s);
+                    (&self.shapes[s].mesh, &t.adjacency, t.open)
+                })
+                .collect();
+            DiffractingEdges::build(&shapes)
         })
     }
 

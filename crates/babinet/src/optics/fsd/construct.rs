@@ -37,6 +37,11 @@ fn snap(p: DVec3, cell: f64) -> [i64; 3] {
     [c.x as i64, c.y as i64, c.z as i64]
 }
 
+/// Lexicographic ≤ of positions (IEEE comparison, so welded ±0 coordinates order alike).
+fn position_le(a: DVec3, b: DVec3) -> bool {
+    (a.x, a.y, a.z) <= (b.x, b.y, b.z)
+}
+
 /// Does any front-facing candidate have an edge used by no other front-facing candidate?
 /// In-place sort of snapped edge keys: O(n log n), no allocation once `keys` has capacity.
 pub fn has_boundary_edge(
@@ -56,7 +61,16 @@ pub fn has_boundary_edge(
         for i in 0..3 {
             // An edge out of the beam's reach diffracts nothing, whatever its neighbours; every
             // use of an edge has the same geometry, so dropping it keeps the use counts honest.
-            if t.rim[i] || segment_distance_to_origin(st.q[i], st.q[(i + 1) % 3]) > reach {
+            // The distance is computed with the endpoints in one canonical (position) order:
+            // `segment_distance_to_origin` is not bitwise symmetric, and both uses of a shared
+            // edge must be kept or dropped together (the edge index relies on it).
+            let j = (i + 1) % 3;
+            let (qa, qb) = if position_le(t.vertices[i], t.vertices[j]) {
+                (st.q[i], st.q[j])
+            } else {
+                (st.q[j], st.q[i])
+            };
+            if t.rim[i] || segment_distance_to_origin(qa, qb) > reach {
                 continue;
             }
             let (a, b) = (v[i], v[(i + 1) % 3]);

@@ -1,0 +1,645 @@
+//! Index of the only mesh edges that can ever diffract, for the FSD early exit
+//! (issue 3 item 4, docs/performance.md "FSD BSDF", lever 3).
+//!
+//! FSD Alg. 1 (as run by `construct::has_boundary_edge`) reports an edge when exactly one
+//! beam-facing triangle of the search region uses it. An edge whose two welded triangles (same
+//! mesh) *agree* on facing the beam is used 0 or 2 times — both in the region and facing (2),
+//! the far one outside the region (a cut: `rim`, 0), neither facing (0) — so it never counts,
+//! whatever other meshes add (a count of exactly one is needed). Only these can count:
+//!
+//! - **always**: mesh borders, non-manifold edges, edges of degenerate triangles;
+//! - **creases**: the two neighbours' normals differ, so for *some* beam directions one faces
+//!   the beam and the other does not (a silhouette). Pooled like flat edges (below) into
+//!   patches along a crease line whose normal pairs agree within [`FLAT_BAND`], with both
+//!   representative normals and widened margins: the leaf test decides "surely agree" (both
+//!   face the beam, or both do not) for the query direction;
+//! - **flat edges** (neighbours coplanar within [`FLAT_BAND`]): they disagree only for beams
+//!   grazing the plane, |n̂·ẑ| ≤ band. They are not stored one by one but pooled into patches of
+//!   up to [`PATCH_EDGES`] with one bound, one axis and one band (a normal cone), so a finely
+//!   tessellated wall costs a few bytes per edge and is culled in one test per node.
+//!
+//! Per edge the stored box is the bound of its adjacent triangles: the full path counts an
+//! edge only through a triangle that meets the search ball, so "an edge of a triangle that
+//! touches the ball" is found conservatively. Nodes of a binary BVH (median split) carry the
+//! union box and a normal cone (axis a, band s: every entry that may disagree has |a·ẑ| ≤ s),
+//! so both far and beam-agreeing subtrees are skipped. Queries allocate nothing.
+//!
+//! The index is conservative only: edges shared by different meshes (two sheets with a
+//! coincident border) stay "always" edges here and are resolved by the full construction.
+
+use crate::geometry::adjacency::{EdgeAdjacency, NO_EDGE};
+use crate::geometry::TriangleMesh;
+use crate::optics::fsd::{segment_distance_to_origin, ScreenFrame};
+use glam::{DVec3, Vec3};
+
+/// Margin on |n̂·ẑ|·sin θ₀ for "edge-on": 10³ × aperture.rs `EDGE_ON_SINE` (10⁻⁹, a triangle is
+/// edge-on when |n·ẑ| ≤ 10⁻⁹·|e₁||e₂|), so a triangle outside the margin is surely front- or
+/// back-facing (guarded by the test `margin_covers_the_edge_on_threshold`).
+pub const EDGE_ON_MARGIN: f64 = 1e-6;
+/// Absolute slack on every |n̂·ẑ| bound: unit normals are stored in f32 (error ≤ √3·2⁻²⁴ ≈
+/// 1.0·10⁻⁷ per vector) and `project_front_facing` computes n·ẑ in f64 (≈ 10⁻¹⁵ relative).
+const NORMAL_SLACK: f64 = 1e-6;
+/// Edges whose silhouette band (|n̂·ẑ| below which the two neighbours may disagree) is at most
+/// this are flat and pooled into patches: 10⁻³ ≈ a dihedral of 0.06°, far above f32 noise of
+/// rotated walls (≈ 10⁻⁷), far below real tessellated curvature (a 64-gon cylinder: 0.1).
+pub const FLAT_BAND: f64 = 1e-3;
+/// Flat edges per patch: ≈ a 6×6-quad tile (32–64 B of index per 64 edges).
+pub const PATCH_EDGES: usize = 64;
+/// Crease edges per patch: short enough that the patch's bounding sphere still cuts far crease
+/// pieces by the beam's reach (16 σ-sized edges ≈ 3 reaches), long enough to cover a 3σ ball
+/// on a σ-tessellated crease with one or two patches.
+pub const CREASE_PATCH_EDGES: usize = 16;
+/// Crease patches take edges whose ends are within this fraction of the first edge's length
+/// of its line: straight creases (box edges) pool, curved ones fall back to short patches.
+const CAPSULE_TOLERANCE: f64 = 1e-3;
+/// Entries per BVH leaf.
+const LEAF_ENTRIES: usize = 4;
+/// Relative widening of r² in the box test (f64 rounding of the box distance, ≤ 10⁻¹⁵, and of
+/// the BVH's own f64 closest-point test).
+const BALL_SLACK: f64 = 1e-6;
+/// Relative widening of the edge reach (same `segment_distance_to_origin`, endpoints possibly
+/// swapped: ≤ 10⁻¹⁵ relative).
+const REACH_SLACK: f64 = 1e-9;
+/// Added to node / entry bands at query time (f64 rounding of a·ẑ, ≈ 10⁻¹⁶).
+const DOT_SLACK: f64 = 1e-12;
+/// Traversal stack: a median-split binary tree over n ≤ 2³² entries is at most 32 deep.
+const STACK_DEPTH: usize = 64;
+
+/// How the leaf test decides an individually stored edge.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+enum EdgeKind {
+    /// Border, non-manifold or next to a degenerate triangle: may diffract for any direction.
+    Always,
+    /// Crease of a closed mesh (back faces culled): facing is the sign of n·ẑ.
+    OneSided,
+    /// Crease of an open, two-sided sheet: facing is |n·ẑ| > 0.
+    TwoSided,
+}
+
+/// An always edge (`ends`: its segment, `radius` 0) or a crease patch (a capsule around its
+/// collinear edges for the reach test; normals and margins covering all its edges).
+#[derive(Debug, Clone, Copy)]
+struct EdgeRecord {
+    ends: [Vec3; 2],
+    radius: f32,
+    /// Unit normals of the two triangles (winding order as in `project_front_facing`).
+    normals: [Vec3; 2],
+    /// Per triangle: |n̂·ẑ| beyond this is surely not edge-on (EDGE_ON_MARGIN / sin θ₀ + slack).
+    margins: [f32; 2],
+    kind: EdgeKind,
+}
+
+/// A BVH entry: one edge (`edge` < `NO_RECORD`) or a patch of flat edges.
+#[derive(Debug, Clone, Copy)]
+struct Entry {
+    lo: Vec3,
+    hi: Vec3,
+    axis: Vec3,
+    /// Every edge of the entry that may diffract along ẑ has |axis·ẑ| ≤ band (∞: any ẑ).
+    band: f32,
+    edge: u32,
+}
+
+const NO_RECORD: u32 = u32::MAX;
+
+/// Binary BVH node; `count > 0`: leaf of entries `first..first + count`; else the left child
+/// is the next node and the right child is node `first`.
+#[derive(Debug, Clone, Copy)]
+struct Node {
+    lo: Vec3,
+    hi: Vec3,
+    axis: Vec3,
+    band: f32,
+    first: u32,
+    count: u32,
+}
+
+/// Sizes of a built index (for the one-off cost report).
+#[derive(Debug, Clone, Copy, Default, PartialEq, Eq)]
+pub struct DiffractingEdgeStats {
+    /// Borders, non-manifold and degenerate-neighbour edges.
+    pub always_edges: usize,
+    pub crease_edges: usize,
+    pub flat_edges: usize,
+    pub patches: usize,
+    pub nodes: usize,
+    /// Heap bytes of the index.
+    pub bytes: usize,
+}
+
+/// The diffracting-edge index of a set of meshes (a scene's shapes).
+#[derive(Debug, Default)]
+pub struct DiffractingEdges {
+    nodes: Vec<Node>,
+    entries: Vec<Entry>,
+    edges: Vec<EdgeRecord>,
+    stats: DiffractingEdgeStats,
+}
+
+/// Rounds up to f32 (bands and margins must never shrink).
+fn up(x: f64) -> f32 {
+    let f = x as f32;
+    if (f as f64) < x {
+        f.next_up()
+    } else {
+        f
+    }
+}
+
+/// min |a ∓ b|: the angle-like distance of two axes up to sign (|a·ẑ| ≤ |b·ẑ| + this).
+fn axis_gap(a: DVec3, b: DVec3) -> f64 {
+    (a - b).length().min((a + b).length())
+}
+
+/// Unit normal (corners 0, 1, 2 as in `project_front_facing`) and the edge-on margin on |n̂·ẑ|;
+/// `None` for a degenerate or non-finite triangle (its edges are always kept).
+fn normal_and_margin(v: [DVec3; 3]) -> Option<(DVec3, f64)> {
+    let (e1, e2) = (v[1] - v[0], v[2] - v[0]);
+    let n = e1.cross(e2);
+    let sine = n.length() / (e1.length() * e2.length());
+    if !(sine > 0.0 && sine.is_finite()) {
+        return None;
+    }
+    let margin = EDGE_ON_MARGIN / sine + NORMAL_SLACK;
+    (margin < 1.0).then(|| (n.normalize(), margin))
+}
+
+fn union(a: (Vec3, Vec3), b: (Vec3, Vec3)) -> (Vec3, Vec3) {
+    (a.0.min(b.0), a.1.max(b.1))
+}
+
+/// A flat or crease edge before pooling: bound, the two triangles' normals and edge-on margins
+/// (creases: in canonical order, see [`canonical_pair`]), silhouette band.
+struct PendingEdge {
+    lo: Vec3,
+    hi: Vec3,
+    ends: [Vec3; 2],
+    normals: [DVec3; 2],
+    margins: [f64; 2],
+    band: f64,
+    kind: EdgeKind,
+}
+
+/// Orders a crease's two normals lexicographically, so all edges along one crease line list
+/// them alike and pool into one patch (any order is correct; this one is only faster).
+fn canonical_pair(n: [DVec3; 2], m: [f64; 2]) -> ([DVec3; 2], [f64; 2]) {
+    if n[1].to_array() < n[0].to_array() {
+        ([n[1], n[0]], [m[1], m[0]])
+    } else {
+        (n, m)
+    }
+}
+
+impl DiffractingEdges {
+    /// Builds the index over `shapes`: (mesh, its welded adjacency, two-sided = open sheet).
+    /// O(E log E) for E edges; allocates the index once.
+    pub fn build(shapes: &[(&TriangleMesh, &EdgeAdjacency, bool)]) -> DiffractingEdges {
+        let mut entries = Vec::new();
+        let mut edges = Vec::new();
+        let (mut flat, mut creases) = (Vec::new(), Vec::new());
+        let mut stats = DiffractingEdgeStats::default();
+        for &(mesh, adjacency, two_sided) in shapes {
+            // Per triangle once: its box and (normal, margin).
+            let tri: Vec<((Vec3, Vec3), Option<(DVec3, f64)>)> = (0..mesh.triangle_count())
+                .map(|t| {
+                    let [a, b, c] = mesh.indices[t].map(|i| mesh.positions[i as usize]);
+                    (
+                        (a.min(b).min(c), a.max(b).max(c)),
+                        normal_and_margin(mesh.vertices(t)),
+                    )
+                })
+                .collect();
+            let mut seen = vec![false; adjacency.edge_count()];
+            for (t0, idx) in mesh.indices.iter().enumerate() {
+                for (k, &e) in adjacency.edges_of_triangle(t0 as u32).iter().enumerate() {
+                    if e == NO_EDGE || std::mem::replace(&mut seen[e as usize], true) {
+                        continue;
+                    }
+                    let tris = adjacency.triangles_of_edge(e);
+                    let (lo, hi) = tris.iter().map(|&t| tri[t as usize].0).fold(
+                        (Vec3::splat(f32::INFINITY), Vec3::splat(f32::NEG_INFINITY)),
+                        union,
+                    );
+                    let pair = match tris {
+                        &[a, b] => tri[a as usize].1.zip(tri[b as usize].1),
+                        _ => None,
+                    };
+                    let Some(((n0, m0), (n1, m1))) = pair else {
+                        stats.always_edges += 1;
+                        entries.push(Entry {
+                            lo,
+                            hi,
+                            axis: Vec3::ZERO,
+                            band: f32::INFINITY,
+                            edge: edges.len() as u32,
+                        });
+                        edges.push(EdgeRecord {
+                            ends: [
+                                mesh.positions[idx[k] as usize],
+                                mesh.positions[idx[(k + 1) % 3] as usize],
+                            ],
+                            radius: 0.0,
+                            normals: [Vec3::ZERO; 2],
+                            margins: [f32::INFINITY; 2],
+                            kind: EdgeKind::Always,
+                        });
+                        continue;
+                    };
+                    // Disagreement on facing needs |n̂ᵢ·ẑ| ≤ |n̂₀ − n̂₁| + max mᵢ for both i (one
+                    // of them edge-on, or n·ẑ of opposite signs); two-sided sheets ignore the sign.
+                    let (kind, gap) = if two_sided {
+                        (EdgeKind::TwoSided, axis_gap(n0, n1))
+                    } else {
+                        (EdgeKind::OneSided, (n0 - n1).length())
+                    };
+                    let (normals, margins) = canonical_pair([n0, n1], [m0, m1]);
+                    let pending = PendingEdge {
+                        lo,
+                        hi,
+                        ends: [
+                            mesh.positions[idx[k] as usize],
+                            mesh.positions[idx[(k + 1) % 3] as usize],
+                        ],
+                        normals,
+                        margins,
+                        band: gap + m0.max(m1) + NORMAL_SLACK,
+                        kind,
+                    };
+                    if pending.band <= FLAT_BAND {
+                        flat.push(pending);
+                    } else {
+                        creases.push(pending);
+                    }
+                }
+            }
+        }
+        stats.flat_edges = flat.len();
+        stats.crease_edges = creases.len();
+        stats.patches = pool(&mut flat, false, &mut entries, &mut edges)
+            + pool(&mut creases, true, &mut entries, &mut edges);
+        let mut nodes = Vec::with_capacity(2 * entries.len().div_ceil(LEAF_ENTRIES));
+        if !entries.is_empty() {
+            build_node(&mut entries, 0, &mut nodes);
+        }
+        nodes.shrink_to_fit();
+        entries.shrink_to_fit();
+        edges.shrink_to_fit();
+        stats.nodes = nodes.len();
+        stats.bytes = nodes.capacity() * size_of::<Node>()
+            + entries.capacity() * size_of::<Entry>()
+            + edges.capacity() * size_of::<EdgeRecord>();
+        DiffractingEdges {
+            nodes,
+            entries,
+            edges,
+            stats,
+        }
+    }
+
+    pub fn stats(&self) -> DiffractingEdgeStats {
+        self.stats
+    }
+
+    /// Could an edge of a triangle meeting the ball (`center`, `radius`) diffract for light
+    /// along `frame.z`, within `reach` of `frame.origin` on the screen? `false` guarantees that
+    /// FSD Alg. 1 over the triangles meeting the ball finds no boundary edge. No allocation.
+    pub fn any_within_reach(
+        &self,
+        frame: &ScreenFrame,
+        center: DVec3,
+        radius: f64,
+        reach: f64,
+    ) -> bool {
+        if self.nodes.is_empty() {
+            return false;
+        }
+        let r2 = radius * radius * (1.0 + BALL_SLACK);
+        let reach = reach * (1.0 + REACH_SLACK);
+        let z = frame.z;
+        // The bands assume a unit ẑ (ScreenFrame::new normalises); otherwise cull by position only.
+        let unit = (z.length_squared() - 1.0).abs() <= 1e-12;
+        let outside = |lo: Vec3, hi: Vec3| {
+            let gap = (lo.as_dvec3() - center)
+                .max(center - hi.as_dvec3())
+                .max(DVec3::ZERO);
+            // NaN (centre or radius) compares false: culled, like the BVH's ball query.
+            !(gap.length_squared() <= r2)
+        };
+        let agrees =
+            |axis: Vec3, band: f32| unit && axis.as_dvec3().dot(z).abs() > band as f64 + DOT_SLACK;
+        let mut stack = [0u32; STACK_DEPTH];
+        let mut top = 1usize;
+        while top > 0 {
+            top -= 1;
+            let n = &self.nodes[stack[top] as usize];
+            if outside(n.lo, n.hi) || agrees(n.axis, n.band) {
+                continue;
+            }
+            if n.count == 0 {
+                let index = stack[top];
+                stack[top] = index + 1;
+                stack[top + 1] = n.first;
+                top += 2;
+                continue;
+            }
+            let range = n.first as usize..(n.first + n.count) as usize;
+            for en in &self.entries[range] {
+                if outside(en.lo, en.hi) || agrees(en.axis, en.band) {
+                    continue;
+                }
+                if en.edge == NO_RECORD {
+                    return true; // a flat patch grazed by the beam
+                }
+                let rec = &self.edges[en.edge as usize];
+                // Projection on the screen is 1-Lipschitz: every point of the record's edges is
+                // within `radius` of its segment, on the screen too.
+                let [a, b] = rec.ends.map(|p| frame.project(p.as_dvec3()).0);
+                if segment_distance_to_origin(a, b) - rec.radius as f64 > reach {
+                    continue;
+                }
+                if rec.kind == EdgeKind::Always || !unit || !rec.surely_agrees(z) {
+                    return true;
+                }
+            }
+        }
+        false
+    }
+}
+
+impl EdgeRecord {
+    /// Both triangles of every edge of the record surely face the beam, or surely both do not
+    /// (margins cover the edge-on threshold, the patch's spread of normals and rounding).
+    fn surely_agrees(&self, z: DVec3) -> bool {
+        let u = self.normals.map(|n| n.as_dvec3().dot(z));
+        let m = self.margins.map(f64::from);
+        match self.kind {
+            EdgeKind::Always => false,
+            EdgeKind::TwoSided => u[0].abs() > m[0] && u[1].abs() > m[1],
+            EdgeKind::OneSided => (u[0] < -m[0] && u[1] < -m[1]) || (u[0] > m[0] && u[1] > m[1]),
+        }
+    }
+}
+
+/// Distance from `p` to the segment [a, b].
+fn point_segment_distance(p: DVec3, a: DVec3, b: DVec3) -> f64 {
+    let e = b - a;
+    let len2 = e.length_squared();
+    let t = if len2 > 0.0 {
+        ((p - a).dot(e) / len2).clamp(0.0, 1.0)
+    } else {
+        0.0
+    };
+    p.distance(a + e * t)
+}
+
+/// Pools edges into patches of up to PATCH_EDGES, in Morton order of their box centres; a new
+/// patch starts when a normal leaves the patch's first normals by more than FLAT_BAND (or the
+/// sidedness changes). Flat patches are entries with a normal cone only; crease patches also
+/// get a record with the first edge's normals and margins widened by the patch's spread.
+/// Returns the patch count.
+fn pool(
+    list: &mut [PendingEdge],
+    crease: bool,
+    entries: &mut Vec<Entry>,
+    records: &mut Vec<EdgeRecord>,
+) -> usize {
+    if list.is_empty() {
+        return 0;
+    }
+    let (lo, hi) = list.iter().fold(
+        (Vec3::splat(f32::INFINITY), Vec3::splat(f32::NEG_INFINITY)),
+        |acc, f| union(acc, (f.lo, f.hi)),
+    );
+    let scale = (hi - lo).max(Vec3::splat(f32::MIN_POSITIVE));
+    let morton = |f: &PendingEdge| {
+        let c = (((f.lo + f.hi) * 0.5 - lo) / scale).clamp(Vec3::ZERO, Vec3::ONE) * 1023.0;
+        let spread = |x: f32| {
+            let mut v = x as u32 & 0x3ff;
+            v = (v | (v << 16)) & 0x0300_00ff;
+            v = (v | (v << 8)) & 0x0300_f00f;
+            v = (v | (v << 4)) & 0x030c_30c3;
+            (v | (v << 2)) & 0x0924_9249
+        };
+        spread(c.x) | (spread(c.y) << 1) | (spread(c.z) << 2)
+    };
+    list.sort_by_cached_key(morton);
+    let mut patches = 0;
+    let mut i = 0;
+    while i < list.len() {
+        let first = &list[i];
+        let reps = first.normals.map(|n| n.as_vec3());
+        let r = reps.map(|n| n.as_dvec3());
+        let kind = first.kind;
+        let signed = crease && kind == EdgeKind::OneSided;
+        let gap = |a: DVec3, b: DVec3| {
+            if signed {
+                (a - b).length()
+            } else {
+                axis_gap(a, b)
+            }
+        };
+        let mut bound = (first.lo, first.hi);
+        // Crease patches stay (nearly) collinear: a capsule around the first edge's line.
+        let p0 = first.ends[0].as_dvec3();
+        let dir = (first.ends[1].as_dvec3() - p0).normalize_or_zero();
+        let off_line = |p: Vec3| {
+            let d = p.as_dvec3() - p0;
+            (d - dir * d.dot(dir)).length()
+        };
+        let line_tolerance = CAPSULE_TOLERANCE * first.ends[0].distance(first.ends[1]) as f64;
+        let (mut s_min, mut s_max) = (f64::INFINITY, f64::NEG_INFINITY);
+        let max_edges = if crease {
+            CREASE_PATCH_EDGES
+        } else {
+            PATCH_EDGES
+        };
+        let (mut band, mut spread, mut margin) = (0.0f64, [0.0f64; 2], [0.0f64; 2]);
+        let mut j = i;
+        while j < list.len() && j - i < max_edges {
+            let e = &list[j];
+            let g = [gap(r[0], e.normals[0]), gap(r[1], e.normals[1])];
+            if e.kind != kind
+                || g[0] > FLAT_BAND
+                || (crease && g[1] > FLAT_BAND)
+                || (crease && e.ends.iter().any(|&p| off_line(p) > line_tolerance))
+            {
+                break;
+            }
+            bound = union(bound, (e.lo, e.hi));
+            for p in e.ends {
+                let t = (p.as_dvec3() - p0).dot(dir);
+                (s_min, s_max) = (s_min.min(t), s_max.max(t));
+            }
+            band = band.max(e.band + axis_gap(r[0], e.normals[0]));
+            for s in 0..2 {
+                spread[s] = spread[s].max(g[s]);
+                margin[s] = margin[s].max(e.margins[s]);
+            }
+            j += 1;
+        }
+        let edge = if crease {
+            let ends = [s_min, s_max].map(|t| (p0 + dir * t).as_vec3());
+            let (a, b) = (ends[0].as_dvec3(), ends[1].as_dvec3());
+            let radius = list[i..j]
+                .iter()
+                .flat_map(|e| e.ends)
+                .map(|p| point_segment_distance(p.as_dvec3(), a, b))
+                .fold(0.0, f64::max);
+            records.push(EdgeRecord {
+                ends,
+                radius: up(radius * (1.0 + 1e-9) + 1e-30),
+                normals: reps,
+                margins: [0, 1].map(|s| up(margin[s] + spread[s] + NORMAL_SLACK)),
+                kind,
+            });
+            (records.len() - 1) as u32
+        } else {
+            NO_RECORD
+        };
+        entries.push(Entry {
+            lo: bound.0,
+            hi: bound.1,
+            axis: reps[0],
+            band: up(band + NORMAL_SLACK),
+            edge,
+        });
+        patches += 1;
+        i = j;
+    }
+    patches
+}
+
+/// Builds the subtree over `entries` (whose first entry has global index `offset`), depth
+/// first; returns nothing, the node is `nodes[len before the call]`.
+fn build_node(entries: &mut [Entry], offset: usize, nodes: &mut Vec<Node>) {
+    let (lo, hi) = entries.iter().fold(
+        (Vec3::splat(f32::INFINITY), Vec3::splat(f32::NEG_INFINITY)),
+        |acc, e| union(acc, (e.lo, e.hi)),
+    );
+    let (axis, band) = cone(entries);
+    let me = nodes.len();
+    nodes.push(Node {
+        lo,
+        hi,
+        axis,
+        band,
+        first: offset as u32,
+        count: entries.len() as u32,
+    });
+    if entries.len() <= LEAF_ENTRIES {
+        return;
+    }
+    let (clo, chi) = entries.iter().fold(
+        (Vec3::splat(f32::INFINITY), Vec3::splat(f32::NEG_INFINITY)),
+        |acc, e| {
+            let c = (e.lo + e.hi) * 0.5;
+            (acc.0.min(c), acc.1.max(c))
+        },
+    );
+    let ext = chi - clo;
+    let dim = if ext.x >= ext.y && ext.x >= ext.z {
+        0
+    } else if ext.y >= ext.z {
+        1
+    } else {
+        2
+    };
+    let mid = entries.len() / 2;
+    entries.select_nth_unstable_by(mid, |a, b| {
+        (a.lo[dim] + a.hi[dim]).total_cmp(&(b.lo[dim] + b.hi[dim]))
+    });
+    let (left, right) = entries.split_at_mut(mid);
+    build_node(left, offset, nodes);
+    let right_index = nodes.len() as u32;
+    build_node(right, offset + mid, nodes);
+    nodes[me].first = right_index;
+    nodes[me].count = 0;
+}
+
+/// Normal cone of entries: axis = sign-aligned mean of their axes, band = max(band + gap).
+fn cone(entries: &[Entry]) -> (Vec3, f32) {
+    if entries.iter().any(|e| !e.band.is_finite()) {
+        return (Vec3::ZERO, f32::INFINITY);
+    }
+    let a0 = entries[0].axis.as_dvec3();
+    let sum: DVec3 = entries
+        .iter()
+        .map(|e| {
+            let a = e.axis.as_dvec3();
+            if a.dot(a0) < 0.0 {
+                -a
+            } else {
+                a
+            }
+        })
+        .sum();
+    let axis = sum.try_normalize().unwrap_or(a0).as_vec3();
+    let a = axis.as_dvec3();
+    let band = entries
+        .iter()
+        .map(|e| e.band as f64 + axis_gap(a, e.axis.as_dvec3()))
+        .fold(0.0, f64::max);
+    (axis, up(band + DOT_SLACK))
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::optics::fsd::CandidateTriangle;
+
+    fn grid(n: u32, h: f32) -> TriangleMesh {
+        let mut positions = Vec::new();
+        for j in 0..=n {
+            for i in 0..=n {
+                let (u, v) = (i as f32 / n as f32, j as f32 / n as f32);
+                positions.push(Vec3::new(-h + 2.0 * h * u, -h + 2.0 * h * v, 0.0));
+            }
+        }
+        let id = |i: u32, j: u32| j * (n + 1) + i;
+        let mut indices = Vec::new();
+        for j in 0..n {
+            for i in 0..n {
+                indices.push([id(i, j), id(i + 1, j), id(i + 1, j + 1)]);
+                indices.push([id(i, j), id(i + 1, j + 1), id(i, j + 1)]);
+            }
+        }
+        TriangleMesh {
+            positions,
+            indices,
+            ..Default::default()
+        }
+    }
+
+    #[test]
+    fn margin_covers_the_edge_on_threshold() {
+        // A right triangle (sin θ₀ = 1) tilted so |n̂·ẑ| = EDGE_ON_MARGIN still faces the beam:
+        // aperture.rs's edge-on threshold is below the margin.
+        let c = EDGE_ON_MARGIN;
+        let z = DVec3::new(0.0, -(1.0 - c * c).sqrt(), -c);
+        let frame = ScreenFrame::new(DVec3::ZERO, z, DVec3::X);
+        let t = CandidateTriangle::new([DVec3::ZERO, DVec3::X, DVec3::Y], false);
+        assert!((z.dot(DVec3::Z) + c).abs() < 1e-15);
+        assert!(t.faces_beam(&frame));
+    }
+
+    #[test]
+    fn wall_pools_interior_edges_and_keeps_borders() {
+        let m = grid(20, 100.0);
+        let a = EdgeAdjacency::new(&m);
+        let idx = DiffractingEdges::build(&[(&m, &a, true)]);
+        let s = idx.stats();
+        assert_eq!(s.always_edges, 80);
+        assert_eq!(s.crease_edges, 0);
+        assert_eq!(s.flat_edges, a.edge_count() - 80);
+        assert!(s.patches <= s.flat_edges.div_ceil(PATCH_EDGES) * 2, "{s:?}");
+        let frame = |x: f64, z: DVec3| ScreenFrame::new(DVec3::new(x, 0.0, 0.0), z, DVec3::Y);
+        let down = DVec3::NEG_Z;
+        assert!(!idx.any_within_reach(&frame(0.0, down), DVec3::ZERO, 30.0, 50.0));
+        let near = DVec3::new(95.0, 0.0, 0.0);
+        assert!(idx.any_within_reach(&frame(95.0, down), near, 30.0, 50.0));
+        // Grazing the wall: flat edges may become silhouettes (edge-on neighbours).
+        let graze = DVec3::new(1.0, 0.0, -1e-7).normalize();
+        assert!(idx.any_within_reach(&frame(0.0, graze), DVec3::ZERO, 30.0, 50.0));
+        assert!(DiffractingEdges::default().stats() == DiffractingEdgeStats::default());
+    }
+}

@@ -1,0 +1,371 @@
+//! The diffracting-edge index early exit (scene/diffracting_edges.rs) is exactly conservative:
+//! wherever it says "no edge near" (`Scene::fsd_edges_within_reach` false), the full
+//! construction without any early exit (`FsdEarlyExit::Off`) finds no FSD either, and
+//! `Scene::fsd_lobe` agrees with it everywhere. Random hits, on and off the surface, random and
+//! grazing directions, over sheets with holes (borders), folded sheets (creases of any angle),
+//! faceted cylinders (gentle creases), closed tessellated boxes (one-sided creases), rotated
+//! walls (f32-noisy near-flat edges), in-plane jittered flat walls (edge-on thresholds at grazing
+//! incidence) and two sheets sharing a border (coincident edges of different shapes).
+
+use babinet::geometry::TriangleMesh;
+use babinet::optics::bsdf::Bsdf;
+use babinet::optics::fsd::{ApertureParams, ScreenFrame};
+use babinet::scene::{FsdEarlyExit, FsdRegionScratch, Scene, SceneBuilder};
+use glam::{DQuat, DVec3, Vec3};
+use proptest::prelude::*;
+
+/// λ such that σ = 25λ = 1 scene unit: search radius 3, edge reach 5.26.
+const LAMBDA: f64 = 0.04;
+
+/// SplitMix64: the cases' own randomness (proptest supplies the seed).
+struct Rng(u64);
+impl Rng {
+    fn next(&mut self) -> u64 {
+        self.0 = self.0.wrapping_add(0x9e37_79b9_7f4a_7c15);
+        let mut z = self.0;
+        z = (z ^ (z >> 30)).wrapping_mul(0xbf58_476d_1ce4_e5b9);
+        z = (z ^ (z >> 27)).wrapping_mul(0x94d0_49bb_1331_11eb);
+        z ^ (z >> 31)
+    }
+    fn f(&mut self) -> f64 {
+        (self.next() >> 11) as f64 / (1u64 << 53) as f64
+    }
+    fn range(&mut self, a: f64, b: f64) -> f64 {
+        a + (b - a) * self.f()
+    }
+    fn below(&mut self, n: usize) -> usize {
+        (self.next() % n as u64) as usize
+    }
+    fn unit(&mut self) -> DVec3 {
+        loop {
+            let v = DVec3::new(
+                self.range(-1.0, 1.0),
+                self.range(-1.0, 1.0),
+                self.range(-1.0, 1.0),
+            );
+            if let Some(u) = v.try_normalize().filter(|_| v.length_squared() <= 1.0) {
+                return u;
+            }
+        }
+    }
+}
+
+/// An (nx × ny)-quad sheet, vertex (i, j) at `at(i, j)`, quads with `keep(i, j)` false left
+/// out (holes).
+fn sheet(
+    nx: u32,
+    ny: u32,
+    at: impl Fn(u32, u32) -> DVec3,
+    keep: impl Fn(u32, u32) -> bool,
+) -> TriangleMesh {
+    let mut positions = Vec::new();
+    for j in 0..=ny {
+        for i in 0..=nx {
+            positions.push(at(i, j).as_vec3());
+        }
+    }
+    let id = |i: u32, j: u32| j * (nx + 1) + i;
+    let mut indices = Vec::new();
+    for j in 0..ny {
+        for i in 0..nx {
+            if keep(i, j) {
+                indices.push([id(i, j), id(i + 1, j), id(i + 1, j + 1)]);
+                indices.push([id(i, j), id(i + 1, j + 1), id(i, j + 1)]);
+            }
+        }
+    }
+    TriangleMesh {
+        positions,
+        indices,
+        ..Default::default()
+    }
+}
+
+/// A closed box of half-size `s`, `n` (even) quads per face edge, wound outward; vertices on
+/// shared face borders are computed identically, so they weld.
+fn tessellated_box(n: u32, s: f64, rotation: DQuat) -> TriangleMesh {
+    let half = n as i64 / 2;
+    let coord = |k: i64| (k as f64 * s / half as f64) as f32;
+    let faces = [
+        (DVec3::X, DVec3::Y, DVec3::Z),
+        (DVec3::NEG_X, DVec3::Z, DVec3::Y),
+        (DVec3::Y, DVec3::Z, DVec3::X),
+        (DVec3::NEG_Y, DVec3::X, DVec3::Z),
+        (DVec3::Z, DVec3::X, DVec3::Y),
+        (DVec3::NEG_Z, DVec3::Y, DVec3::X),
+    ];
+    let mut mesh = TriangleMesh::default();
+    for (nrm, a, b) in faces {
+        let base = mesh.positions.len() as u32;
+        for v in 0..=n as i64 {
+            for u in 0..=n as i64 {
+                let k = nrm * half as f64 + a * (u - half) as f64 + b * (v - half) as f64;
+                let p = Vec3::new(
+                    coord(k.x.round() as i64),
+                    coord(k.y.round() as i64),
+                    coord(k.z.round() as i64),
+                );
+                // Rotate after snapping to f32, then round again: welded copies stay equal.
+                mesh.positions.push((rotation * p.as_dvec3()).as_vec3());
+            }
+        }
+        let id = |u: u32, v: u32| base + v * (n + 1) + u;
+        for v in 0..n {
+            for u in 0..n {
+                mesh.indices
+                    .push([id(u, v), id(u + 1, v), id(u + 1, v + 1)]);
+                mesh.indices
+                    .push([id(u, v), id(u + 1, v + 1), id(u, v + 1)]);
+            }
+        }
+    }
+    mesh
+}
+
+fn scene_of(meshes: Vec<TriangleMesh>) -> Scene {
+    let mut b = SceneBuilder::new();
+    for (i, m) in meshes.into_iter().enumerate() {
+        b.add_mesh(&format!("m{i}"), m, Bsdf::default(), None);
+    }
+    Scene::new(b.build()).unwrap()
+}
+
+const KINDS: usize = 7;
+
+/// Scene `kind` with random parameters.
+fn random_scene(kind: usize, rng: &mut Rng) -> Scene {
+    let rot = DQuat::from_axis_angle(rng.unit(), rng.range(0.0, 3.0));
+    let h = rng.range(0.5, 1.5);
+    let n = 16;
+    let lattice = move |i: u32, j: u32| {
+        DVec3::new(
+            (i as f64 - n as f64 / 2.0) * h,
+            (j as f64 - n as f64 / 2.0) * h,
+            0.0,
+        )
+    };
+    let meshes = match kind {
+        // A rotated sheet with random holes (borders inside, f32-noisy flat edges).
+        0 => {
+            // Holes only in the left third, so the right part has hits far from any border.
+            let holes: Vec<bool> = (0..n * n)
+                .map(|q| q % n < n / 3 && rng.f() < 0.15)
+                .collect();
+            vec![sheet(
+                n,
+                n,
+                |i, j| rot * lattice(i, j),
+                |i, j| !holes[(j * n + i) as usize],
+            )]
+        }
+        // A sheet folded along x = 0 by a random angle (tiny to large).
+        1 => {
+            let angle = [1e-7, 1e-5, 1e-3, 0.05, 0.5, 1.5][rng.below(6)];
+            let t = f64::tan(angle);
+            vec![sheet(
+                n,
+                n,
+                |i, j| {
+                    let p = lattice(i, j);
+                    rot * DVec3::new(p.x, p.y, t * p.x.max(0.0))
+                },
+                |_, _| true,
+            )]
+        }
+        // A faceted half-cylinder sheet (gentle creases).
+        2 => {
+            let radius = rng.range(3.0, 20.0);
+            let step = h / radius;
+            vec![sheet(
+                n,
+                n,
+                |i, j| {
+                    let a = (i as f64 - n as f64 / 2.0) * step;
+                    DVec3::new(
+                        radius * a.sin(),
+                        (j as f64 - n as f64 / 2.0) * h,
+                        radius * a.cos(),
+                    )
+                },
+                |_, _| true,
+            )]
+        }
+        // A closed tessellated box (creases at its 12 edges, one-sided).
+        3 => vec![tessellated_box(
+            2 * (1 + rng.below(6) as u32),
+            rng.range(2.0, 10.0),
+            if rng.f() < 0.5 { DQuat::IDENTITY } else { rot },
+        )],
+        // Two sheets sharing the border x = 0 (the second possibly tilted about it).
+        4 => {
+            let tilt = [0.0, 0.0, 1e-4, 0.3][rng.below(4)];
+            let b_rot = DQuat::from_rotation_y(tilt);
+            let left = sheet(n / 2, n, lattice, |_, _| true);
+            let right = sheet(
+                n / 2,
+                n,
+                move |i, j| b_rot * lattice(i + n / 2, j),
+                |_, _| true,
+            );
+            vec![left, right]
+        }
+        // An exactly flat wall with in-plane jitter: triangle shapes vary, so at grazing
+        // incidence some triangles are edge-on and their neighbours not.
+        5 => {
+            let jitter: Vec<(f64, f64)> = (0..(n + 1) * (n + 1))
+                .map(|_| (rng.range(-0.3, 0.3) * h, rng.range(-0.3, 0.3) * h))
+                .collect();
+            vec![sheet(
+                n,
+                n,
+                |i, j| {
+                    let (dx, dy) = jitter[(j * (n + 1) + i) as usize];
+                    lattice(i, j) + DVec3::new(dx, dy, 0.0)
+                },
+                |_, _| true,
+            )]
+        }
+        // A box and a holed sheet together.
+        _ => vec![
+            tessellated_box(4, 3.0, rot),
+            sheet(
+                n,
+                n,
+                |i, j| lattice(i, j) + DVec3::new(0.0, 0.0, 5.0),
+                |i, j| (i + 3 * j) % 11 != 0,
+            ),
+        ],
+    };
+    scene_of(meshes)
+}
+
+/// A random hit: on a random triangle (or near it), looking along a random, grazing or
+/// near-normal direction.
+fn random_hit(scene: &Scene, rng: &mut Rng) -> ScreenFrame {
+    let shape = rng.below(scene.shapes.len());
+    let mesh = &scene.shapes[shape].mesh;
+    let [a, b, c] = mesh.vertices(rng.below(mesh.triangle_count()));
+    let (mut u, mut v) = (rng.f(), rng.f());
+    if u + v > 1.0 {
+        (u, v) = (1.0 - u, 1.0 - v);
+    }
+    let mut origin = a + (b - a) * u + (c - a) * v;
+    let normal = (b - a).cross(c - a).normalize();
+    if rng.f() < 0.15 {
+        origin += rng.unit() * rng.range(0.0, 2.0);
+    }
+    let dir = match rng.below(10) {
+        0..=4 => rng.unit(),
+        5..=7 => {
+            let t = rng.unit();
+            let t = (t - normal * t.dot(normal)).normalize();
+            let eps = [
+                0.0, 3e-10, -3e-10, 1.5e-9, -1.5e-9, 1e-7, -1e-7, 1e-4, -1e-3,
+            ][rng.below(9)];
+            (t + normal * eps).normalize()
+        }
+        _ => (-normal + rng.unit() * 0.3).normalize(),
+    };
+    ScreenFrame::new(origin, dir, rng.unit())
+}
+
+#[derive(Debug, Default)]
+struct Counts {
+    hits: usize,
+    index_none: usize,
+    full_some: usize,
+}
+
+/// Checks the hits of one random scene; returns what happened.
+fn check(kind: usize, seed: u64, hits: usize) -> Result<Counts, TestCaseError> {
+    let mut rng = Rng(seed);
+    let scene = random_scene(kind, &mut rng);
+    let params = ApertureParams::new(LAMBDA);
+    let radius = params.search_radius();
+    let mut scratch = FsdRegionScratch::new();
+    let mut counts = Counts::default();
+    for _ in 0..hits {
+        let frame = random_hit(&scene, &mut rng);
+        let near = scene.fsd_edges_within_reach(&frame, &params, radius);
+        let full = scene
+            .fsd_lobe_with(frame, params, radius, &mut scratch, FsdEarlyExit::Off)
+            .is_some();
+        prop_assert!(
+            near || !full,
+            "index says no edge, full construction finds one: kind {kind}, seed {seed}, {frame:?}"
+        );
+        let fast = scene
+            .fsd_lobe(frame, params, radius, &mut scratch)
+            .is_some();
+        prop_assert_eq!(fast, full, "kind {}, seed {}, {:?}", kind, seed, frame);
+        counts.hits += 1;
+        counts.index_none += usize::from(!near);
+        counts.full_some += usize::from(full);
+    }
+    Ok(counts)
+}
+
+proptest! {
+    #![proptest_config(ProptestConfig::with_cases(96))]
+    #[test]
+    fn index_early_exit_is_conservative(kind in 0..KINDS, seed in any::<u64>()) {
+        check(kind, seed, 12)?;
+    }
+}
+
+#[test]
+fn every_scene_kind_exercises_both_outcomes() {
+    // Not vacuous: per kind, the index exits early on some hits and Alg. 1 finds edges on others.
+    for kind in 0..KINDS {
+        let mut total = Counts::default();
+        for seed in 0..6u64 {
+            let c = check(kind, 1000 * kind as u64 + seed, 16).unwrap();
+            total.hits += c.hits;
+            total.index_none += c.index_none;
+            total.full_some += c.full_some;
+        }
+        assert!(
+            total.index_none > 0 && total.full_some > 0,
+            "kind {kind}: {total:?}"
+        );
+    }
+}
+
+#[test]
+fn box_crease_facing_the_beam_exits_silhouette_does_not() {
+    // A box of half-size 16σ with σ-sized quads; a hit on the +x face 1σ from its crease with +y.
+    let scene = scene_of(vec![tessellated_box(32, 16.0, DQuat::IDENTITY)]);
+    let params = ApertureParams::new(LAMBDA);
+    let r = params.search_radius();
+    let mut scratch = FsdRegionScratch::new();
+    let p = DVec3::new(16.0, 15.0, 0.3);
+    // Both faces face the light: the crease is not a silhouette.
+    let both = ScreenFrame::new(p, DVec3::new(-1.0, -0.7, -0.2), DVec3::Z);
+    assert!(!scene.fsd_edges_within_reach(&both, &params, r));
+    assert!(scene
+        .fsd_lobe_with(both, params, r, &mut scratch, FsdEarlyExit::Off)
+        .is_none());
+    // Light along −x onto the +x face, +y face slightly behind: the crease is a silhouette.
+    let sil = ScreenFrame::new(p, DVec3::new(-1.0, 0.05, 0.0), DVec3::Z);
+    assert!(scene.fsd_edges_within_reach(&sil, &params, r));
+    assert!(scene.fsd_lobe(sil, params, r, &mut scratch).is_some());
+}
+
+#[test]
+fn shared_border_of_two_sheets_is_kept() {
+    let params = ApertureParams::new(LAMBDA);
+    let r = params.search_radius();
+    let lattice = |i: u32, j: u32| DVec3::new(i as f64 - 8.0, j as f64 - 8.0, 0.0);
+    let scene = scene_of(vec![
+        sheet(8, 16, lattice, |_, _| true),
+        sheet(8, 16, |i, j| lattice(i + 8, j), |_, _| true),
+    ]);
+    let stats = scene.diffracting_edges().stats();
+    // Each sheet keeps its 4 borders (8 + 16 + 8 + 16 edges), including the shared one.
+    assert_eq!(stats.always_edges, 2 * 48, "{stats:?}");
+    let at = |x: f64| ScreenFrame::new(DVec3::new(x, 0.5, 0.0), DVec3::NEG_Z, DVec3::Y);
+    assert!(scene.fsd_edges_within_reach(&at(0.5), &params, r));
+    let mut scratch = FsdRegionScratch::new();
+    // The full construction welds the coincident border across the shapes: no edge there.
+    assert!(scene.fsd_lobe(at(0.5), params, r, &mut scratch).is_none());
+}
