@@ -278,8 +278,26 @@ impl DiffractingEdges {
         stats.patches = pool(&mut flat, false, &mut entries, &mut edges)
             + pool(&mut creases, true, &mut entries, &mut edges);
         let mut nodes = Vec::with_capacity(2 * entries.len().div_ceil(LEAF_ENTRIES));
+        // Top levels by orientation class (any-direction entries; flat and crease patches by
+        // the dominant component of their axis, sign-agnostic): a box's faces then sit in
+        // subtrees with tight normal cones, culled whole next to a crease.
+        let class = |e: &Entry| {
+            if !e.band.is_finite() {
+                return 0u8;
+            }
+            let a = e.axis.abs();
+            1 + u8::from(a.y > a.x && a.y >= a.z) + 2 * u8::from(a.z > a.x && a.z > a.y)
+        };
+        entries.sort_by_key(class);
+        let mut groups: Vec<usize> = Vec::new();
+        for (i, e) in entries.iter().enumerate() {
+            if i == 0 || class(e) != class(&entries[i - 1]) {
+                groups.push(0);
+            }
+            *groups.last_mut().unwrap_or(&mut 0) += 1;
+        }
         if !entries.is_empty() {
-            build_node(&mut entries, 0, &mut nodes);
+            build_groups(&mut entries, 0, &groups, &mut nodes);
         }
         nodes.shrink_to_fit();
         entries.shrink_to_fit();
@@ -351,13 +369,14 @@ impl DiffractingEdges {
                     return true; // a flat patch grazed by the beam
                 }
                 let rec = &self.edges[en.edge as usize];
+                // The facing test first: it is cheaper than the projection.
+                if rec.kind != EdgeKind::Always && unit && rec.surely_agrees(z) {
+                    continue;
+                }
                 // Projection on the screen is 1-Lipschitz: every point of the record's edges is
                 // within `radius` of its segment, on the screen too.
                 let [a, b] = rec.ends.map(|p| frame.project(p.as_dvec3()).0);
-                if segment_distance_to_origin(a, b) - rec.radius as f64 > reach {
-                    continue;
-                }
-                if rec.kind == EdgeKind::Always || !unit || !rec.surely_agrees(z) {
+                if segment_distance_to_origin(a, b) - rec.radius as f64 <= reach {
                     return true;
                 }
             }
@@ -512,20 +531,7 @@ fn pool(
 /// Builds the subtree over `entries` (whose first entry has global index `offset`), depth
 /// first; returns nothing, the node is `nodes[len before the call]`.
 fn build_node(entries: &mut [Entry], offset: usize, nodes: &mut Vec<Node>) {
-    let (lo, hi) = entries.iter().fold(
-        (Vec3::splat(f32::INFINITY), Vec3::splat(f32::NEG_INFINITY)),
-        |acc, e| union(acc, (e.lo, e.hi)),
-    );
-    let (axis, band) = cone(entries);
-    let me = nodes.len();
-    nodes.push(Node {
-        lo,
-        hi,
-        axis,
-        band,
-        first: offset as u32,
-        count: entries.len() as u32,
-    });
+    let me = push_node(entries, offset, nodes);
     if entries.len() <= LEAF_ENTRIES {
         return;
     }
@@ -552,6 +558,41 @@ fn build_node(entries: &mut [Entry], offset: usize, nodes: &mut Vec<Node>) {
     build_node(left, offset, nodes);
     let right_index = nodes.len() as u32;
     build_node(right, offset + mid, nodes);
+    nodes[me].first = right_index;
+    nodes[me].count = 0;
+}
+
+/// Pushes the node over `entries` (a leaf until children are attached); returns its index.
+fn push_node(entries: &[Entry], offset: usize, nodes: &mut Vec<Node>) -> usize {
+    let (lo, hi) = entries.iter().fold(
+        (Vec3::splat(f32::INFINITY), Vec3::splat(f32::NEG_INFINITY)),
+        |acc, e| union(acc, (e.lo, e.hi)),
+    );
+    let (axis, band) = cone(entries);
+    nodes.push(Node {
+        lo,
+        hi,
+        axis,
+        band,
+        first: offset as u32,
+        count: entries.len() as u32,
+    });
+    nodes.len() - 1
+}
+
+/// Builds a tree whose top levels separate consecutive `groups` (their sizes), each group a
+/// spatial subtree of [`build_node`].
+fn build_groups(entries: &mut [Entry], offset: usize, groups: &[usize], nodes: &mut Vec<Node>) {
+    if groups.len() <= 1 {
+        return build_node(entries, offset, nodes);
+    }
+    let me = push_node(entries, offset, nodes);
+    let h = groups.len() / 2;
+    let mid: usize = groups[..h].iter().sum();
+    let (left, right) = entries.split_at_mut(mid);
+    build_groups(left, offset, &groups[..h], nodes);
+    let right_index = nodes.len() as u32;
+    build_groups(right, offset + mid, &groups[h..], nodes);
     nodes[me].first = right_index;
     nodes[me].count = 0;
 }
