@@ -278,11 +278,12 @@ impl DiffractingEdges {
         stats.patches = pool(&mut flat, false, &mut entries, &mut edges)
             + pool(&mut creases, true, &mut entries, &mut edges);
         let mut nodes = Vec::with_capacity(2 * entries.len().div_ceil(LEAF_ENTRIES));
-        // Top levels by orientation class (any-direction entries; flat and crease patches by
-        // the dominant component of their axis, sign-agnostic): a box's faces then sit in
+        // Top levels by orientation class (entries no direction culls; the others by the
+        // dominant component of their axis, sign-agnostic): a box's faces then sit in
         // subtrees with tight normal cones, culled whole next to a crease.
         let class = |e: &Entry| {
-            if !e.band.is_finite() {
+            // |axis·ẑ| ≤ 1 < band: never culled by direction (borders, sharp creases).
+            if !(e.band < 1.0) {
                 return 0u8;
             }
             let a = e.axis.abs();
