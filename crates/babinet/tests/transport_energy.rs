@@ -1,13 +1,15 @@
 //! Issue 4 §1, §5: energy bookkeeping of free-space diffraction in light transport, and no bias
 //! from the early exit.
 //!
-//! - **Flux balance.** An isotropic point light (power Φ = 4πI) 60λ in front of a lossless
+//! - **Flux balance.** A hard-edged spot light (power Φ = 2πI(1 − cos θ_c)) 3000λ before a lossless
 //!   screen (white two-sided diffuse, a square hole, FSD on), inside a closed box of six virtual
 //!   irradiance planes facing inward. Nothing absorbs, nothing comes back, so the flux through
 //!   the box, Σ_faces (mean irradiance × area), must equal Φ — with the diffracted power and the
 //!   material's share (1 − P_diffracted/P_Ā) together equal to what the screen intercepts. If
 //!   FSD added its lobe without taking the material's share, the flux would exceed Φ by the
-//!   diffracted power. Tolerance 3 %: the Monte Carlo error of 6 × 2048 samples is ≈ 1 %.
+//!   diffracted power: +0.7 % for BDPT here (measured by disabling the share). Tolerance
+//!   0.5 %: three seeds gave −0.07 … +0.23 % (BDPT) and −0.3 … +0.2 % (light tracer).
+//!   BDPT with FSD off and the light tracer with FSD on are checked the same way.
 //! - **Early exit.** A closed box seen from inside has no diffracting edge (every triangle faces
 //!   away from light inside it): BDPT with FSD on and off give bitwise-identical films.
 
@@ -60,7 +62,12 @@ fn screen_ply() -> String {
             if i == 1 && j == 1 {
                 continue;
             }
-            let (a, b, cc, d) = (j * 4 + i, j * 4 + i + 1, (j + 1) * 4 + i + 1, (j + 1) * 4 + i);
+            let (a, b, cc, d) = (
+                j * 4 + i,
+                j * 4 + i + 1,
+                (j + 1) * 4 + i + 1,
+                (j + 1) * 4 + i,
+            );
             f.push(format!("3 {a} {b} {cc}"));
             f.push(format!("3 {a} {cc} {d}"));
         }
@@ -80,8 +87,12 @@ fn flux_through_a_closed_surface_equals_the_emitted_power_with_fsd_on() {
     std::fs::create_dir_all(&dir).unwrap();
     let ply = dir.join("screen.ply");
     std::fs::write(&ply, screen_ply()).unwrap();
-    let half = 1000.0 * LAMBDA;
+    let half = 4000.0 * LAMBDA;
     let intensity = 1.0;
+    // A hard-edged spot 3000λ before the screen whose cone covers the hole and the reach of
+    // its edges (footprint radius 150λ): the FSD paper's regime (a beam meeting an aperture).
+    let distance = 3000.0;
+    let cutoff_deg = (150.0f64 / distance).atan().to_degrees();
     // Face centres and inward normals of the enclosing cube; lookat aims local +z inward.
     let faces = [
         ([half, 0.0, 0.0], "0,1,0"),
@@ -91,38 +102,55 @@ fn flux_through_a_closed_surface_equals_the_emitted_power_with_fsd_on() {
         ([0.0, 0.0, half], "0,1,0"),
         ([0.0, 0.0, -half], "0,1,0"),
     ];
-    let mut flux = [0.0; 2];
-    for (k, fsd) in ["true", "false"].iter().enumerate() {
+    let mut flux = [0.0; 3];
+    for (k, (integrator, fsd)) in [("bdpt", "true"), ("bdpt", "false"), ("ptracer", "true")]
+        .iter()
+        .enumerate()
+    {
         for (i, (c, up)) in faces.iter().enumerate() {
             let xml = format!(
                 r#"<scene version="3.0.0">
-  <integrator type="bdpt"><integer name="max_depth" value="6"/><boolean name="fsd" value="{fsd}"/></integrator>
-  <emitter type="point"><point name="position" x="0" y="0" z="{lz:e}"/><spectrum name="intensity" type="uniform"><float name="value" value="{intensity}"/></spectrum></emitter>
+  <integrator type="{integrator}"><integer name="max_depth" value="6"/>{fsdparam}</integrator>
+  <emitter type="spot">
+    <transform name="to_world"><lookat origin="0,0,{lz:e}" target="0,0,0" up="0,1,0"/></transform>
+    <spectrum name="intensity" type="uniform"><float name="value" value="{intensity}"/></spectrum>
+    <float name="cutoff_angle" value="{cutoff_deg}"/><float name="beam_width" value="{cutoff_deg}"/>
+  </emitter>
   <shape type="ply"><string name="filename" value="{ply}"/>
     <bsdf type="twosided"><bsdf type="diffuse"><rgb name="reflectance" value="1"/></bsdf></bsdf></shape>
   <sensor type="irradianceplane">
     <transform name="to_world"><scale x="{half:e}" y="{half:e}"/><lookat origin="{cx:e},{cy:e},{cz:e}" target="0,0,0" up="{up}"/></transform>
-    <film type="hdrfilm"><integer name="width" value="1"/><integer name="height" value="1"/><string name="wavelength" value="1000nm"/></film>
+    <film type="hdrfilm"><integer name="width" value="{res}"/><integer name="height" value="{res}"/><string name="wavelength" value="1000nm"/></film>
   </sensor>
 </scene>"#,
-                lz = -60.0 * LAMBDA,
+                lz = -distance * LAMBDA,
+                // The face behind the screen gets the direct beam through the hole, a spot of
+                // 10⁻⁴ of its area: fine pixels stratify the sensor point over it.
+                res = if c[2] > 0.0 { 192 } else { 32 },
+                fsdparam = if *integrator == "path" {
+                    String::new()
+                } else {
+                    format!("<boolean name=\"fsd\" value=\"{fsd}\"/>")
+                },
                 ply = ply.display(),
                 cx = c[0],
                 cy = c[1],
                 cz = c[2],
             );
-            let scene = load(&xml, &format!("flux-{fsd}-{i}"), &[]);
-            flux[k] += mean(&scene, 2048) * (2.0 * half) * (2.0 * half);
+            let scene = load(&xml, &format!("flux-{integrator}-{fsd}-{i}"), &[]);
+            let spp = if c[2] > 0.0 { 4 } else { 16 };
+            flux[k] += mean(&scene, spp) * (2.0 * half) * (2.0 * half);
         }
     }
-    let power = 4.0 * PI * intensity;
-    eprintln!(
-        "flux with FSD {:.5}, without {:.5}, emitted {:.5}",
-        flux[0], flux[1], power
-    );
-    for (f, what) in flux.iter().zip(["FSD on", "FSD off"]) {
+    // Φ = 2πI(1 − cos θ_c) for a uniform cone.
+    let power = 2.0 * PI * intensity * (1.0 - cutoff_deg.to_radians().cos());
+    eprintln!("flux {flux:?}, emitted {power:.5}");
+    for (f, what) in flux
+        .iter()
+        .zip(["BDPT, FSD on", "BDPT, FSD off", "light tracer, FSD on"])
+    {
         assert!(
-            (f / power - 1.0).abs() < 0.03,
+            (f / power - 1.0).abs() < 0.005,
             "{what}: flux {f} vs emitted {power}"
         );
     }
@@ -163,5 +191,9 @@ fn a_scene_without_diffracting_edges_renders_identically_with_fsd_on_and_off() {
     let on = render_with("true");
     let off = render_with("false");
     assert!(on.means().iter().all(|v| *v > 0.0));
-    assert_eq!(on.sums(), off.sums(), "FSD on changed a scene without edges");
+    assert_eq!(
+        on.sums(),
+        off.sums(),
+        "FSD on changed a scene without edges"
+    );
 }

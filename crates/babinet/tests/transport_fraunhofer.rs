@@ -171,7 +171,11 @@ fn reference_profile(rects: &[[f64; 4]], xs: &[f64]) -> Vec<f64> {
             aperture_points(&[*r], n(r[1] - r[0]), n(r[3] - r[2]).max(24))
         })
         .collect();
-    let inside = |u: f64, v: f64| rects.iter().any(|r| u > r[0] && u < r[1] && v > r[2] && v < r[3]);
+    let inside = |u: f64, v: f64| {
+        rects
+            .iter()
+            .any(|r| u > r[0] && u < r[1] && v > r[2] && v < r[3])
+    };
     let h = 0.5;
     let n = (footprint / h).ceil() as i64;
     let mut out = vec![0.0; xs.len()];
@@ -252,7 +256,11 @@ fn parabola_peak(xs: &[f64], f: &[f64], i: usize, w: usize) -> (f64, f64) {
         det(&mk) / d
     };
     let (a, b, c) = (solve(0), solve(1), solve(2));
-    let t = if c < 0.0 { (-b / (2.0 * c)).clamp(xs[lo] - x0, xs[hi] - x0) } else { 0.0 };
+    let t = if c < 0.0 {
+        (-b / (2.0 * c)).clamp(xs[lo] - x0, xs[hi] - x0)
+    } else {
+        0.0
+    };
     (x0 + t, a + b * t + c * t * t)
 }
 
@@ -283,7 +291,10 @@ fn fold(f: &[f64]) -> Vec<f64> {
 fn check_orders(name: &str, rects: &[[f64; 4]], obj: &str, half_width: f64, min_x: f64, w: usize) {
     let xs = columns(half_width);
     let scene = scene(obj, name, half_width, "bdpt");
-    let spp = std::env::var("BABINET_TRANSPORT_SPP").ok().and_then(|s| s.parse().ok()).unwrap_or(48);
+    let spp = std::env::var("BABINET_TRANSPORT_SPP")
+        .ok()
+        .and_then(|s| s.parse().ok())
+        .unwrap_or(48);
     let rendered = fold(&render_profile(&scene, spp, 0));
     let reference = fold(&reference_profile(rects, &xs));
     if std::env::var_os("BABINET_PROFILE_DUMP").is_some() {
@@ -359,7 +370,16 @@ fn light_tracer_and_bdpt_agree_and_threads_do_not_matter() {
     let lt = fold(&render_profile(&light, 32, 0));
     let bd = fold(&render_profile(&bdpt, 8, 0));
     let xs = columns(4_500.0);
-    let sum = |f: &[f64]| -> f64 { xs.iter().zip(f).filter(|(x, _)| **x > 500.0).map(|(_, v)| v).sum() };
+    let sum = |f: &[f64]| -> f64 {
+        xs.iter()
+            .zip(f)
+            .filter(|(x, _)| **x > 500.0)
+            .map(|(_, v)| v)
+            .sum()
+    };
     let (a, b) = (sum(&lt), sum(&bd));
-    assert!((a / b - 1.0).abs() < 0.05, "light tracer {a:e} vs BDPT {b:e}");
+    assert!(
+        (a / b - 1.0).abs() < 0.05,
+        "light tracer {a:e} vs BDPT {b:e}"
+    );
 }

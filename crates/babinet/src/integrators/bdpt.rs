@@ -77,8 +77,13 @@ struct Vertex {
     /// Camera subpaths: a lobe existed for the light direction the camera sampled (then the
     /// material was chosen with probability 1 − p on the light side).
     camera_lobe: bool,
-    /// Where rays leave this vertex (the exit point in the opening after an FSD sample).
+    /// Where rays leave this vertex along the sampled continuation (the exit point in the
+    /// opening after an FSD sample, else the hit offset to the side the ray leaves to).
     exit: DVec3,
+    /// Light subpaths with an FSD event: the exit point in the opening, drawn once per vertex
+    /// and used by the FSD continuation and by every FSD-labelled connection (whatever label
+    /// the continuation chose: a connection through the screen must start in the opening).
+    fsd_exit: DVec3,
 }
 
 impl Vertex {
@@ -296,6 +301,7 @@ impl BidirIntegrator {
             fsd: None,
             fsd_label: false,
             camera_lobe: false,
+            fsd_exit: DVec3::ZERO,
             exit: if area {
                 scene.spawn_origin(es.origin, es.normal, es.direction)
             } else {
@@ -358,6 +364,7 @@ impl BidirIntegrator {
                     fsd: None,
                     fsd_label: false,
                     camera_lobe: false,
+                    fsd_exit: DVec3::ZERO,
                     exit: origin + ray.dir * ray.t_min,
                 };
                 (v, ray.dir, 1.0, cam.direction_pdf(ray.dir))
@@ -386,6 +393,7 @@ impl BidirIntegrator {
                     fsd: None,
                     fsd_label: false,
                     camera_lobe: false,
+                    fsd_exit: DVec3::ZERO,
                     exit,
                 };
                 // W/p_pos = 1; cos θ / p_dir = π.
@@ -449,6 +457,7 @@ impl BidirIntegrator {
                 fsd_label: false,
                 camera_lobe: false,
                 exit: s.p,
+                fsd_exit: s.p,
             };
             v.pdf_fwd = match density {
                 FirstDensity::Solid(pdf) => to_area(pdf, path[prev].p, &v),
@@ -461,6 +470,10 @@ impl BidirIntegrator {
             } else {
                 None
             };
+            if let Some(ev) = &event {
+                let fallback = scene.spawn_origin(s.p, s.ng, dir);
+                v.fsd_exit = ev.exit_point(scene, rng, fallback);
+            }
             if path.len() + 1 >= max_vertices {
                 v.fsd = event;
                 path.push(v);
@@ -477,7 +490,11 @@ impl BidirIntegrator {
             let weight;
             match mode {
                 TransportMode::Importance => {
-                    let p_fsd = if event.is_some() { fsd.probability } else { 0.0 };
+                    let p_fsd = if event.is_some() {
+                        fsd.probability
+                    } else {
+                        0.0
+                    };
                     if let (Some(ev), true) = (&event, u_sel < p_fsd) {
                         let Some(fs) = ev.lobe.sample([u_lobe, u_dir.x, u_dir.y]) else {
                             break;
@@ -487,8 +504,7 @@ impl BidirIntegrator {
                         pdf_solid = p_fsd * fs.pdf;
                         pdf_rev_solid = 0.0;
                         v.fsd_label = true;
-                        let fallback = scene.spawn_origin(s.p, s.ng, next_dir);
-                        v.exit = ev.exit_point(scene, rng, fallback);
+                        v.exit = v.fsd_exit;
                     } else {
                         let Some(bs) = bsdf.sample_mode(sp.lambda, wo, u_lobe, u_dir, mode) else {
                             break;
@@ -497,7 +513,11 @@ impl BidirIntegrator {
                         let share = event.as_ref().map_or(1.0, |e| e.material_share);
                         weight = share * bs.weight / (1.0 - p_fsd);
                         v.delta = bs.delta;
-                        pdf_solid = if bs.delta { 0.0 } else { (1.0 - p_fsd) * bs.pdf };
+                        pdf_solid = if bs.delta {
+                            0.0
+                        } else {
+                            (1.0 - p_fsd) * bs.pdf
+                        };
                         pdf_rev_solid = if bs.delta {
                             0.0
                         } else {
@@ -514,11 +534,22 @@ impl BidirIntegrator {
                     next_dir = v.frame.to_world(bs.wi);
                     // The light would arrive from next_dir: its FSD event decides ŝ and the
                     // light-side selection probability of the material.
-                    let event =
-                        FsdEvent::at(scene, &fsd, sp.lambda, s.p, -next_dir, &mut scratch.fsd, rng);
+                    let event = FsdEvent::at(
+                        scene,
+                        &fsd,
+                        sp.lambda,
+                        s.p,
+                        -next_dir,
+                        &mut scratch.fsd,
+                        rng,
+                    );
                     let share = event.as_ref().map_or(1.0, |e| e.material_share);
                     v.camera_lobe = event.is_some();
-                    let sel = if v.camera_lobe { 1.0 - fsd.probability } else { 1.0 };
+                    let sel = if v.camera_lobe {
+                        1.0 - fsd.probability
+                    } else {
+                        1.0
+                    };
                     weight = share * bs.weight;
                     v.delta = bs.delta;
                     pdf_solid = if bs.delta { 0.0 } else { bs.pdf };
@@ -631,7 +662,7 @@ impl BidirIntegrator {
     /// Light-side ray origin at light vertex `y` toward `to` for a label.
     fn light_origin(scene: &Scene, y: &Vertex, to: DVec3, fsd_label: bool) -> DVec3 {
         match y.kind {
-            Kind::Surface { .. } if fsd_label => y.exit,
+            Kind::Surface { .. } if fsd_label => y.fsd_exit,
             Kind::Surface { .. } => scene.spawn_origin(y.p, y.ng, to - y.p),
             _ => y.exit,
         }
@@ -665,14 +696,18 @@ impl BidirIntegrator {
                     (1, _) => self.strategy_direct(scene, sensor, sp, rng, camera, t, scratch),
                     (_, 1) => match sensor {
                         Sensor::Perspective(cam) => {
-                            self.splat_camera(scene, cam, sp, light, s, camera, true, splats, scratch);
+                            self.splat_camera(
+                                scene, cam, sp, light, s, camera, true, splats, scratch,
+                            );
                             0.0
                         }
                         Sensor::Plane(ps) => {
                             self.strategy_plane_t1(scene, ps, sp, light, s, &camera[0], scratch)
                         }
                     },
-                    _ => self.strategy_connect(scene, sensor, sp, rng, light, s, camera, t, scratch),
+                    _ => {
+                        self.strategy_connect(scene, sensor, sp, rng, light, s, camera, t, scratch)
+                    }
                 };
                 if c.is_finite() {
                     total += c;
@@ -812,7 +847,8 @@ impl BidirIntegrator {
         if f == 0.0 {
             return 0.0;
         }
-        let virtual_sensor = is_sensor && matches!(sensor, Sensor::Plane(ps) if ps.shape().is_none());
+        let virtual_sensor =
+            is_sensor && matches!(sensor, Sensor::Plane(ps) if ps.shape().is_none());
         let origin = if virtual_sensor {
             z.p
         } else {
@@ -853,6 +889,7 @@ impl BidirIntegrator {
             fsd: None,
             fsd_label: false,
             camera_lobe: false,
+            fsd_exit: DVec3::ZERO,
             exit: es.p,
         };
         let x0_fwd = if delta_dir { pmf } else { pmf * pdf_pos };
@@ -1082,11 +1119,7 @@ impl BidirIntegrator {
             m.fsd[s - 1] = label;
             m.delta[s - 1] = false;
             // y from z by the camera side (material at z, arriving from z_prev).
-            m.rev[s - 1] = to_area(
-                Self::camera_side_pdf(scene, sp, z, z_prev, -w_yz),
-                z.p,
-                y,
-            );
+            m.rev[s - 1] = to_area(Self::camera_side_pdf(scene, sp, z, z_prev, -w_yz), z.p, y);
             // y_prev from y by the camera side (arriving from z).
             m.rev[s - 2] = if label {
                 0.0
@@ -1098,19 +1131,11 @@ impl BidirIntegrator {
                 )
             };
             // z from y by the light side.
-            let pdf_y =
-                self.light_side_pdf(scene, sp, y, y.fsd.as_ref(), y_prev, w_yz, label);
+            let pdf_y = self.light_side_pdf(scene, sp, y, y.fsd.as_ref(), y_prev, w_yz, label);
             m.fwd[s] = to_area(pdf_y, y.p, z);
             // z_prev from z by the light side (material at z, light arriving from y).
-            let pdf_z = self.light_side_pdf(
-                scene,
-                sp,
-                z,
-                event_z.as_ref(),
-                y.p,
-                z_prev - z.p,
-                false,
-            );
+            let pdf_z =
+                self.light_side_pdf(scene, sp, z, event_z.as_ref(), y.p, z_prev - z.p, false);
             m.fwd[s + 1] = to_area(pdf_z, z.p, &camera[t - 2]);
             total += c * mis_weight(m, s, light_is_delta(&light[0]));
         }

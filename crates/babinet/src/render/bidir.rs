@@ -102,8 +102,8 @@ pub(super) fn render_bidirectional(
                                 row.bad += 1;
                                 continue;
                             }
-                            let acc = &mut row.sums
-                                [x as usize * channels..(x as usize + 1) * channels];
+                            let acc =
+                                &mut row.sums[x as usize * channels..(x as usize + 1) * channels];
                             for (a, w) in acc.iter_mut().zip(wl.weight) {
                                 *a += w * value;
                             }

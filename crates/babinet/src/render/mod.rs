@@ -5,10 +5,10 @@
 use crate::error::{Error, Result};
 use crate::film::Film;
 use crate::integrators::bdpt::BidirIntegrator;
-use crate::scene::IntegratorKind;
 use crate::integrators::path::RayCount;
 use crate::integrators::{PathIntegrator, PathVertex};
 use crate::rng::SampleStream;
+use crate::scene::IntegratorKind;
 use crate::scene::Scene;
 use crate::sensors::{Sensor, SensorDesc};
 use crate::spectrum::{SpectralMeasure, WavelengthSampler};
