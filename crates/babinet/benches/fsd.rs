@@ -276,10 +276,14 @@ fn median_time(n: usize, mut f: impl FnMut()) -> Duration {
     t[n / 2]
 }
 
+/// A bench case's scene and hits.
+type MeshFn = fn() -> TriangleMesh;
+type FramesFn = fn(usize) -> Vec<ScreenFrame>;
+
 fn bench_early_exit(c: &mut Criterion) {
     let p = params();
     // 800λ walls: 4λ quads (the fsd_scene test's wall), σ = 25λ quads, 2λ quads; an 800λ box.
-    let cases: [(&str, fn() -> TriangleMesh, fn(usize) -> Vec<ScreenFrame>); 4] = [
+    let cases: [(&str, MeshFn, FramesFn); 4] = [
         ("wall_quad4", || wall(200, 400.0), |n| hit_frames(n, 4.0)),
         ("wall_quad25", || wall(32, 400.0), |n| hit_frames(n, 4.0)),
         ("wall_quad2", || wall(400, 400.0), |n| hit_frames(n, 4.0)),

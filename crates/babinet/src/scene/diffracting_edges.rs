@@ -168,6 +168,9 @@ fn union(a: (Vec3, Vec3), b: (Vec3, Vec3)) -> (Vec3, Vec3) {
     (a.0.min(b.0), a.1.max(b.1))
 }
 
+/// Per triangle: its box and (unit normal, edge-on margin), `None` if degenerate.
+type TriangleInfo = ((Vec3, Vec3), Option<(DVec3, f64)>);
+
 /// A flat or crease edge before pooling: bound, the two triangles' normals and edge-on margins
 /// (creases: in canonical order, see [`canonical_pair`]), silhouette band.
 struct PendingEdge {
@@ -200,7 +203,7 @@ impl DiffractingEdges {
         let mut stats = DiffractingEdgeStats::default();
         for &(mesh, adjacency, two_sided) in shapes {
             // Per triangle once: its box and (normal, margin).
-            let tri: Vec<((Vec3, Vec3), Option<(DVec3, f64)>)> = (0..mesh.triangle_count())
+            let tri: Vec<TriangleInfo> = (0..mesh.triangle_count())
                 .map(|t| {
                     let [a, b, c] = mesh.indices[t].map(|i| mesh.positions[i as usize]);
                     (
@@ -283,7 +286,7 @@ impl DiffractingEdges {
         // subtrees with tight normal cones, culled whole next to a crease.
         let class = |e: &Entry| {
             // |axis·ẑ| ≤ 1 < band: never culled by direction (borders, sharp creases).
-            if !(e.band < 1.0) {
+            if e.band.partial_cmp(&1.0) != Some(std::cmp::Ordering::Less) {
                 return 0u8;
             }
             let a = e.axis.abs();
@@ -329,7 +332,8 @@ impl DiffractingEdges {
         radius: f64,
         reach: f64,
     ) -> bool {
-        if self.nodes.is_empty() {
+        // Like the BVH's ball query: a negative or NaN radius selects nothing.
+        if self.nodes.is_empty() || radius.is_nan() || radius < 0.0 {
             return false;
         }
         let r2 = radius * radius * (1.0 + BALL_SLACK);
@@ -341,8 +345,9 @@ impl DiffractingEdges {
             let gap = (lo.as_dvec3() - center)
                 .max(center - hi.as_dvec3())
                 .max(DVec3::ZERO);
-            // NaN (centre or radius) compares false: culled, like the BVH's ball query.
-            !(gap.length_squared() <= r2)
+            // A NaN centre gives a NaN distance: culled, like the BVH's ball query.
+            let d2 = gap.length_squared();
+            d2.is_nan() || d2 > r2
         };
         let agrees =
             |axis: Vec3, band: f32| unit && axis.as_dvec3().dot(z).abs() > band as f64 + DOT_SLACK;
