@@ -127,7 +127,7 @@ struct MisPath {
 
 /// Power-heuristic weight of strategy s (light vertices x₀ … x_{s−1}) of the path in `m`
 /// (pbrt-v3 `MISWeight` with β = 2), skipping strategies with t = 0 (sensors are never hit)
-/// and every strategy that would put an FSD-labelled vertex on the camera side.
+/// and every strategy that would make an FSD-labelled vertex an interior camera vertex.
 fn mis_weight(m: &MisPath, s: usize, light_delta: bool) -> f64 {
     let n = m.fwd.len();
     let mut sum = 1.0;
@@ -142,8 +142,11 @@ fn mis_weight(m: &MisPath, s: usize, light_delta: bool) -> f64 {
     // Light vertices x_{s−1} … x₀ moved to the camera side: strategies (i, n − i).
     let mut r = 1.0;
     for i in (0..s).rev() {
-        if m.fsd[i] {
-            break; // the camera side cannot sample an FSD lobe (it is not reciprocal)
+        // Strategy i makes x_{i+1} an interior camera vertex: impossible if it is FSD (the
+        // camera side cannot sample the lobe, which is not reciprocal). x_i itself may be FSD:
+        // it becomes the camera end of the connection, where the lobe is evaluated.
+        if m.fsd[i + 1] {
+            break;
         }
         r *= remap0(m.rev[i]) / remap0(m.fwd[i]);
         let delta_prev = if i > 0 { m.delta[i - 1] } else { light_delta };
@@ -810,13 +813,13 @@ impl BidirIntegrator {
         if !(es.value > 0.0) {
             return 0.0;
         }
-        // Kernel at z for light arriving along −es.wi, toward the camera side.
-        let (f, camera_pdf, event) = if is_sensor {
+        // Kernel at z for light arriving along −es.wi, toward the camera side: (material, FSD).
+        let (f, f_fsd, camera_pdf, event) = if is_sensor {
             let c = z.ng.dot(es.wi);
             if c <= 0.0 {
                 return 0.0;
             }
-            (c, cosine_hemisphere_pdf(c), None)
+            (c, 0.0, cosine_hemisphere_pdf(c), None)
         } else {
             let Kind::Surface { shape } = z.kind else {
                 return 0.0;
@@ -836,15 +839,26 @@ impl BidirIntegrator {
             );
             let share = event.as_ref().map_or(1.0, |e| e.material_share);
             let prev = &camera[t - 2];
-            let wo = z.frame.to_local((prev.p - z.p).normalize());
+            let to_prev = (prev.p - z.p).normalize();
+            let wo = z.frame.to_local(to_prev);
             let wi = z.frame.to_local(es.wi);
+            // The FSD lobe at z toward the camera side, per unit projected area (FSD §5).
+            let f_fsd = event.as_ref().map_or(0.0, |e| {
+                let c_out = z.ng.dot(to_prev).abs();
+                if c_out > 0.0 {
+                    e.eval_projected(to_prev) * z.ng.dot(es.wi).abs() / c_out
+                } else {
+                    0.0
+                }
+            });
             (
                 share * bsdf.eval(sp.lambda, wo, wi),
+                f_fsd,
                 bsdf.pdf(sp.lambda, wo, wi),
                 event,
             )
         };
-        if f == 0.0 {
+        if f == 0.0 && f_fsd == 0.0 {
             return 0.0;
         }
         let virtual_sensor =
@@ -862,7 +876,6 @@ impl BidirIntegrator {
         if !(dist > 0.0) || scene.occluded(origin, es.wi, dist) {
             return 0.0;
         }
-        let contribution = z.beta * f * es.value / pmf;
 
         // MIS: the light vertex x₀ = es.p.
         let delta_dir = is_delta_direction(emitter);
@@ -908,13 +921,31 @@ impl BidirIntegrator {
         } else {
             to_area(pdf_dir, es.p, z)
         };
-        // The vertex after z on the camera side, generated from z by the light side.
-        if t >= 2 {
-            let prev = &camera[t - 2];
-            let pdf = self.light_side_pdf(scene, sp, z, event.as_ref(), es.p, prev.p - z.p, false);
-            m.fwd[2] = to_area(pdf, z.p, prev);
+        let mut total = 0.0;
+        for (label_z, f) in [(false, f), (true, f_fsd)] {
+            if f == 0.0 {
+                continue;
+            }
+            m.fsd[1] = label_z;
+            // The vertex after z on the camera side, generated from z by the light side (the
+            // light arrives along −es.wi; a point toward the light, valid for directional
+            // lights too).
+            if t >= 2 {
+                let prev = &camera[t - 2];
+                let pdf = self.light_side_pdf(
+                    scene,
+                    sp,
+                    z,
+                    event.as_ref(),
+                    z.p + es.wi,
+                    prev.p - z.p,
+                    label_z,
+                );
+                m.fwd[2] = to_area(pdf, z.p, prev);
+            }
+            total += z.beta * f * es.value / pmf * mis_weight(m, 1, light_delta);
         }
-        contribution * mis_weight(m, 1, light_delta)
+        total
     }
 
     /// s ≥ 2, t = 1 on a plane sensor: light vertex `light[s−1]` connected to the pixel's own
@@ -1094,15 +1125,24 @@ impl BidirIntegrator {
             rng,
         );
         let share_z = event_z.as_ref().map_or(1.0, |e| e.material_share);
-        let wo_z = z.frame.to_local((z_prev - z.p).normalize());
+        let to_prev = (z_prev - z.p).normalize();
+        let wo_z = z.frame.to_local(to_prev);
         let wi_z = z.frame.to_local(-w_yz);
-        let f_z = share_z * z_bsdf.eval(sp.lambda, wo_z, wi_z);
-        if f_z == 0.0 {
-            return 0.0;
-        }
+        // f·|cos θ toward y| at z for either label: material ŝ·f_mat, or the FSD lobe toward
+        // z_prev (f cos θ_z per unit projected area toward z_prev, FSD §5).
+        let f_z_material = share_z * z_bsdf.eval(sp.lambda, wo_z, wi_z);
+        let f_z_fsd = event_z.as_ref().map_or(0.0, |e| {
+            let c_out = z.ng.dot(to_prev).abs();
+            if c_out > 0.0 {
+                e.eval_projected(to_prev) * z.ng.dot(w_yz).abs() / c_out
+            } else {
+                0.0
+            }
+        });
         let mut total = 0.0;
-        for label in [true, false] {
-            if label && y.fsd.is_none() {
+        for (label, label_z) in [(true, false), (false, false), (true, true), (false, true)] {
+            let f_z = if label_z { f_z_fsd } else { f_z_material };
+            if f_z == 0.0 || (label && y.fsd.is_none()) {
                 continue;
             }
             let k_y = Self::light_end_kernel(scene, sp, y, y_prev, w_yz, label);
@@ -1118,6 +1158,8 @@ impl BidirIntegrator {
             Self::fill_mis(m, light, s, camera, t);
             m.fsd[s - 1] = label;
             m.delta[s - 1] = false;
+            m.fsd[s] = label_z;
+            m.delta[s] = false;
             // y from z by the camera side (material at z, arriving from z_prev).
             m.rev[s - 1] = to_area(Self::camera_side_pdf(scene, sp, z, z_prev, -w_yz), z.p, y);
             // y_prev from y by the camera side (arriving from z).
@@ -1135,7 +1177,7 @@ impl BidirIntegrator {
             m.fwd[s] = to_area(pdf_y, y.p, z);
             // z_prev from z by the light side (material at z, light arriving from y).
             let pdf_z =
-                self.light_side_pdf(scene, sp, z, event_z.as_ref(), y.p, z_prev - z.p, false);
+                self.light_side_pdf(scene, sp, z, event_z.as_ref(), y.p, z_prev - z.p, label_z);
             m.fwd[s + 1] = to_area(pdf_z, z.p, &camera[t - 2]);
             total += c * mis_weight(m, s, light_is_delta(&light[0]));
         }
@@ -1303,15 +1345,20 @@ mod tests {
     }
 
     #[test]
-    fn fsd_labelled_vertices_exclude_camera_side_strategies() {
-        // x₁ carries FSD: only s = 2 (x₁ light-side, connected to x₂) can generate the path
-        // among s ∈ {0, 1, 2}.
+    fn fsd_labelled_vertices_are_never_interior_camera_vertices() {
+        // x₁ carries FSD in a 4-vertex path: s = 2 (x₁ the light end) and s = 1 (x₁ the camera
+        // end, evaluated there) can generate it; s = 0 would make x₁ an interior camera vertex.
         let mp = MisPath {
-            fwd: vec![0.3, 2.0, 5.0],
-            rev: vec![0.7, 1.5, 0.25],
-            delta: vec![false; 3],
-            fsd: vec![false, true, false],
+            fwd: vec![0.3, 2.0, 5.0, 1.0],
+            rev: vec![0.7, 1.5, 0.25, 1.0],
+            delta: vec![false; 4],
+            fsd: vec![false, true, false, false],
         };
-        assert_eq!(mis_weight(&mp, 2, false), 1.0);
+        let w: Vec<f64> = (0..4).map(|s| mis_weight(&mp, s, false)).collect();
+        // s = 2: p(s=3)/p(s=2) = fwd[2]/rev[2] = 20, p(s=1)/p(s=2) = rev[1]/fwd[1] = 0.75, and
+        // nothing for s = 0.
+        assert!((w[2] * (1.0 + 20.0f64.powi(2) + 0.75f64.powi(2)) - 1.0).abs() < 1e-12);
+        let sum = w[1] + w[2] + w[3];
+        assert!((sum - 1.0).abs() < 1e-12, "{w:?}");
     }
 }
