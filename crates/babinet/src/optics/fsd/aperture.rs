@@ -12,11 +12,11 @@
 //! supplemental Fig. 3: edges ≤ σ).
 
 use super::edge_field::DiffractingEdge;
+use super::power::origin_triangle_gaussian;
 use super::screen::ScreenFrame;
 use super::tables::TABLE_RHO_MAX;
 use super::weld::Welder;
 use glam::{DVec2, DVec3};
-use std::collections::HashMap;
 use std::f64::consts::PI;
 
 /// Beam σ in wavelengths (FSD §6: "σ = 25λ"; amplitude profile exp(−|q|²/2σ²), design.md).
@@ -51,13 +51,6 @@ pub fn segment_distance_to_origin(a: DVec2, b: DVec2) -> f64 {
     (a + e * t).length()
 }
 
-/// Triangles farther than this many σ from O carry |φ|² < e⁻²⁵ ≈ 10⁻¹¹ and are skipped in P_Ā.
-const POWER_CUTOFF_SIGMAS: f64 = 5.0;
-/// Eq. 31 is exact for the piecewise-linear beam φ_PL, but φ_PL on triangles with edges ≤ σ
-/// underestimates ∫|φ|² of the Gaussian by ~3 % (measured: square of side 3.2σ). P_Ā normalises
-/// the BSDF, so triangles are bisected until the PL error bound h²/8·max|∇²φ| is below this
-/// (absolute amplitude; 0.19 % of P_Ā on that square), which refines only near the beam centre.
-const POWER_PL_TOLERANCE: f64 = 4e-3;
 /// Interior edges whose two triangles' depth slopes differ by more than this are folds (kept
 /// as edge pairs, see [`DiffractingEdge::fold`]); coplanar neighbours cancel exactly.
 const FOLD_SLOPE_TOLERANCE: f64 = 1e-9;
@@ -192,59 +185,15 @@ fn depth_gradient(t: &ScreenTriangle) -> DVec2 {
     DVec2::new(z1 * d2.y - z2 * d1.y, d1.x * z2 - d2.x * z1) / det
 }
 
-/// Distance from the origin to a screen triangle (0 if it contains the origin).
-fn distance_to_origin(q: &[DVec2; 3]) -> f64 {
-    let s = (q[1] - q[0]).perp_dot(q[2] - q[0]).signum();
-    let inside = (0..3).all(|i| s * (q[(i + 1) % 3] - q[i]).perp_dot(-q[i]) >= 0.0);
-    if inside {
-        return 0.0;
-    }
-    (0..3)
-        .map(|i| {
-            let (a, b) = (q[i], q[(i + 1) % 3]);
-            let e = b - a;
-            let t = (-a.dot(e) / e.length_squared()).clamp(0.0, 1.0);
-            (a + t * e).length()
-        })
-        .fold(f64::INFINITY, f64::min)
-}
-
-/// Adds ∫_T |φ_PL|² (Eq. 31, Σ_{j≤l}: |S|/12·(Σφ_j² + (Σφ_j)²)) and ∫_T φ_PL (Eq. 34: |S|/3·Σφ_j)
-/// over the triangle, bisected until the PL beam is accurate (POWER_PL_TOLERANCE).
-fn accumulate_power(params: &ApertureParams, q: [DVec2; 3], power: &mut f64, integral: &mut f64) {
-    let cutoff = POWER_CUTOFF_SIGMAS * params.beam_sigma;
-    let d = distance_to_origin(&q);
-    if d > cutoff {
-        return;
-    }
-    // Longest-edge bisection (1 → 2): skinny triangles (strips reaching far out) need
-    // O(length/h) pieces instead of the O((length/h)²) of a 1 → 4 split.
-    let lens = [
-        q[0].distance(q[1]),
-        q[1].distance(q[2]),
-        q[2].distance(q[0]),
-    ];
-    let i = (0..3)
-        .max_by(|&a, &b| lens[a].total_cmp(&lens[b]))
-        .unwrap_or(0);
-    // |∂²φ| ≤ φ(d)·(r_max²/σ⁴ + 1/σ²) over the triangle (d: nearest, r_max: farthest point).
-    let s2 = params.beam_sigma * params.beam_sigma;
-    let r_max = q.iter().map(|p| p.length()).fold(0.0, f64::max);
-    let curvature = (-d * d / (2.0 * s2)).exp() * (r_max * r_max / (s2 * s2) + 1.0 / s2);
-    let h = lens[i];
-    if h > params.max_edge_length || h * h / 8.0 * curvature > POWER_PL_TOLERANCE {
-        let (a, b, c) = (q[i], q[(i + 1) % 3], q[(i + 2) % 3]);
-        let m = (a + b) * 0.5;
-        accumulate_power(params, [a, m, c], power, integral);
-        accumulate_power(params, [m, b, c], power, integral);
-        return;
-    }
-    let area = 0.5 * (q[1] - q[0]).perp_dot(q[2] - q[0]).abs();
-    let phi = q.map(|p| params.beam(p));
-    let sum = phi[0] + phi[1] + phi[2];
-    let sum_sq = phi[0] * phi[0] + phi[1] * phi[1] + phi[2] * phi[2];
-    *power += area / 12.0 * (sum_sq + sum * sum);
-    *integral += area / 3.0 * sum;
+/// One use of a welded edge by a front-facing triangle (Alg. 1 line 10).
+#[derive(Debug, Clone, Copy)]
+struct EdgeUse {
+    key: (u32, u32),
+    triangle: u32,
+    local: u8,
+    rim: bool,
+    /// +1 if the triangle lies to the left of key.0 → key.1 on the screen, else −1.
+    orientation: i32,
 }
 
 /// Appends the tessellated sub-edges of a boundary edge (qa→qb of triangle `t`, third vertex qc).
@@ -351,38 +300,84 @@ impl Aperture {
                 front.push((st, ids, t.rim));
             }
         }
-        // Edge → (uses, first (triangle, local edge), second (triangle, local edge)).
-        type Use = (u32, (usize, usize), (usize, usize));
-        let mut uses: HashMap<(u32, u32), Use> = HashMap::with_capacity(3 * front.len());
-        for (ti, (_, ids, rim)) in front.iter().enumerate() {
+        // Every edge use: (welded key, triangle, local edge). Sorted by key, the uses of one edge
+        // are adjacent (no hash map: deterministic and cheap for the ≲ 10³ uses of a hit).
+        let mut uses: Vec<EdgeUse> = Vec::with_capacity(3 * front.len());
+        for (ti, (st, ids, rim)) in front.iter().enumerate() {
+            // +1 if the projected triangle turns counter-clockwise (edge-on ones were dropped).
+            let turn = if (st.q[1] - st.q[0]).perp_dot(st.q[2] - st.q[0]) > 0.0 {
+                1
+            } else {
+                -1
+            };
             for i in 0..3 {
-                if rim[i] {
-                    continue; // a cut by the search region, not an edge of the obstacle
-                }
                 let (a, b) = (ids[i], ids[(i + 1) % 3]);
-                let key = (a.min(b), a.max(b));
-                uses.entry(key)
-                    .and_modify(|u| {
-                        u.0 += 1;
-                        u.2 = (ti, i);
-                    })
-                    .or_insert((1, (ti, i), (usize::MAX, 0)));
+                uses.push(EdgeUse {
+                    key: (a.min(b), a.max(b)),
+                    triangle: ti as u32,
+                    local: i as u8,
+                    rim: rim[i],
+                    // +1 if the triangle lies to the left of the edge run from key.0 to key.1.
+                    orientation: if a < b { turn } else { -turn },
+                });
             }
         }
+        uses.sort_unstable_by_key(|u| (u.key, u.triangle, u.local));
         let gradients: Vec<DVec2> = front.iter().map(|(t, _, _)| depth_gradient(t)).collect();
         let mut boundary: Vec<(usize, usize)> = Vec::new();
         let mut folds: Vec<(usize, usize)> = Vec::new();
-        for u in uses.values() {
-            match u.0 {
-                1 => boundary.push(u.1),
-                2 if gradients[u.1 .0].distance(gradients[u.2 .0]) > FOLD_SLOPE_TOLERANCE => {
-                    folds.push(u.1);
-                    folds.push(u.2);
+        // P_Ā (FSD Eq. 31) and ∫φ (FSD Eq. 34) of the exact Gaussian over the front-facing
+        // triangles, from their edges (power.rs): Σ_T ∫_T g = Σ_edges net·I(key.0 → key.1), where
+        // net is the edge's orientation count over all its uses (region cuts included: they
+        // bound the triangles as much as real edges). An interior edge of a non-overlapping
+        // projection has net 0 and costs nothing; where projected triangles overlap (a sheet
+        // folded over itself, a non-convex closed mesh) the folded-over edge keeps net ±2 and
+        // the overlap is counted once per triangle, exactly like the per-triangle sum — so no
+        // overlap detection or fallback is needed for this sum.
+        let (s_power, s_amp) = (
+            params.beam_sigma,
+            std::f64::consts::SQRT_2 * params.beam_sigma,
+        );
+        let (mut power, mut integral) = (0.0, 0.0);
+        let mut i = 0;
+        while i < uses.len() {
+            let mut j = i;
+            let mut net = 0i32;
+            let mut real: [(usize, usize); 2] = [(usize::MAX, 0); 2];
+            let mut count = 0u32;
+            while j < uses.len() && uses[j].key == uses[i].key {
+                let u = &uses[j];
+                net += u.orientation;
+                if !u.rim {
+                    // Not a cut by the search region: a use of an obstacle edge (Alg. 1).
+                    real[(count as usize).min(1)] = (u.triangle as usize, u.local as usize);
+                    count += 1;
+                }
+                j += 1;
+            }
+            if net != 0 {
+                let u = &uses[i];
+                let (t, ids) = (&front[u.triangle as usize].0, &front[u.triangle as usize].1);
+                let l = u.local as usize;
+                let (mut qa, mut qb) = (t.q[l], t.q[(l + 1) % 3]);
+                if ids[l] > ids[(l + 1) % 3] {
+                    std::mem::swap(&mut qa, &mut qb);
+                }
+                let n = net as f64;
+                power += n * origin_triangle_gaussian(qa, qb, s_power);
+                integral += n * origin_triangle_gaussian(qa, qb, s_amp);
+            }
+            match count {
+                1 => boundary.push(real[0]),
+                2 if gradients[real[0].0].distance(gradients[real[1].0]) > FOLD_SLOPE_TOLERANCE => {
+                    folds.push(real[0]);
+                    folds.push(real[1]);
                 }
                 _ => {}
             }
+            i = j;
         }
-        boundary.sort_unstable(); // deterministic edge order, whatever the hash order
+        boundary.sort_unstable(); // edge order by triangle, as before
         folds.sort_unstable();
         let (mut edges, mut proposal_edges) = (Vec::new(), Vec::new());
         for (ti, i) in boundary {
@@ -411,10 +406,6 @@ impl Aperture {
                 &mut edges,
                 &mut proposal_edges,
             );
-        }
-        let (mut power, mut integral) = (0.0, 0.0);
-        for (t, _, _) in &front {
-            accumulate_power(&params, t.q, &mut power, &mut integral);
         }
         let k = params.wavenumber();
         Some(Aperture {
@@ -488,6 +479,81 @@ pub fn has_diffracting_edge(
     false
 }
 
+/// The previous P_Ā / ∫φ: per-triangle bisection of the piecewise-linear beam (kept as a test
+/// reference for the boundary integrals of power.rs).
+#[cfg(test)]
+pub(super) mod bisection_reference {
+    use super::ApertureParams;
+    use glam::DVec2;
+
+    /// Triangles farther than this many σ from O carry |φ|² < e⁻²⁵ ≈ 10⁻¹¹ and are skipped in P_Ā.
+    const POWER_CUTOFF_SIGMAS: f64 = 5.0;
+    /// Eq. 31 is exact for the piecewise-linear beam φ_PL, but φ_PL on triangles with edges ≤ σ
+    /// underestimates ∫|φ|² of the Gaussian by ~3 % (measured: square of side 3.2σ). P_Ā normalises
+    /// the BSDF, so triangles are bisected until the PL error bound h²/8·max|∇²φ| is below this
+    /// (absolute amplitude; 0.19 % of P_Ā on that square), which refines only near the beam centre.
+    const POWER_PL_TOLERANCE: f64 = 4e-3;
+    /// Distance from the origin to a screen triangle (0 if it contains the origin).
+    fn distance_to_origin(q: &[DVec2; 3]) -> f64 {
+        let s = (q[1] - q[0]).perp_dot(q[2] - q[0]).signum();
+        let inside = (0..3).all(|i| s * (q[(i + 1) % 3] - q[i]).perp_dot(-q[i]) >= 0.0);
+        if inside {
+            return 0.0;
+        }
+        (0..3)
+            .map(|i| {
+                let (a, b) = (q[i], q[(i + 1) % 3]);
+                let e = b - a;
+                let t = (-a.dot(e) / e.length_squared()).clamp(0.0, 1.0);
+                (a + t * e).length()
+            })
+            .fold(f64::INFINITY, f64::min)
+    }
+
+    /// Adds ∫_T |φ_PL|² (Eq. 31, Σ_{j≤l}: |S|/12·(Σφ_j² + (Σφ_j)²)) and ∫_T φ_PL (Eq. 34: |S|/3·Σφ_j)
+    /// over the triangle, bisected until the PL beam is accurate (POWER_PL_TOLERANCE).
+    pub(in super::super) fn accumulate_power(
+        params: &ApertureParams,
+        q: [DVec2; 3],
+        power: &mut f64,
+        integral: &mut f64,
+    ) {
+        let cutoff = POWER_CUTOFF_SIGMAS * params.beam_sigma;
+        let d = distance_to_origin(&q);
+        if d > cutoff {
+            return;
+        }
+        // Longest-edge bisection (1 → 2): skinny triangles (strips reaching far out) need
+        // O(length/h) pieces instead of the O((length/h)²) of a 1 → 4 split.
+        let lens = [
+            q[0].distance(q[1]),
+            q[1].distance(q[2]),
+            q[2].distance(q[0]),
+        ];
+        let i = (0..3)
+            .max_by(|&a, &b| lens[a].total_cmp(&lens[b]))
+            .unwrap_or(0);
+        // |∂²φ| ≤ φ(d)·(r_max²/σ⁴ + 1/σ²) over the triangle (d: nearest, r_max: farthest point).
+        let s2 = params.beam_sigma * params.beam_sigma;
+        let r_max = q.iter().map(|p| p.length()).fold(0.0, f64::max);
+        let curvature = (-d * d / (2.0 * s2)).exp() * (r_max * r_max / (s2 * s2) + 1.0 / s2);
+        let h = lens[i];
+        if h > params.max_edge_length || h * h / 8.0 * curvature > POWER_PL_TOLERANCE {
+            let (a, b, c) = (q[i], q[(i + 1) % 3], q[(i + 2) % 3]);
+            let m = (a + b) * 0.5;
+            accumulate_power(params, [a, m, c], power, integral);
+            accumulate_power(params, [m, b, c], power, integral);
+            return;
+        }
+        let area = 0.5 * (q[1] - q[0]).perp_dot(q[2] - q[0]).abs();
+        let phi = q.map(|p| params.beam(p));
+        let sum = phi[0] + phi[1] + phi[2];
+        let sum_sq = phi[0] * phi[0] + phi[1] * phi[1] + phi[2] * phi[2];
+        *power += area / 12.0 * (sum_sq + sum * sum);
+        *integral += area / 3.0 * sum;
+    }
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -541,8 +607,9 @@ mod tests {
             // ∫_{[−h,h]²} e^{−|q|²/σ²} = π σ² erf(h/σ)²; erf(1.6) = 0.976348...
             let erf = 0.976_348_383_344_644;
             let exact = PI * 625.0 * erf * erf;
+            // Boundary integrals (power.rs): exact for the Gaussian, not only to PL accuracy.
             assert!(
-                (ap.obstacle_power / exact - 1.0).abs() < 2e-3,
+                (ap.obstacle_power / exact - 1.0).abs() < 1e-12,
                 "{} vs {exact}",
                 ap.obstacle_power
             );
@@ -599,6 +666,48 @@ mod tests {
         assert!((perimeter - 60.0).abs() < 1e-3);
         // The early exit agrees that the outer boundary diffracts.
         assert!(has_diffracting_edge(&frame(), &params, &tris));
+    }
+
+    /// The boundary integrals agree with the previous per-triangle bisection of the PL beam
+    /// within that method's own accuracy (its bound leaves ~0.2 % on P_Ā), on sheets with
+    /// interior edges, a tilt and a fold.
+    #[test]
+    fn boundary_power_matches_bisection_reference() {
+        let params = ApertureParams::new(1.0);
+        let t = 20f64.to_radians().tan();
+        let mut tris: Vec<CandidateTriangle> = Vec::new();
+        // A 3 × 3 grid of quads with a missing middle-right cell, tilted beyond x = 10.
+        for i in 0..3 {
+            for j in 0..3 {
+                if (i, j) == (2, 1) {
+                    continue;
+                }
+                let (x0, y0) = (-45.0 + 30.0 * i as f64, -45.0 + 30.0 * j as f64);
+                let p =
+                    |x: f64, y: f64| DVec3::new(x, y, if x > 10.0 { (x - 10.0) * t } else { 0.0 });
+                tris.extend(quad(
+                    [
+                        p(x0, y0),
+                        p(x0, y0 + 30.0),
+                        p(x0 + 30.0, y0 + 30.0),
+                        p(x0 + 30.0, y0),
+                    ],
+                    true,
+                ));
+            }
+        }
+        let ap = Aperture::build(frame(), params, &tris).unwrap();
+        let (mut power, mut integral) = (0.0, 0.0);
+        for tri in &tris {
+            let st = project_front_facing(&frame(), tri).unwrap();
+            bisection_reference::accumulate_power(&params, st.q, &mut power, &mut integral);
+        }
+        let k = params.wavenumber();
+        let (ep, ea) = (
+            ap.obstacle_power / power - 1.0,
+            ap.field_at_zero / (k / (2.0 * PI) * integral) - 1.0,
+        );
+        assert!(ep.abs() < 3e-3 && ea.abs() < 3e-3, "{ep:e} {ea:e}");
     }
 
     /// Same input ⇒ bitwise-identical aperture (the edge order does not follow hash order).

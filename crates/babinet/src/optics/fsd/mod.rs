@@ -14,6 +14,7 @@ pub mod complex;
 pub mod construct;
 pub mod edge_field;
 pub mod lobe;
+pub mod power;
 pub mod screen;
 pub mod tables;
 mod weld;
