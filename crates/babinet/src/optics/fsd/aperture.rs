@@ -15,7 +15,7 @@ use super::edge_field::DiffractingEdge;
 use super::power::origin_triangle_gaussian;
 use super::screen::ScreenFrame;
 use super::tables::TABLE_RHO_MAX;
-use super::weld::Welder;
+use super::weld::weld;
 use glam::{DVec2, DVec3};
 use std::f64::consts::PI;
 
@@ -288,17 +288,23 @@ impl Aperture {
                 && params.pl_tolerance >= 0.0,
             "invalid FSD aperture parameters {params:?}"
         );
-        let mut welder = Welder::new(params.weld_tolerance);
-        let mut front: Vec<(ScreenTriangle, [u32; 3], [bool; 3])> =
-            Vec::with_capacity(triangles.len());
+        let mut projected: Vec<(ScreenTriangle, [bool; 3])> = Vec::with_capacity(triangles.len());
+        let mut points: Vec<DVec3> = Vec::with_capacity(3 * triangles.len());
         for t in triangles {
             if let Some(st) = project_front_facing(&frame, t) {
-                let ids = t.vertices.map(|v| welder.id(v));
-                if ids[0] == ids[1] || ids[1] == ids[2] || ids[2] == ids[0] {
-                    continue; // collapsed by welding: degenerate
-                }
-                front.push((st, ids, t.rim));
+                projected.push((st, t.rim));
+                points.extend_from_slice(&t.vertices);
             }
+        }
+        let welded = weld(&points, params.weld_tolerance);
+        let mut front: Vec<(ScreenTriangle, [u32; 3], [bool; 3])> =
+            Vec::with_capacity(projected.len());
+        for (ti, (st, rim)) in projected.into_iter().enumerate() {
+            let ids = [welded[3 * ti], welded[3 * ti + 1], welded[3 * ti + 2]];
+            if ids[0] == ids[1] || ids[1] == ids[2] || ids[2] == ids[0] {
+                continue; // collapsed by welding: degenerate
+            }
+            front.push((st, ids, rim));
         }
         // Every edge use: (welded key, triangle, local edge). Sorted by key, the uses of one edge
         // are adjacent (no hash map: deterministic and cheap for the ≲ 10³ uses of a hit).
@@ -434,6 +440,8 @@ impl Aperture {
 
     /// ψ̄(ξ) = Σ_j ψ̄_j(ξ) (FSD Eq. 22–23, R = 1) for direction sines |ξ| < 1, with the
     /// beam-gradient correction faded in by `gradient_fade` ∈ [0, 1] (0: the paper's Eq. 23).
+    /// Scalar reference sum over `edges`; [`super::FsdLobe`] evaluates the same sum vectorised
+    /// (`batch::EdgeBatch`, equal to rounding).
     pub fn field(&self, xi: DVec2, gradient_fade: f64) -> super::Complex {
         let k = self.params.wavenumber();
         let omc = super::edge_field::one_minus_cos_from_sin2(xi.length_squared());

@@ -58,6 +58,24 @@ pub fn alpha(zeta: DVec2) -> (f64, f64) {
     (pre * linear_profile(zeta.x), pre * sinc(0.5 * zeta.x))
 }
 
+/// [`alpha`] with one `sin_cos` of y = ζ_x/2 shared by α₁ (cos y, sin y) and α₂ (sinc y).
+/// Agrees with [`alpha`] to rounding (same series below |y| = 0.25).
+#[inline]
+pub fn alpha_shared(zeta: DVec2) -> (f64, f64) {
+    let z2 = zeta.length_squared();
+    if z2 == 0.0 {
+        return (0.0, 0.0);
+    }
+    let pre = zeta.y / (2.0 * PI * z2);
+    let y = 0.5 * zeta.x;
+    if y.abs() < SERIES_HALF_X {
+        return (pre * linear_profile(zeta.x), pre * sinc(y));
+    }
+    let (s, c) = y.sin_cos();
+    let sinc_y = s / y;
+    (pre * (c - sinc_y) / zeta.x, pre * sinc_y)
+}
+
 /// (1 − χ(ζ))/|ζ|², finite at ζ = 0 (limit 1/(2σ_ζ²) = 1/6).
 #[inline]
 fn one_minus_chi_over_z2(z2: f64) -> f64 {
@@ -141,7 +159,7 @@ impl DiffractingEdge {
     pub fn field(&self, k: f64, xi: DVec2, one_minus_cos: f64, gradient_weight: f64) -> Complex {
         let xi_eff = xi - one_minus_cos * self.depth_gradient;
         let zeta = self.zeta(k, xi_eff);
-        let (a1, a2) = alpha(zeta);
+        let (a1, a2) = alpha_shared(zeta);
         let e2 = self.edge.length_squared();
         let phase = k * (one_minus_cos * self.depth_mid - xi.dot(self.mid));
         let x2 = xi_eff.length_squared();

@@ -19,6 +19,7 @@
 //!   enters through ξ_eff, see [`DiffractingEdge::field`]).
 
 use super::aperture::Aperture;
+use super::batch::EdgeBatch;
 use super::complex::Complex;
 use super::edge_field::{one_minus_cos_from_sin2, DiffractingEdge, SIGMA_ZETA};
 use super::tables::{tables, LobeTable, TABLE_RHO_MAX};
@@ -93,6 +94,8 @@ pub struct FsdLobe {
     selection: Distribution1D,
     /// Σ_j P̂_j (Eq. 32) with the table's 𝔍_n, over the whole ζ-plane.
     edge_power_sum: f64,
+    /// The evaluation edges as a struct of arrays for the vectorised field sum (batch.rs).
+    batch: EdgeBatch,
 }
 
 fn table(lobe: u8) -> &'static LobeTable {
@@ -155,7 +158,9 @@ impl FsdLobe {
         let selection =
             Distribution1D::new(&weights).expect("FSD aperture without diffracting power");
         let chi_scale = k * aperture.params.beam_sigma / SIGMA_ZETA;
+        let batch = EdgeBatch::new(k, &aperture.edges);
         FsdLobe {
+            batch,
             aperture,
             k,
             chi_scale,
@@ -184,7 +189,10 @@ impl FsdLobe {
     /// ψ̄(ξ) = Σ_j ψ̄_j(ξ) at direction sines ξ (R = 1), with the beam-gradient correction faded
     /// in by 1 − χ_B (see [`DiffractingEdge::field`]).
     pub fn field(&self, xi: DVec2) -> Complex {
-        self.aperture.field(xi, 1.0 - self.central_lobe_chi(xi))
+        let omc = one_minus_cos_from_sin2(xi.length_squared());
+        let sigma = self.aperture.params.beam_sigma;
+        let gw = (1.0 - self.central_lobe_chi(xi)) / (sigma * sigma);
+        self.batch.field([xi.x, xi.y], omc, gw)
     }
 
     /// The clamped diffracted term ŵ(ξ) = (1 − χ_B(ξ))|ψ̄(ξ)|² (R = 1), 0 outside |ξ| < 1.
@@ -194,7 +202,13 @@ impl FsdLobe {
             return 0.0;
         }
         let one_minus_chi = -(-0.5 * self.chi_scale * self.chi_scale * s2).exp_m1();
-        one_minus_chi * self.aperture.field(xi, one_minus_chi).norm_sqr()
+        // Gradient correction faded in by 1 − χ_B (docs/fsd.md §4), weight w/σ².
+        let sigma = self.aperture.params.beam_sigma;
+        let omc = one_minus_cos_from_sin2(s2);
+        let psi = self
+            .batch
+            .field([xi.x, xi.y], omc, one_minus_chi / (sigma * sigma));
+        one_minus_chi * psi.norm_sqr()
     }
 
     /// ŵ(ξ)/P_Ā: the BSDF's value per unit area of the ξ-plane (the CLI's lobe image).

@@ -10,6 +10,7 @@
 //! Where and why babinet departs from the paper is written down in docs/fsd.md.
 
 pub mod aperture;
+pub mod batch;
 pub mod complex;
 pub mod construct;
 pub mod edge_field;

@@ -1,56 +1,58 @@
 //! Welding of coincident vertices by position (within a tolerance), so that edges shared by
 //! triangles of different meshes, or by duplicated vertices of one mesh, are recognised as
-//! interior (FSD Alg. 1 line 10). A uniform hash grid of cell size = tolerance; a query looks at
-//! the 27 neighbouring cells, so any two points closer than the tolerance are merged.
+//! interior (FSD Alg. 1 line 10).
+//!
+//! Sort-and-sweep along x instead of a hash grid: the ≲ 10³ vertices of one hit are sorted once
+//! and each looks only at its neighbours within the tolerance in x (a hash grid with the std
+//! hasher cost 27 SipHash look-ups per vertex, ~80 % of a construction).
 
 use glam::DVec3;
-use std::collections::HashMap;
 
-#[derive(Debug, Default)]
-pub struct Welder {
-    tolerance: f64,
-    cells: HashMap<[i64; 3], Vec<u32>>,
-    points: Vec<DVec3>,
-}
-
-impl Welder {
-    pub fn new(tolerance: f64) -> Self {
-        assert!(tolerance > 0.0 && tolerance.is_finite());
-        Welder {
-            tolerance,
-            cells: HashMap::new(),
-            points: Vec::new(),
-        }
+/// For every point, the index of its representative: the lowest-index earlier representative
+/// within `tolerance` (Euclidean), or itself. Representatives are exactly the points that have
+/// no earlier representative within the tolerance, so any two points closer than the tolerance
+/// with a common representative chain weld as with the previous hash grid.
+pub fn weld(points: &[DVec3], tolerance: f64) -> Vec<u32> {
+    assert!(tolerance > 0.0 && tolerance.is_finite());
+    let n = points.len();
+    let mut order: Vec<u32> = (0..n as u32).collect();
+    order.sort_unstable_by(|&a, &b| {
+        points[a as usize]
+            .x
+            .total_cmp(&points[b as usize].x)
+            .then(a.cmp(&b))
+    });
+    let mut pos = vec![0u32; n];
+    for (k, &i) in order.iter().enumerate() {
+        pos[i as usize] = k as u32;
     }
-
-    fn cell(&self, p: DVec3) -> [i64; 3] {
-        let c = (p / self.tolerance).floor();
-        [c.x as i64, c.y as i64, c.z as i64]
-    }
-
-    /// The id of the first inserted point within the tolerance of `p`, inserting `p` if none.
-    pub fn id(&mut self, p: DVec3) -> u32 {
-        let c = self.cell(p);
-        let t2 = self.tolerance * self.tolerance;
-        for dx in -1..=1 {
-            for dy in -1..=1 {
-                for dz in -1..=1 {
-                    if let Some(ids) = self.cells.get(&[c[0] + dx, c[1] + dy, c[2] + dz]) {
-                        if let Some(&i) = ids
-                            .iter()
-                            .find(|&&i| self.points[i as usize].distance_squared(p) <= t2)
-                        {
-                            return i;
-                        }
-                    }
-                }
+    let t2 = tolerance * tolerance;
+    let mut rep = vec![u32::MAX; n];
+    for i in 0..n {
+        let p = points[i];
+        let mut best = i as u32;
+        let mut consider = |j: u32| {
+            let j_ = j as usize;
+            if j_ < i && rep[j_] == j && j < best && points[j_].distance_squared(p) <= t2 {
+                best = j;
             }
+        };
+        let k = pos[i] as usize;
+        for &j in order[..k].iter().rev() {
+            if p.x - points[j as usize].x > tolerance {
+                break;
+            }
+            consider(j);
         }
-        let id = self.points.len() as u32;
-        self.points.push(p);
-        self.cells.entry(c).or_default().push(id);
-        id
+        for &j in &order[k + 1..] {
+            if points[j as usize].x - p.x > tolerance {
+                break;
+            }
+            consider(j);
+        }
+        rep[i] = best;
     }
+    rep
 }
 
 #[cfg(test)]
@@ -59,12 +61,14 @@ mod tests {
 
     #[test]
     fn merges_within_tolerance_across_cell_borders() {
-        let mut w = Welder::new(1e-3);
-        let a = w.id(DVec3::new(0.9999e-3, 0.0, 0.0));
-        let b = w.id(DVec3::new(1.0001e-3, 0.0, 0.0)); // other cell, 2e-7 away
-        let c = w.id(DVec3::new(5e-3, 0.0, 0.0));
-        assert_eq!(a, b);
-        assert_ne!(a, c);
-        assert_eq!(w.id(DVec3::new(5e-3, 0.0, 0.5e-3)), c);
+        let pts = [
+            DVec3::new(0.9999e-3, 0.0, 0.0),
+            DVec3::new(1.0001e-3, 0.0, 0.0), // 2e-7 away
+            DVec3::new(5e-3, 0.0, 0.0),
+            DVec3::new(5e-3, 0.0, 0.5e-3),
+            DVec3::new(5e-3, 2e-3, 0.0),
+        ];
+        let w = weld(&pts, 1e-3);
+        assert_eq!(w, vec![0, 0, 2, 2, 4]);
     }
 }
