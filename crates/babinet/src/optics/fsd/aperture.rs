@@ -197,6 +197,7 @@ struct EdgeUse {
 }
 
 /// Appends the tessellated sub-edges of a boundary edge (qa→qb of triangle `t`, third vertex qc).
+#[allow(clippy::too_many_arguments)]
 fn push_boundary_edge(
     params: &ApertureParams,
     t: &ScreenTriangle,
@@ -205,6 +206,7 @@ fn push_boundary_edge(
     fold: bool,
     edges: &mut Vec<DiffractingEdge>,
     proposal: &mut Vec<DiffractingEdge>,
+    stack: &mut Vec<(f64, f64, f64, f64, u32)>,
 ) {
     let (ia, ib, ic) = (i, (i + 1) % 3, (i + 2) % 3);
     let (qa, qb) = (t.q[ia], t.q[ib]);
@@ -224,51 +226,61 @@ fn push_boundary_edge(
     let n = (len / max_len).ceil().max(1.0) as usize;
     let dir = e / len;
     let sigma2 = params.beam_sigma * params.beam_sigma;
+    // One exp per tessellation point: φ is carried with the interval ends (the bisection used
+    // to re-evaluate the beam five times per interval).
+    let phi_at = |t: f64| params.beam(qa + e * t);
     // |∂²φ/∂t²| along the edge: φ(q)·|(ê·q)² − σ²|/σ⁴.
-    let curvature =
-        |q: DVec2| params.beam(q) * ((dir.dot(q)).powi(2) - sigma2).abs() / (sigma2 * sigma2);
+    let curvature = |t: f64, phi: f64| {
+        let q = qa + e * t;
+        phi * ((dir.dot(q)).powi(2) - sigma2).abs() / (sigma2 * sigma2)
+    };
     // Uniform pieces ≤ max_len, then bisection until the PL interpolation error of the beam,
     // h²/8·max|φ''| (sampled at the ends and the middle), is below `pl_tolerance`.
-    let piece = |t0: f64, t1: f64| {
+    let piece = |t0: f64, t1: f64, amp_a: f64, amp_b: f64| {
         let (a, b) = (qa + e * t0, qa + e * t1);
         DiffractingEdge {
             mid: (a + b) * 0.5,
             edge: b - a,
             normal,
-            amp_a: params.beam(a),
-            amp_b: params.beam(b),
+            amp_a,
+            amp_b,
             depth_mid: t.z[ia] + (t.z[ib] - t.z[ia]) * 0.5 * (t0 + t1),
             depth_gradient: gradient,
             fold,
         }
     };
+    stack.clear();
+    let mut t1 = 1.0;
+    let mut phi1 = phi_at(t1);
+    for s in (0..n).rev() {
+        let t0 = s as f64 / n as f64;
+        let phi0 = phi_at(t0);
+        stack.push((t0, t1, phi0, phi1, 0));
+        (t1, phi1) = (t0, phi0);
+    }
     if !fold {
-        for s in 0..n {
-            let p = piece(s as f64 / n as f64, (s + 1) as f64 / n as f64);
-            if p.amp_a.max(p.amp_b) >= AMPLITUDE_CUTOFF {
-                proposal.push(p);
+        for &(t0, t1, pa, pb, _) in stack.iter().rev() {
+            if pa.max(pb) >= AMPLITUDE_CUTOFF {
+                proposal.push(piece(t0, t1, pa, pb));
             }
         }
     }
-    let mut stack: Vec<(f64, f64, u32)> = (0..n)
-        .rev()
-        .map(|s| (s as f64 / n as f64, (s + 1) as f64 / n as f64, 0))
-        .collect();
-    while let Some((t0, t1, depth)) = stack.pop() {
-        let (a, b) = (qa + e * t0, qa + e * t1);
+    while let Some((t0, t1, pa, pb, depth)) = stack.pop() {
         let h = (t1 - t0) * len;
         if params.pl_tolerance > 0.0 && depth < MAX_BISECTIONS {
-            let c = curvature(a).max(curvature(b)).max(curvature((a + b) * 0.5));
+            let tm = 0.5 * (t0 + t1);
+            let pm = phi_at(tm);
+            let c = curvature(t0, pa)
+                .max(curvature(t1, pb))
+                .max(curvature(tm, pm));
             if h * h / 8.0 * c > params.pl_tolerance {
-                let tm = 0.5 * (t0 + t1);
-                stack.push((tm, t1, depth + 1));
-                stack.push((t0, tm, depth + 1));
+                stack.push((tm, t1, pm, pb, depth + 1));
+                stack.push((t0, tm, pa, pm, depth + 1));
                 continue;
             }
         }
-        let p = piece(t0, t1);
-        if p.amp_a.max(p.amp_b) >= AMPLITUDE_CUTOFF {
-            edges.push(p);
+        if pa.max(pb) >= AMPLITUDE_CUTOFF {
+            edges.push(piece(t0, t1, pa, pb));
         }
     }
 }
@@ -385,7 +397,11 @@ impl Aperture {
         }
         boundary.sort_unstable(); // edge order by triangle, as before
         folds.sort_unstable();
-        let (mut edges, mut proposal_edges) = (Vec::new(), Vec::new());
+        let (mut edges, mut proposal_edges) = (
+            Vec::with_capacity(4 * boundary.len()),
+            Vec::with_capacity(2 * boundary.len()),
+        );
+        let mut stack = Vec::new();
         for (ti, i) in boundary {
             let t = &front[ti].0;
             push_boundary_edge(
@@ -396,6 +412,7 @@ impl Aperture {
                 false,
                 &mut edges,
                 &mut proposal_edges,
+                &mut stack,
             );
         }
         if edges.is_empty() {
@@ -411,6 +428,7 @@ impl Aperture {
                 true,
                 &mut edges,
                 &mut proposal_edges,
+                &mut stack,
             );
         }
         let k = params.wavenumber();

@@ -73,32 +73,237 @@ pub fn sincos_poly(x: f64) -> (f64, f64) {
     (sin, cos)
 }
 
+/// [`LANES`] f64 lanes. On x86_64: two SSE2 registers (SSE2 is the baseline of the target, so
+/// no detection is needed; inside the AVX2 build LLVM may fuse them into one 256-bit op). The
+/// selects are bit masks, so no lane branches. Elsewhere: plain arrays.
+#[cfg(target_arch = "x86_64")]
+mod lanes {
+    // SSE2 intrinsics are safe to call on x86_64 in recent Rust; older compilers need `unsafe`.
+    #![allow(unused_unsafe)]
+    use super::LANES;
+    use std::arch::x86_64::*;
+
+    #[derive(Clone, Copy)]
+    pub struct V(pub __m128d, pub __m128d);
+    #[derive(Clone, Copy)]
+    pub struct M(__m128d, __m128d);
+
+    macro_rules! each {
+        ($f:ident, $a:expr, $b:expr) => {
+            // SAFETY: SSE2 is part of the x86_64 baseline.
+            unsafe { ($f($a.0, $b.0), $f($a.1, $b.1)) }
+        };
+    }
+
+    impl V {
+        #[inline(always)]
+        pub fn splat(x: f64) -> V {
+            // SAFETY: SSE2 baseline.
+            let r = unsafe { _mm_set1_pd(x) };
+            V(r, r)
+        }
+        #[inline(always)]
+        pub fn load(s: &[f64], j: usize) -> V {
+            let s = &s[j..j + LANES];
+            // SAFETY: s has 4 elements; unaligned loads.
+            unsafe { V(_mm_loadu_pd(s.as_ptr()), _mm_loadu_pd(s.as_ptr().add(2))) }
+        }
+        #[inline(always)]
+        pub fn to_array(self) -> [f64; LANES] {
+            let mut out = [0.0; LANES];
+            // SAFETY: out has 4 elements.
+            unsafe {
+                _mm_storeu_pd(out.as_mut_ptr(), self.0);
+                _mm_storeu_pd(out.as_mut_ptr().add(2), self.1);
+            }
+            out
+        }
+        #[inline(always)]
+        pub fn abs(self) -> V {
+            let m = V::splat(-0.0);
+            let (a, b) = each!(_mm_andnot_pd, m, self);
+            V(a, b)
+        }
+        #[inline(always)]
+        pub fn neg(self) -> V {
+            let m = V::splat(-0.0);
+            let (a, b) = each!(_mm_xor_pd, self, m);
+            V(a, b)
+        }
+        #[inline(always)]
+        pub fn eq(self, o: V) -> M {
+            let (a, b) = each!(_mm_cmpeq_pd, self, o);
+            M(a, b)
+        }
+        #[inline(always)]
+        pub fn lt(self, o: V) -> M {
+            let (a, b) = each!(_mm_cmplt_pd, self, o);
+            M(a, b)
+        }
+        #[inline(always)]
+        pub fn ge(self, o: V) -> M {
+            let (a, b) = each!(_mm_cmpge_pd, self, o);
+            M(a, b)
+        }
+        #[inline(always)]
+        pub fn gt(self, o: V) -> M {
+            let (a, b) = each!(_mm_cmpgt_pd, self, o);
+            M(a, b)
+        }
+        /// m ? a : b per lane.
+        #[inline(always)]
+        pub fn select(m: M, a: V, b: V) -> V {
+            let (x0, x1) = each!(_mm_and_pd, m, a);
+            let (y0, y1) = each!(_mm_andnot_pd, m, b);
+            let (r0, r1) = each!(_mm_or_pd, V(x0, x1), V(y0, y1));
+            V(r0, r1)
+        }
+    }
+
+    impl M {
+        #[inline(always)]
+        pub fn or(self, o: M) -> M {
+            let (a, b) = each!(_mm_or_pd, self, o);
+            M(a, b)
+        }
+    }
+
+    macro_rules! binop {
+        ($tr:ident, $f:ident, $op:ident) => {
+            impl std::ops::$tr for V {
+                type Output = V;
+                #[inline(always)]
+                fn $f(self, o: V) -> V {
+                    let (a, b) = each!($op, self, o);
+                    V(a, b)
+                }
+            }
+        };
+    }
+    binop!(Add, add, _mm_add_pd);
+    binop!(Sub, sub, _mm_sub_pd);
+    binop!(Mul, mul, _mm_mul_pd);
+    binop!(Div, div, _mm_div_pd);
+}
+
+#[cfg(not(target_arch = "x86_64"))]
+mod lanes {
+    use super::LANES;
+
+    #[derive(Debug, Clone, Copy)]
+    pub struct V(pub [f64; LANES]);
+    #[derive(Debug, Clone, Copy)]
+    pub struct M([bool; LANES]);
+
+    impl V {
+        pub fn splat(x: f64) -> V {
+            V([x; LANES])
+        }
+        pub fn load(s: &[f64], j: usize) -> V {
+            V(std::array::from_fn(|l| s[j + l]))
+        }
+        pub fn to_array(self) -> [f64; LANES] {
+            self.0
+        }
+        pub fn abs(self) -> V {
+            V(self.0.map(f64::abs))
+        }
+        pub fn neg(self) -> V {
+            V(self.0.map(|x| -x))
+        }
+        pub fn eq(self, o: V) -> M {
+            M(std::array::from_fn(|l| self.0[l] == o.0[l]))
+        }
+        pub fn lt(self, o: V) -> M {
+            M(std::array::from_fn(|l| self.0[l] < o.0[l]))
+        }
+        pub fn ge(self, o: V) -> M {
+            M(std::array::from_fn(|l| self.0[l] >= o.0[l]))
+        }
+        pub fn gt(self, o: V) -> M {
+            M(std::array::from_fn(|l| self.0[l] > o.0[l]))
+        }
+        pub fn select(m: M, a: V, b: V) -> V {
+            V(std::array::from_fn(
+                |l| if m.0[l] { a.0[l] } else { b.0[l] },
+            ))
+        }
+    }
+
+    impl M {
+        pub fn or(self, o: M) -> M {
+            M(std::array::from_fn(|l| self.0[l] || o.0[l]))
+        }
+    }
+
+    macro_rules! binop {
+        ($tr:ident, $f:ident, $op:tt) => {
+            impl std::ops::$tr for V {
+                type Output = V;
+                fn $f(self, o: V) -> V {
+                    V(std::array::from_fn(|l| self.0[l] $op o.0[l]))
+                }
+            }
+        };
+    }
+    binop!(Add, add, +);
+    binop!(Sub, sub, -);
+    binop!(Mul, mul, *);
+    binop!(Div, div, /);
+}
+
+use lanes::V;
+
+/// [`sincos_poly`] on [`LANES`] arguments: the identical operation sequence per lane.
+#[inline(always)]
+fn sincos_v(x: V) -> (V, V) {
+    let c = V::splat;
+    let n = (x * c(TWO_OVER_PI) + c(ROUND_MAGIC)) - c(ROUND_MAGIC);
+    let r = ((x - n * c(PIO2_1)) - n * c(PIO2_2)) - n * c(PIO2_3);
+    let z = r * r;
+    let s = r + r * z * (c(S1) + z * (c(S2) + z * (c(S3) + z * (c(S4) + z * (c(S5) + z * c(S6))))));
+    let hz = c(0.5) * z;
+    let w = c(1.0) - hz;
+    let co = w
+        + (((c(1.0) - w) - hz)
+            + z * z * (c(C1) + z * (c(C2) + z * (c(C3) + z * (c(C4) + z * (c(C5) + z * c(C6)))))));
+    let m = (n * c(0.25) - c(0.375) + c(ROUND_MAGIC)) - c(ROUND_MAGIC);
+    let q = n - c(4.0) * m;
+    let odd = q.eq(c(1.0)).or(q.eq(c(3.0)));
+    let (sv, cv) = (V::select(odd, co, s), V::select(odd, s, co));
+    let sin = V::select(q.ge(c(2.0)), sv.neg(), sv);
+    let cos = V::select(q.eq(c(1.0)).or(q.eq(c(2.0))), cv.neg(), cv);
+    (sin, cos)
+}
+
+/// Columns of [`EdgeBatch`] (struct of arrays, one allocation).
+const KEX: usize = 0; // k e_x, k e_y: ζ_x = k ξ_eff·e
+const KEY: usize = 1;
+const KLNX: usize = 2; // k e m̂_x, k e m̂_y: ζ_y = k e ξ_eff·m̂ (e = |e_j| precomputed)
+const KLNY: usize = 3;
+const MX: usize = 4; // midpoint v_j (gradient term ξ_eff·q)
+const MY: usize = 5;
+const KMX: usize = 6; // k v_j (phase −kξ·v)
+const KMY: usize = 7;
+const KDEPTH: usize = 8; // k z(v_j): depth phase k z (1 − cos θ_o)
+const GX: usize = 9; // ∇z of the edge's triangle
+const GY: usize = 10;
+const AMP_A: usize = 11;
+const AMP_B: usize = 12;
+const KE2: usize = 13; // k e_j² (the 1/(kR|Ξ_j|) of Eq. 23 with R = 1)
+const COLUMNS: usize = 14;
+
 /// Struct-of-arrays copy of the diffracting edges with the per-edge constants of FSD Eq. 23
 /// folded in, padded with inert edges to a multiple of [`LANES`].
 #[derive(Debug, Clone, Default)]
 pub struct EdgeBatch {
     k: f64,
-    /// k e_x, k e_y: ζ_x = k ξ_eff·e.
-    kex: Vec<f64>,
-    key: Vec<f64>,
-    /// k e m̂_x, k e m̂_y: ζ_y = k e ξ_eff·m̂ (e = |e_j| stored, no square root per evaluation).
-    klnx: Vec<f64>,
-    klny: Vec<f64>,
-    /// Midpoint v_j and k v_j (phase −kξ·v; gradient term ξ_eff·q).
-    mx: Vec<f64>,
-    my: Vec<f64>,
-    kmx: Vec<f64>,
-    kmy: Vec<f64>,
-    /// k z(v_j): depth phase k z (1 − cos θ_o).
-    kdepth: Vec<f64>,
-    /// ∇z of the edge's triangle.
-    gx: Vec<f64>,
-    gy: Vec<f64>,
-    amp_a: Vec<f64>,
-    amp_b: Vec<f64>,
-    /// k e_j² (the 1/(kR|Ξ_j|) of Eq. 23 with R = 1).
-    ke2: Vec<f64>,
-    /// max over edges of |v_j| + e_j/2 and of |∇z|, for the range check of the phases.
+    /// Padded edge count.
+    n: usize,
+    /// COLUMNS columns of n values each.
+    data: Vec<f64>,
+    /// Bounds for the range check of the phases: max |v_j| + e_j/2, max |∇z|, max |z(v_j)|,
+    /// max k e_j.
     reach: f64,
     max_gradient: f64,
     max_depth: f64,
@@ -108,77 +313,55 @@ pub struct EdgeBatch {
 impl EdgeBatch {
     pub fn new(k: f64, edges: &[DiffractingEdge]) -> Self {
         let n = edges.len().div_ceil(LANES) * LANES;
+        // Inert padding: ζ = 0 selects α = 0 and k e² = 0, so its contribution is exactly 0.
+        let mut data = vec![0.0; COLUMNS * n];
         let mut b = EdgeBatch {
             k,
+            n,
             ..Default::default()
         };
-        for v in [
-            &mut b.kex,
-            &mut b.key,
-            &mut b.klnx,
-            &mut b.klny,
-            &mut b.mx,
-            &mut b.my,
-            &mut b.kmx,
-            &mut b.kmy,
-            &mut b.kdepth,
-            &mut b.gx,
-            &mut b.gy,
-            &mut b.amp_a,
-            &mut b.amp_b,
-            &mut b.ke2,
-        ] {
-            v.reserve_exact(n);
-        }
-        for e in edges {
+        for (j, e) in edges.iter().enumerate() {
             let len = e.length();
-            b.kex.push(k * e.edge.x);
-            b.key.push(k * e.edge.y);
-            b.klnx.push(k * len * e.normal.x);
-            b.klny.push(k * len * e.normal.y);
-            b.mx.push(e.mid.x);
-            b.my.push(e.mid.y);
-            b.kmx.push(k * e.mid.x);
-            b.kmy.push(k * e.mid.y);
-            b.kdepth.push(k * e.depth_mid);
-            b.gx.push(e.depth_gradient.x);
-            b.gy.push(e.depth_gradient.y);
-            b.amp_a.push(e.amp_a);
-            b.amp_b.push(e.amp_b);
-            b.ke2.push(k * e.edge.length_squared());
+            let row = [
+                k * e.edge.x,
+                k * e.edge.y,
+                k * len * e.normal.x,
+                k * len * e.normal.y,
+                e.mid.x,
+                e.mid.y,
+                k * e.mid.x,
+                k * e.mid.y,
+                k * e.depth_mid,
+                e.depth_gradient.x,
+                e.depth_gradient.y,
+                e.amp_a,
+                e.amp_b,
+                k * e.edge.length_squared(),
+            ];
+            for (c, v) in row.into_iter().enumerate() {
+                data[c * n + j] = v;
+            }
             b.reach = b.reach.max(e.mid.length() + 0.5 * len);
             b.max_gradient = b.max_gradient.max(e.depth_gradient.length());
             b.max_depth = b.max_depth.max(e.depth_mid.abs());
             b.max_k_length = b.max_k_length.max(k * len);
         }
-        // Inert padding: ζ = 0 selects α = 0 and k e² = 0, so the contribution is exactly 0.
-        for v in [
-            &mut b.kex,
-            &mut b.key,
-            &mut b.klnx,
-            &mut b.klny,
-            &mut b.mx,
-            &mut b.my,
-            &mut b.kmx,
-            &mut b.kmy,
-            &mut b.kdepth,
-            &mut b.gx,
-            &mut b.gy,
-            &mut b.amp_a,
-            &mut b.amp_b,
-            &mut b.ke2,
-        ] {
-            v.resize(n, 0.0);
-        }
+        b.data = data;
         b
     }
 
+    #[inline(always)]
+    fn col(&self, c: usize) -> &[f64] {
+        &self.data[c * self.n..(c + 1) * self.n]
+    }
+
+    /// Padded edge count (a multiple of [`LANES`]).
     pub fn len(&self) -> usize {
-        self.ke2.len()
+        self.n
     }
 
     pub fn is_empty(&self) -> bool {
-        self.ke2.is_empty()
+        self.n == 0
     }
 
     /// True if every phase argument at |ξ| < 1 stays within [`SINCOS_MAX_ARG`]:
@@ -214,50 +397,41 @@ impl EdgeBatch {
             return self.field_libm(xi, omc, gw);
         }
         let n = self.len();
-        let (kex, key, klnx, klny) = (
-            &self.kex[..n],
-            &self.key[..n],
-            &self.klnx[..n],
-            &self.klny[..n],
-        );
-        let (mx, my, kmx, kmy) = (&self.mx[..n], &self.my[..n], &self.kmx[..n], &self.kmy[..n]);
-        let (kdepth, gx, gy) = (&self.kdepth[..n], &self.gx[..n], &self.gy[..n]);
-        let (amp_a, amp_b, ke2) = (&self.amp_a[..n], &self.amp_b[..n], &self.ke2[..n]);
+        let (kex, key, klnx, klny) = (self.col(KEX), self.col(KEY), self.col(KLNX), self.col(KLNY));
+        let (mx, my, kmx, kmy) = (self.col(MX), self.col(MY), self.col(KMX), self.col(KMY));
+        let (kdepth, gx, gy) = (self.col(KDEPTH), self.col(GX), self.col(GY));
+        let (amp_a, amp_b, ke2) = (self.col(AMP_A), self.col(AMP_B), self.col(KE2));
         let inv_k = 1.0 / self.k;
-        let mut acc_re = [0.0; LANES];
-        let mut acc_im = [0.0; LANES];
-        for base in (0..n).step_by(LANES) {
-            for l in 0..LANES {
-                let j = base + l;
-                let (re, im) = edge_term(
-                    xi,
-                    omc,
-                    gw,
-                    inv_k,
-                    kex[j],
-                    key[j],
-                    klnx[j],
-                    klny[j],
-                    mx[j],
-                    my[j],
-                    kmx[j],
-                    kmy[j],
-                    kdepth[j],
-                    gx[j],
-                    gy[j],
-                    amp_a[j],
-                    amp_b[j],
-                    ke2[j],
-                    sincos_poly,
-                );
-                acc_re[l] += re;
-                acc_im[l] += im;
-            }
+        let mut acc_re = V::splat(0.0);
+        let mut acc_im = V::splat(0.0);
+        for j in (0..n).step_by(LANES) {
+            let (re, im) = edge_term_v(
+                xi,
+                omc,
+                gw,
+                inv_k,
+                [
+                    V::load(kex, j),
+                    V::load(key, j),
+                    V::load(klnx, j),
+                    V::load(klny, j),
+                    V::load(mx, j),
+                    V::load(my, j),
+                    V::load(kmx, j),
+                    V::load(kmy, j),
+                    V::load(kdepth, j),
+                    V::load(gx, j),
+                    V::load(gy, j),
+                    V::load(amp_a, j),
+                    V::load(amp_b, j),
+                    V::load(ke2, j),
+                ],
+            );
+            acc_re = acc_re + re;
+            acc_im = acc_im + im;
         }
-        Complex::new(
-            (acc_re[0] + acc_re[1]) + (acc_re[2] + acc_re[3]),
-            (acc_im[0] + acc_im[1]) + (acc_im[2] + acc_im[3]),
-        )
+        let (r, i) = (acc_re.to_array(), acc_im.to_array());
+        Complex::new((r[0] + r[1]) + (r[2] + r[3]), (i[0] + i[1]) + (i[2] + i[3]))
     }
 
     /// The same sum with libm's sin_cos (arguments beyond [`SINCOS_MAX_ARG`]).
@@ -266,25 +440,26 @@ impl EdgeBatch {
         let mut acc_re = [0.0; LANES];
         let mut acc_im = [0.0; LANES];
         for j in 0..self.len() {
+            let c = |i: usize| self.data[i * self.n + j];
             let (re, im) = edge_term(
                 xi,
                 omc,
                 gw,
                 inv_k,
-                self.kex[j],
-                self.key[j],
-                self.klnx[j],
-                self.klny[j],
-                self.mx[j],
-                self.my[j],
-                self.kmx[j],
-                self.kmy[j],
-                self.kdepth[j],
-                self.gx[j],
-                self.gy[j],
-                self.amp_a[j],
-                self.amp_b[j],
-                self.ke2[j],
+                c(KEX),
+                c(KEY),
+                c(KLNX),
+                c(KLNY),
+                c(MX),
+                c(MY),
+                c(KMX),
+                c(KMY),
+                c(KDEPTH),
+                c(GX),
+                c(GY),
+                c(AMP_A),
+                c(AMP_B),
+                c(KE2),
                 f64::sin_cos,
             );
             acc_re[j % LANES] += re;
@@ -367,6 +542,43 @@ fn edge_term(
     let bi2 = (di * a1 + sr * a2) * ke2;
     let phase = omc * kdepth - (xi[0] * kmx + xi[1] * kmy);
     let (sp, cp) = sc(phase);
+    (cp * br - sp * bi2, sp * br + cp * bi2)
+}
+
+/// [`edge_term`] on [`LANES`] edges at once (same operations per lane; `e` holds kex, key,
+/// klnx, klny, mx, my, kmx, kmy, kdepth, gx, gy, amp_a, amp_b, ke2).
+#[inline(always)]
+fn edge_term_v(xi: [f64; 2], omc: f64, gw: f64, inv_k: f64, e: [V; 14]) -> (V, V) {
+    let c = V::splat;
+    let [kex, key, klnx, klny, mx, my, kmx, kmy, kdepth, gx, gy, amp_a, amp_b, ke2] = e;
+    let (xex, xey) = (c(xi[0]) - c(omc) * gx, c(xi[1]) - c(omc) * gy);
+    let zx = kex * xex + key * xey;
+    let zy = klnx * xex + klny * xey;
+    let z2 = zx * zx + zy * zy;
+    let y = c(0.5) * zx;
+    let (sy, cy) = sincos_v(y);
+    let sinc = V::select(y.eq(c(0.0)), c(1.0), sy / y);
+    let y2 = y * y;
+    let series = y
+        * (c(-1.0 / 6.0)
+            + y2 * (c(2.0 / 120.0)
+                + y2 * (c(-3.0 / 5040.0)
+                    + y2 * (c(4.0 / 362_880.0) + y2 * c(-5.0 / 39_916_800.0)))));
+    let direct = (cy - sinc) / zx;
+    let lin = V::select(y.abs().lt(c(0.25)), series, direct);
+    let pre = V::select(z2.eq(c(0.0)), c(0.0), zy / (c(2.0 * PI) * z2));
+    let (a1, a2) = (pre * lin, pre * sinc);
+    let x2 = xex * xex + xey * xey;
+    let cc = V::select(x2.gt(c(0.0)), c(gw * inv_k) / x2, c(0.0));
+    let xm = xex * mx + xey * my;
+    let xe_half = c(0.5) * zx * c(inv_k);
+    let (ai, bi) = (amp_a * cc * (xm - xe_half), amp_b * cc * (xm + xe_half));
+    let (dr, di) = (amp_a - amp_b, ai - bi);
+    let (sr, si) = (c(0.5) * (amp_a + amp_b), c(0.5) * (ai + bi));
+    let br = (dr * a1 - si * a2) * ke2;
+    let bi2 = (di * a1 + sr * a2) * ke2;
+    let phase = c(omc) * kdepth - (c(xi[0]) * kmx + c(xi[1]) * kmy);
+    let (sp, cp) = sincos_v(phase);
     (cp * br - sp * bi2, sp * br + cp * bi2)
 }
 

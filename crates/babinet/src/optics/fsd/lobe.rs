@@ -116,7 +116,8 @@ impl FsdLobe {
         let t = tables();
         let (j1, j2) = (t.linear.total(), t.mean.total());
         let mut components = Vec::with_capacity(2 * aperture.proposal_edges.len());
-        let mut weights = vec![DEFENSIVE_UNIFORM, DEFENSIVE_LOG_RADIAL];
+        let mut weights = Vec::with_capacity(2 + 2 * aperture.proposal_edges.len());
+        weights.extend([DEFENSIVE_UNIFORM, DEFENSIVE_LOG_RADIAL]);
         let mut lobe_weights = Vec::with_capacity(2 * aperture.proposal_edges.len());
         let mut edge_power_sum = 0.0;
         // The proposal uses the uniformly tessellated boundary (no folds: fold pairs cancel near

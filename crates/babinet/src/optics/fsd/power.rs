@@ -147,13 +147,17 @@ const RULES: [Rule; 7] = [
     },
 ];
 
-/// h(x) = (1 − e^{−x})/x = ∫₀¹ e^{−xt} dt for x ≥ 0 (h(0) = 1), without cancellation.
+/// h(x) = (1 − e^{−x})/x = ∫₀¹ e^{−xt} dt for x ≥ 0 (h(0) = 1), without cancellation: expm1
+/// below x = 1/2, the cheaper exp above (1 − e^{−x} ≥ 0.39 there, so its rounding costs at most
+/// 6·10⁻¹⁶ relative).
 #[inline]
 fn h(x: f64) -> f64 {
     if x == 0.0 {
         1.0
-    } else {
+    } else if x < 0.5 {
         -(-x).exp_m1() / x
+    } else {
+        (1.0 - (-x).exp()) / x
     }
 }
 

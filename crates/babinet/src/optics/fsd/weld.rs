@@ -15,44 +15,67 @@ use glam::DVec3;
 pub fn weld(points: &[DVec3], tolerance: f64) -> Vec<u32> {
     assert!(tolerance > 0.0 && tolerance.is_finite());
     let n = points.len();
+    let key = |i: u32| {
+        let p = points[i as usize];
+        (p.x, p.y, p.z)
+    };
     let mut order: Vec<u32> = (0..n as u32).collect();
     order.sort_unstable_by(|&a, &b| {
-        points[a as usize]
-            .x
-            .total_cmp(&points[b as usize].x)
+        let (pa, pb) = (key(a), key(b));
+        pa.0.total_cmp(&pb.0)
+            .then(pa.1.total_cmp(&pb.1))
+            .then(pa.2.total_cmp(&pb.2))
             .then(a.cmp(&b))
     });
-    let mut pos = vec![0u32; n];
+    // Exact duplicates (shared mesh vertices: most of them) are adjacent; each group is led by
+    // its lowest index. Only the groups take part in the tolerance sweep, so a column of
+    // vertices with one x costs O(unique²), not O(copies²).
+    let mut lead: Vec<u32> = Vec::with_capacity(n); // per group, in x order
+    let mut group_of = vec![0u32; n];
     for (k, &i) in order.iter().enumerate() {
-        pos[i as usize] = k as u32;
+        if k == 0 || points[i as usize] != points[order[k - 1] as usize] {
+            lead.push(i);
+        }
+        group_of[i as usize] = (lead.len() - 1) as u32;
     }
+    let g = lead.len();
+    // Greedy in input order: a group welds to the lowest-index earlier representative group
+    // within the tolerance.
+    let mut by_index: Vec<u32> = (0..g as u32).collect();
+    by_index.sort_unstable_by_key(|&k| lead[k as usize]);
     let t2 = tolerance * tolerance;
-    let mut rep = vec![u32::MAX; n];
-    for i in 0..n {
-        let p = points[i];
-        let mut best = i as u32;
-        let mut consider = |j: u32| {
-            let j_ = j as usize;
-            if j_ < i && rep[j_] == j && j < best && points[j_].distance_squared(p) <= t2 {
-                best = j;
+    let mut rep = vec![u32::MAX; g];
+    for &k in &by_index {
+        let k = k as usize;
+        let (li, p) = (lead[k], points[lead[k] as usize]);
+        let mut best = k;
+        let mut consider = |h: usize| {
+            let lh = lead[h];
+            if lh < li
+                && rep[h] == h as u32
+                && lh < lead[best]
+                && points[lh as usize].distance_squared(p) <= t2
+            {
+                best = h;
             }
         };
-        let k = pos[i] as usize;
-        for &j in order[..k].iter().rev() {
-            if p.x - points[j as usize].x > tolerance {
+        for h in (0..k).rev() {
+            if p.x - points[lead[h] as usize].x > tolerance {
                 break;
             }
-            consider(j);
+            consider(h);
         }
-        for &j in &order[k + 1..] {
-            if points[j as usize].x - p.x > tolerance {
+        for h in k + 1..g {
+            if points[lead[h] as usize].x - p.x > tolerance {
                 break;
             }
-            consider(j);
+            consider(h);
         }
-        rep[i] = best;
+        rep[k] = best as u32;
     }
-    rep
+    (0..n)
+        .map(|i| lead[rep[group_of[i] as usize] as usize])
+        .collect()
 }
 
 #[cfg(test)]
@@ -67,8 +90,10 @@ mod tests {
             DVec3::new(5e-3, 0.0, 0.0),
             DVec3::new(5e-3, 0.0, 0.5e-3),
             DVec3::new(5e-3, 2e-3, 0.0),
+            DVec3::new(0.9999e-3, 0.0, 0.0), // exact duplicate of 0
+            DVec3::new(5e-3, 1.2e-3, 0.0),   // within tolerance of 4 only
         ];
         let w = weld(&pts, 1e-3);
-        assert_eq!(w, vec![0, 0, 2, 2, 4]);
+        assert_eq!(w, vec![0, 0, 2, 2, 4, 0, 4]);
     }
 }
