@@ -42,7 +42,7 @@ const S4: f64 = 2.755_731_370_707_006_8e-6;
 const S5: f64 = -2.505_076_025_340_686_3e-8;
 const S6: f64 = 1.589_690_995_211_55e-10;
 /// fdlibm k_cos.c: cos r ≈ 1 − r²/2 + r⁴(C1 + r²(C2 + … )) on |r| ≤ π/4, error < 2⁻⁵⁸.
-const C1: f64 = 4.166_666_666_666_660_2e-2;
+const C1: f64 = 4.166_666_666_666_66e-2;
 const C2: f64 = -1.388_888_888_887_411e-3;
 const C3: f64 = 2.480_158_728_947_673e-5;
 const C4: f64 = -2.755_731_435_139_066_3e-7;
@@ -76,11 +76,37 @@ pub fn sincos_poly(x: f64) -> (f64, f64) {
 /// [`LANES`] f64 lanes. On x86_64: two SSE2 registers (SSE2 is the baseline of the target, so
 /// no detection is needed; inside the AVX2 build LLVM may fuse them into one 256-bit op). The
 /// selects are bit masks, so no lane branches. Elsewhere: plain arrays.
+/// Operations of a group of [`LANES`] f64 lanes (IEEE per lane, no fused operations).
+trait Lane:
+    Copy
+    + std::ops::Add<Output = Self>
+    + std::ops::Sub<Output = Self>
+    + std::ops::Mul<Output = Self>
+    + std::ops::Div<Output = Self>
+{
+    type M: Mask;
+    fn splat(x: f64) -> Self;
+    fn load(s: &[f64], j: usize) -> Self;
+    fn to_array(self) -> [f64; LANES];
+    fn abs(self) -> Self;
+    fn neg(self) -> Self;
+    fn eq(self, o: Self) -> Self::M;
+    fn lt(self, o: Self) -> Self::M;
+    fn ge(self, o: Self) -> Self::M;
+    fn gt(self, o: Self) -> Self::M;
+    /// m ? a : b per lane.
+    fn select(m: Self::M, a: Self, b: Self) -> Self;
+}
+
+trait Mask: Copy {
+    fn or(self, o: Self) -> Self;
+}
+
 #[cfg(target_arch = "x86_64")]
 mod lanes {
     // SSE2 intrinsics are safe to call on x86_64 in recent Rust; older compilers need `unsafe`.
     #![allow(unused_unsafe)]
-    use super::LANES;
+    use super::{Lane, LANES};
     use std::arch::x86_64::*;
 
     #[derive(Clone, Copy)]
@@ -95,21 +121,22 @@ mod lanes {
         };
     }
 
-    impl V {
+    impl super::Lane for V {
+        type M = M;
         #[inline(always)]
-        pub fn splat(x: f64) -> V {
+        fn splat(x: f64) -> V {
             // SAFETY: SSE2 baseline.
             let r = unsafe { _mm_set1_pd(x) };
             V(r, r)
         }
         #[inline(always)]
-        pub fn load(s: &[f64], j: usize) -> V {
+        fn load(s: &[f64], j: usize) -> V {
             let s = &s[j..j + LANES];
             // SAFETY: s has 4 elements; unaligned loads.
             unsafe { V(_mm_loadu_pd(s.as_ptr()), _mm_loadu_pd(s.as_ptr().add(2))) }
         }
         #[inline(always)]
-        pub fn to_array(self) -> [f64; LANES] {
+        fn to_array(self) -> [f64; LANES] {
             let mut out = [0.0; LANES];
             // SAFETY: out has 4 elements.
             unsafe {
@@ -119,40 +146,40 @@ mod lanes {
             out
         }
         #[inline(always)]
-        pub fn abs(self) -> V {
+        fn abs(self) -> V {
             let m = V::splat(-0.0);
             let (a, b) = each!(_mm_andnot_pd, m, self);
             V(a, b)
         }
         #[inline(always)]
-        pub fn neg(self) -> V {
+        fn neg(self) -> V {
             let m = V::splat(-0.0);
             let (a, b) = each!(_mm_xor_pd, self, m);
             V(a, b)
         }
         #[inline(always)]
-        pub fn eq(self, o: V) -> M {
+        fn eq(self, o: V) -> M {
             let (a, b) = each!(_mm_cmpeq_pd, self, o);
             M(a, b)
         }
         #[inline(always)]
-        pub fn lt(self, o: V) -> M {
+        fn lt(self, o: V) -> M {
             let (a, b) = each!(_mm_cmplt_pd, self, o);
             M(a, b)
         }
         #[inline(always)]
-        pub fn ge(self, o: V) -> M {
+        fn ge(self, o: V) -> M {
             let (a, b) = each!(_mm_cmpge_pd, self, o);
             M(a, b)
         }
         #[inline(always)]
-        pub fn gt(self, o: V) -> M {
+        fn gt(self, o: V) -> M {
             let (a, b) = each!(_mm_cmpgt_pd, self, o);
             M(a, b)
         }
         /// m ? a : b per lane.
         #[inline(always)]
-        pub fn select(m: M, a: V, b: V) -> V {
+        fn select(m: M, a: V, b: V) -> V {
             let (x0, x1) = each!(_mm_and_pd, m, a);
             let (y0, y1) = each!(_mm_andnot_pd, m, b);
             let (r0, r1) = each!(_mm_or_pd, V(x0, x1), V(y0, y1));
@@ -160,9 +187,9 @@ mod lanes {
         }
     }
 
-    impl M {
+    impl super::Mask for M {
         #[inline(always)]
-        pub fn or(self, o: M) -> M {
+        fn or(self, o: M) -> M {
             let (a, b) = each!(_mm_or_pd, self, o);
             M(a, b)
         }
@@ -184,54 +211,139 @@ mod lanes {
     binop!(Sub, sub, _mm_sub_pd);
     binop!(Mul, mul, _mm_mul_pd);
     binop!(Div, div, _mm_div_pd);
+
+    /// Four lanes in one AVX register: the same per-lane operations as [`V`] (so the same bits),
+    /// used only inside `#[target_feature(enable = "avx2")]` code, where these always-inlined
+    /// wrappers let the intrinsics inline.
+    #[derive(Clone, Copy)]
+    pub struct W(__m256d);
+    #[derive(Clone, Copy)]
+    pub struct WM(__m256d);
+
+    impl Lane for W {
+        type M = WM;
+        #[inline(always)]
+        fn splat(x: f64) -> W {
+            // SAFETY (all W methods): only reached from AVX2-enabled code (`field_avx2`).
+            unsafe { W(_mm256_set1_pd(x)) }
+        }
+        #[inline(always)]
+        fn load(s: &[f64], j: usize) -> W {
+            let s = &s[j..j + LANES];
+            unsafe { W(_mm256_loadu_pd(s.as_ptr())) }
+        }
+        #[inline(always)]
+        fn to_array(self) -> [f64; LANES] {
+            let mut out = [0.0; LANES];
+            unsafe { _mm256_storeu_pd(out.as_mut_ptr(), self.0) };
+            out
+        }
+        #[inline(always)]
+        fn abs(self) -> W {
+            unsafe { W(_mm256_andnot_pd(_mm256_set1_pd(-0.0), self.0)) }
+        }
+        #[inline(always)]
+        fn neg(self) -> W {
+            unsafe { W(_mm256_xor_pd(self.0, _mm256_set1_pd(-0.0))) }
+        }
+        #[inline(always)]
+        fn eq(self, o: W) -> WM {
+            unsafe { WM(_mm256_cmp_pd::<_CMP_EQ_OQ>(self.0, o.0)) }
+        }
+        #[inline(always)]
+        fn lt(self, o: W) -> WM {
+            unsafe { WM(_mm256_cmp_pd::<_CMP_LT_OS>(self.0, o.0)) }
+        }
+        #[inline(always)]
+        fn ge(self, o: W) -> WM {
+            unsafe { WM(_mm256_cmp_pd::<_CMP_GE_OS>(self.0, o.0)) }
+        }
+        #[inline(always)]
+        fn gt(self, o: W) -> WM {
+            unsafe { WM(_mm256_cmp_pd::<_CMP_GT_OS>(self.0, o.0)) }
+        }
+        #[inline(always)]
+        fn select(m: WM, a: W, b: W) -> W {
+            unsafe {
+                W(_mm256_or_pd(
+                    _mm256_and_pd(m.0, a.0),
+                    _mm256_andnot_pd(m.0, b.0),
+                ))
+            }
+        }
+    }
+
+    impl super::Mask for WM {
+        #[inline(always)]
+        fn or(self, o: WM) -> WM {
+            unsafe { WM(_mm256_or_pd(self.0, o.0)) }
+        }
+    }
+
+    macro_rules! wop {
+        ($tr:ident, $f:ident, $op:ident) => {
+            impl std::ops::$tr for W {
+                type Output = W;
+                #[inline(always)]
+                fn $f(self, o: W) -> W {
+                    unsafe { W($op(self.0, o.0)) }
+                }
+            }
+        };
+    }
+    wop!(Add, add, _mm256_add_pd);
+    wop!(Sub, sub, _mm256_sub_pd);
+    wop!(Mul, mul, _mm256_mul_pd);
+    wop!(Div, div, _mm256_div_pd);
 }
 
 #[cfg(not(target_arch = "x86_64"))]
 mod lanes {
-    use super::LANES;
+    use super::{Lane, LANES};
 
     #[derive(Debug, Clone, Copy)]
     pub struct V(pub [f64; LANES]);
     #[derive(Debug, Clone, Copy)]
     pub struct M([bool; LANES]);
 
-    impl V {
-        pub fn splat(x: f64) -> V {
+    impl super::Lane for V {
+        type M = M;
+        fn splat(x: f64) -> V {
             V([x; LANES])
         }
-        pub fn load(s: &[f64], j: usize) -> V {
+        fn load(s: &[f64], j: usize) -> V {
             V(std::array::from_fn(|l| s[j + l]))
         }
-        pub fn to_array(self) -> [f64; LANES] {
+        fn to_array(self) -> [f64; LANES] {
             self.0
         }
-        pub fn abs(self) -> V {
+        fn abs(self) -> V {
             V(self.0.map(f64::abs))
         }
-        pub fn neg(self) -> V {
+        fn neg(self) -> V {
             V(self.0.map(|x| -x))
         }
-        pub fn eq(self, o: V) -> M {
+        fn eq(self, o: V) -> M {
             M(std::array::from_fn(|l| self.0[l] == o.0[l]))
         }
-        pub fn lt(self, o: V) -> M {
+        fn lt(self, o: V) -> M {
             M(std::array::from_fn(|l| self.0[l] < o.0[l]))
         }
-        pub fn ge(self, o: V) -> M {
+        fn ge(self, o: V) -> M {
             M(std::array::from_fn(|l| self.0[l] >= o.0[l]))
         }
-        pub fn gt(self, o: V) -> M {
+        fn gt(self, o: V) -> M {
             M(std::array::from_fn(|l| self.0[l] > o.0[l]))
         }
-        pub fn select(m: M, a: V, b: V) -> V {
+        fn select(m: M, a: V, b: V) -> V {
             V(std::array::from_fn(
                 |l| if m.0[l] { a.0[l] } else { b.0[l] },
             ))
         }
     }
 
-    impl M {
-        pub fn or(self, o: M) -> M {
+    impl super::Mask for M {
+        fn or(self, o: M) -> M {
             M(std::array::from_fn(|l| self.0[l] || o.0[l]))
         }
     }
@@ -253,10 +365,12 @@ mod lanes {
 }
 
 use lanes::V;
+#[cfg(target_arch = "x86_64")]
+use lanes::W;
 
 /// [`sincos_poly`] on [`LANES`] arguments: the identical operation sequence per lane.
 #[inline(always)]
-fn sincos_v(x: V) -> (V, V) {
+fn sincos_v<V: Lane>(x: V) -> (V, V) {
     let c = V::splat;
     let n = (x * c(TWO_OVER_PI) + c(ROUND_MAGIC)) - c(ROUND_MAGIC);
     let r = ((x - n * c(PIO2_1)) - n * c(PIO2_2)) - n * c(PIO2_3);
@@ -382,17 +496,17 @@ impl EdgeBatch {
                 return unsafe { self.field_avx2(xi, one_minus_cos, gradient_weight) };
             }
         }
-        self.field_generic(xi, one_minus_cos, gradient_weight)
+        self.field_generic::<V>(xi, one_minus_cos, gradient_weight)
     }
 
     #[cfg(target_arch = "x86_64")]
     #[target_feature(enable = "avx2")]
     unsafe fn field_avx2(&self, xi: [f64; 2], omc: f64, gw: f64) -> Complex {
-        self.field_generic(xi, omc, gw)
+        self.field_generic::<W>(xi, omc, gw)
     }
 
     #[inline(always)]
-    fn field_generic(&self, xi: [f64; 2], omc: f64, gw: f64) -> Complex {
+    fn field_generic<V: Lane>(&self, xi: [f64; 2], omc: f64, gw: f64) -> Complex {
         if !self.in_poly_range() {
             return self.field_libm(xi, omc, gw);
         }
@@ -548,7 +662,7 @@ fn edge_term(
 /// [`edge_term`] on [`LANES`] edges at once (same operations per lane; `e` holds kex, key,
 /// klnx, klny, mx, my, kmx, kmy, kdepth, gx, gy, amp_a, amp_b, ke2).
 #[inline(always)]
-fn edge_term_v(xi: [f64; 2], omc: f64, gw: f64, inv_k: f64, e: [V; 14]) -> (V, V) {
+fn edge_term_v<V: Lane>(xi: [f64; 2], omc: f64, gw: f64, inv_k: f64, e: [V; 14]) -> (V, V) {
     let c = V::splat;
     let [kex, key, klnx, klny, mx, my, kmx, kmy, kdepth, gx, gy, amp_a, amp_b, ke2] = e;
     let (xex, xey) = (c(xi[0]) - c(omc) * gx, c(xi[1]) - c(omc) * gy);
@@ -662,7 +776,7 @@ mod tests {
                 let libm = batch.field_libm([xi.x, xi.y], omc, gw);
                 assert!((libm - got).abs() <= 1e-13 * scale, "i={i}: libm {libm:?}");
                 // The generic (SSE2) build and the dispatched one agree bitwise.
-                let generic = batch.field_generic([xi.x, xi.y], omc, gw);
+                let generic = batch.field_generic::<V>([xi.x, xi.y], omc, gw);
                 assert_eq!(generic.re.to_bits(), got.re.to_bits());
                 assert_eq!(generic.im.to_bits(), got.im.to_bits());
             }
