@@ -340,7 +340,15 @@ impl Aperture {
                 });
             }
         }
-        uses.sort_unstable_by_key(|u| (u.key, u.triangle, u.local));
+        // Sort packed (key, use index) integers; the use index is 3·triangle + local, so the order
+        // is (key, triangle, local).
+        let mut packed: Vec<u128> = uses
+            .iter()
+            .enumerate()
+            .map(|(n, u)| (u.key.0 as u128) << 96 | (u.key.1 as u128) << 64 | n as u128)
+            .collect();
+        packed.sort_unstable();
+        let uses: Vec<EdgeUse> = packed.iter().map(|&p| uses[p as u32 as usize]).collect();
         let gradients: Vec<DVec2> = front.iter().map(|(t, _, _)| depth_gradient(t)).collect();
         let mut boundary: Vec<(usize, usize)> = Vec::new();
         let mut folds: Vec<(usize, usize)> = Vec::new();

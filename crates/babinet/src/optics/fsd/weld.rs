@@ -15,25 +15,25 @@ use glam::DVec3;
 pub fn weld(points: &[DVec3], tolerance: f64) -> Vec<u32> {
     assert!(tolerance > 0.0 && tolerance.is_finite());
     let n = points.len();
-    let key = |i: u32| {
-        let p = points[i as usize];
-        (p.x, p.y, p.z)
+    // Sort on integer keys (f64 bits mapped to their total order, as f64::total_cmp), no
+    // indirection in the comparisons.
+    let total = |x: f64| {
+        let b = x.to_bits() as i64;
+        b ^ ((((b >> 63) as u64) >> 1) as i64)
     };
-    let mut order: Vec<u32> = (0..n as u32).collect();
-    order.sort_unstable_by(|&a, &b| {
-        let (pa, pb) = (key(a), key(b));
-        pa.0.total_cmp(&pb.0)
-            .then(pa.1.total_cmp(&pb.1))
-            .then(pa.2.total_cmp(&pb.2))
-            .then(a.cmp(&b))
-    });
-    // Exact duplicates (shared mesh vertices: most of them) are adjacent; each group is led by
+    let mut order: Vec<([i64; 3], u32)> = points
+        .iter()
+        .enumerate()
+        .map(|(i, p)| ([total(p.x), total(p.y), total(p.z)], i as u32))
+        .collect();
+    order.sort_unstable();
+    // Bitwise duplicates (shared mesh vertices: most of them) are adjacent; each group is led by
     // its lowest index. Only the groups take part in the tolerance sweep, so a column of
     // vertices with one x costs O(unique²), not O(copies²).
     let mut lead: Vec<u32> = Vec::with_capacity(n); // per group, in x order
     let mut group_of = vec![0u32; n];
-    for (k, &i) in order.iter().enumerate() {
-        if k == 0 || points[i as usize] != points[order[k - 1] as usize] {
+    for (k, &(key, i)) in order.iter().enumerate() {
+        if k == 0 || key != order[k - 1].0 {
             lead.push(i);
         }
         group_of[i as usize] = (lead.len() - 1) as u32;
