@@ -7,7 +7,7 @@ independent of the reference) and a 1024-spp reference, and reports the relative
 ‖I_n − I_ref‖₂ / ‖I_ref‖₂ over the pattern (the direct-term strip through the slits is
 excluded: it is ray optics) and the spp where it first falls below 5 %.
 
-Cost: wall-clock seconds per spp of the double slit with FSD on and off (`-D fsd=false`), and
+Cost: render seconds per spp (as the CLI reports them: scene loading excluded) of the double slit with FSD on and off (`-D fsd=false`), and
 of the same box with ≈ 200 k-triangle walls (fig8-double-slit-dense.xml: many triangles, few
 diffracting edges: the early exit). Both runs of a pair alternate on the same machine.
 
@@ -17,10 +17,10 @@ Prints a Markdown table; docs/performance.md records a run.
 """
 import argparse
 import os
+import re
 import subprocess
 import sys
 import tempfile
-import time
 
 import numpy as np
 
@@ -31,11 +31,13 @@ CLI = os.path.join(ROOT, "target", "release", "babinet")
 def render(scene, spp, seed, res, threads, extra=()):
     with tempfile.TemporaryDirectory() as out:
         cmd = [CLI, "render", os.path.join(ROOT, scene), "-o", out, "--spp", str(spp),
-               "--seed", str(seed), "--threads", str(threads), "--formats", "npy", "--quiet",
+               "--seed", str(seed), "--threads", str(threads), "--formats", "npy",
                "-D", f"res={res}", *extra]
-        t0 = time.perf_counter()
-        subprocess.run(cmd, check=True)
-        seconds = time.perf_counter() - t0
+        # The CLI reports the render time without loading and BVH/index builds:
+        # "<stem>: N samples in X s on T threads".
+        run = subprocess.run(cmd, check=True, capture_output=True, text=True)
+        m = re.search(r"samples in ([0-9.]+) s", run.stderr + run.stdout)
+        seconds = float(m.group(1))
         npy = [f for f in os.listdir(out) if f.endswith(".npy")][0]
         return np.load(os.path.join(out, npy)), seconds
 

@@ -162,6 +162,7 @@ fn wall_scene(wall_reflectance: f64, extra_panel: bool) -> (SceneDescription, us
         max_depth: -1,
         rr_depth: 5,
         hide_emitters: false,
+        ..IntegratorDesc::default()
     });
     (b.build(), wall)
 }

@@ -810,7 +810,7 @@ impl BidirIntegrator {
         let Some(es) = emitter.sample_direct(z.p, sp.lambda, sp.measure, u_pos) else {
             return 0.0;
         };
-        if !(es.value > 0.0) {
+        if es.value.is_nan() || es.value <= 0.0 {
             return 0.0;
         }
         // Kernel at z for light arriving along −es.wi, toward the camera side: (material, FSD).
@@ -873,7 +873,7 @@ impl BidirIntegrator {
         } else {
             f64::INFINITY
         };
-        if !(dist > 0.0) || scene.occluded(origin, es.wi, dist) {
+        if dist.is_nan() || dist <= 0.0 || scene.occluded(origin, es.wi, dist) {
             return 0.0;
         }
 

@@ -152,7 +152,7 @@ impl PerspectiveCamera {
     /// BDPT's MIS compares it with light-tracing densities per light path.
     pub fn direction_pdf(&self, dir: DVec3) -> f64 {
         let local = self.to_world.inverse.transform_vector3(dir);
-        if !(local.z > 0.0) {
+        if local.z.is_nan() || local.z <= 0.0 {
             return 0.0;
         }
         let s = DVec2::new(local.x / local.z, local.y / local.z);
