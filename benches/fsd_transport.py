@@ -5,7 +5,9 @@ Convergence (FSD paper Fig. 5's claim: fringes appear at few spp): renders the F
 slit (scenes/fsd/fig8-double-slit.xml) at a reduced film with BDPT at 1 … 256 spp (seeds
 independent of the reference) and a 1024-spp reference, and reports the relative RMSE
 ‖I_n − I_ref‖₂ / ‖I_ref‖₂ over the pattern (the direct-term strip through the slits is
-excluded: it is ray optics) and the spp where it first falls below 5 %.
+excluded: it is ray optics; so is the dark rest of the wall) and the spp where it first falls
+below 5 %. The reference's own noise bounds what can be seen: at n spp the RMSE tends to
+√(1 + n/1024) times the image's own noise.
 
 Cost: render seconds per spp (as the CLI reports them: scene loading excluded) of the double slit with FSD on and off (`-D fsd=false`), and
 of the same box with ≈ 200 k-triangle walls (fig8-double-slit-dense.xml: many triangles, few
@@ -55,9 +57,13 @@ def main():
     ref, ref_s = render(scene, args.ref_spp, 1_000_003, args.res, args.threads)
     # Exclude the central columns: the direct term (rays through the slits) and the beam's
     # central lobe are ray optics, not the FSD pattern.
+    # The pattern: pixels where the reference exceeds 1 % of its largest off-centre value (the
+    # dark rest of the wall only holds faint indirect light).
     cols = np.arange(args.res)
-    mask = np.abs(cols - (args.res - 1) / 2) > args.res / 32
-    r = ref[:, mask]
+    off_centre = np.broadcast_to(np.abs(cols - (args.res - 1) / 2) > args.res / 32, ref.shape)
+    mask = off_centre & (ref > 0.01 * ref[off_centre].max())
+    r = ref[mask]
+    print(f"pattern: {mask.sum()} of {mask.size} pixels")
     print(f"reference: {args.ref_spp} spp at {args.res}x{args.res} in {ref_s:.1f} s")
     print()
     print("| spp | relative RMSE vs reference | seconds |")
@@ -66,7 +72,7 @@ def main():
     spp = 1
     while spp <= min(256, args.ref_spp // 4):
         img, s = render(scene, spp, 7 + spp, args.res, args.threads)
-        rmse = np.sqrt(np.mean((img[:, mask] - r) ** 2)) / np.sqrt(np.mean(r ** 2))
+        rmse = np.sqrt(np.mean((img[mask] - r) ** 2)) / np.sqrt(np.mean(r ** 2))
         print(f"| {spp} | {rmse:.4f} | {s:.2f} |")
         if reached is None and rmse < 0.05:
             reached = spp

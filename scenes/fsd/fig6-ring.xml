@@ -26,14 +26,14 @@
         </sampler>
     </sensor>
 
-    <!-- Spot 0.5° cone, hard-edged (beam_width = cutoff): the aperture is lit
+    <!-- Spot 0.1° cone, hard-edged (beam_width = cutoff): the aperture is lit
          uniformly. The paper's cone is much wider and converges slowly (FSD §6). -->
     <emitter type="spot">
         <transform name="to_world">
             <lookat origin="-0.0054945, -0.00475996429, 0" target="0.00275, 0, 0" up="0, 1, 0"/>
         </transform>
-        <float name="cutoff_angle" value="0.5"/>
-        <float name="beam_width" value="0.5"/>
+        <float name="cutoff_angle" value="0.1"/>
+        <float name="beam_width" value="0.1"/>
         <spectrum name="intensity" type="uniform"><float name="value" value="1"/></spectrum>
     </emitter>
 

@@ -25,7 +25,7 @@ H = L / 2
 SCREEN_X = L / 4  # 5000 λ in front of the right wall
 GAP = 5 * LAMBDA  # screen border to the walls (no coincident edges)
 LIGHT_OFFSET = 10 * LAMBDA  # how far the lights sit off the left wall
-SPOT_CUTOFF_DEG = 0.5
+SPOT_CUTOFF_DEG = 0.1  # footprint ≈ 26 λ ≈ σ at the screen: every light path meets the aperture with a strong beam weight
 FIG6_INCIDENCE_DEG = 30.0
 
 # Fig. 1a
