@@ -1,0 +1,74 @@
+//! Profiling harness: the cost of `Scene::fsd_lobe` at the hits a scene's light actually makes.
+//!
+//! Loads a scene (default: the Fig. 8 double slit) and builds the FSD lobe at `n` points drawn
+//! uniformly over a disc of radius `r` on the plane x = `x0` (default: the 0.1° spot's
+//! footprint on the screen, 14 µm around the slits), for light along +x at λ = 550 nm; prints
+//! the mean time per hit and the mean number of evaluation edges. The criterion benchmarks
+//! (benches/fsd.rs) hold the targets; this is for perf sessions:
+//!
+//! ```text
+//! cargo run --release -p babinet --example fsd_scene_hits [SCENE.xml] [N]
+//! perf record --call-graph dwarf target/release/examples/fsd_scene_hits
+//! ```
+
+use babinet::optics::fsd::{ApertureParams, ScreenFrame};
+use babinet::scene::{mitsuba, FsdRegionScratch, Scene};
+use glam::DVec3;
+use std::time::Instant;
+
+/// The Fig. 8 screen plane and the spot footprint on it (scenes/fsd/make_scenes.py).
+const SCREEN_X: f64 = 0.00275;
+const FOOTPRINT_RADIUS: f64 = 14e-6;
+const WAVELENGTH: f64 = 550e-9;
+
+fn main() {
+    let mut args = std::env::args().skip(1);
+    let path = args
+        .next()
+        .unwrap_or_else(|| "scenes/fsd/fig8-double-slit.xml".into());
+    let n: usize = args.next().map_or(20_000, |s| s.parse().expect("N"));
+    let scene = match mitsuba::load_scene(path.as_ref(), &[]).and_then(Scene::new) {
+        Ok(s) => s,
+        Err(e) => {
+            eprintln!("{e}");
+            std::process::exit(1);
+        }
+    };
+    let params = ApertureParams::new(WAVELENGTH);
+    let radius = 3.0 * params.beam_sigma;
+    let mut scratch = FsdRegionScratch::new();
+    // A fixed LCG: the same points every run.
+    let mut state = 12_345u64;
+    let mut uniform = || {
+        state = state
+            .wrapping_mul(6_364_136_223_846_793_005)
+            .wrapping_add(1_442_695_040_888_963_407);
+        (state >> 11) as f64 / (1u64 << 53) as f64
+    };
+    let points: Vec<DVec3> = (0..n)
+        .map(|_| {
+            let (r, a) = (
+                FOOTPRINT_RADIUS * uniform().sqrt(),
+                std::f64::consts::TAU * uniform(),
+            );
+            DVec3::new(SCREEN_X, r * a.cos(), r * a.sin())
+        })
+        .collect();
+    let frame = |p: DVec3| ScreenFrame::new(p, DVec3::X, DVec3::Y);
+    // Warm up: the sampling tables and the diffracting-edge index are built on first use.
+    let _ = scene.fsd_lobe(frame(points[0]), params, radius, &mut scratch);
+    let start = Instant::now();
+    let (mut built, mut edges) = (0usize, 0usize);
+    for &p in &points {
+        if let Some(lobe) = scene.fsd_lobe(frame(p), params, radius, &mut scratch) {
+            built += 1;
+            edges += lobe.aperture().edges.len();
+        }
+    }
+    let per_hit = start.elapsed().as_secs_f64() / n as f64;
+    println!(
+        "fsd_lobe: {:.2} µs per hit over {n} hits, {built} built, {:.1} evaluation edges on average",
+        per_hit * 1e6,
+        edges as f64 / built.max(1) as f64
+    );
+}
