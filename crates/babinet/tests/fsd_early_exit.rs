@@ -5,7 +5,8 @@
 //! grazing directions, over sheets with holes (borders), folded sheets (creases of any angle),
 //! faceted cylinders (gentle creases), closed tessellated boxes (one-sided creases), rotated
 //! walls (f32-noisy near-flat edges), in-plane jittered flat walls (edge-on thresholds at grazing
-//! incidence) and two sheets sharing a border (coincident edges of different shapes).
+//! incidence), two sheets sharing a border and an open box of separate 2-triangle walls (seams
+//! between meshes, `scene::border_partners`).
 
 use babinet::geometry::TriangleMesh;
 use babinet::optics::bsdf::Bsdf;
@@ -130,7 +131,7 @@ fn scene_of(meshes: Vec<TriangleMesh>) -> Scene {
     Scene::new(b.build()).unwrap()
 }
 
-const KINDS: usize = 7;
+const KINDS: usize = 8;
 
 /// Scene `kind` with random parameters.
 fn random_scene(kind: usize, rng: &mut Rng) -> Scene {
@@ -224,6 +225,74 @@ fn random_scene(kind: usize, rng: &mut Rng) -> Scene {
                 },
                 |_, _| true,
             )]
+        }
+        // An open box of separate 2-triangle walls (a Cornell box of `rectangle`s): seams
+        // between meshes, with triangles far larger than the search region, sometimes with a
+        // screen standing on a split floor (a T-junction).
+        6 => {
+            let s = rng.range(4.0, 12.0);
+            let quad = |c: [DVec3; 4]| TriangleMesh {
+                positions: c.iter().map(|p| (rot * p).as_vec3()).collect(),
+                indices: vec![[0, 1, 2], [0, 2, 3]],
+                ..Default::default()
+            };
+            let v = |x: f64, y: f64, z: f64| DVec3::new(x, y, z) * s;
+            // Half the time the floor is split at x = c with a screen standing on the split:
+            // a T-junction of three meshes' borders.
+            let c = if rng.f() < 0.5 { 0.25 } else { 2.0 };
+            let floor = if c < 1.0 {
+                vec![
+                    quad([
+                        v(-1., -1., -1.),
+                        v(c, -1., -1.),
+                        v(c, -1., 1.),
+                        v(-1., -1., 1.),
+                    ]),
+                    quad([
+                        v(c, -1., -1.),
+                        v(1., -1., -1.),
+                        v(1., -1., 1.),
+                        v(c, -1., 1.),
+                    ]),
+                    quad([v(c, -1., -1.), v(c, 1., -1.), v(c, 1., 1.), v(c, -1., 1.)]),
+                ]
+            } else {
+                vec![quad([
+                    v(-1., -1., -1.),
+                    v(1., -1., -1.),
+                    v(1., -1., 1.),
+                    v(-1., -1., 1.),
+                ])]
+            };
+            floor
+                .into_iter()
+                .chain([
+                    quad([
+                        v(-1., 1., -1.),
+                        v(-1., 1., 1.),
+                        v(1., 1., 1.),
+                        v(1., 1., -1.),
+                    ]),
+                    quad([
+                        v(-1., -1., -1.),
+                        v(-1., 1., -1.),
+                        v(1., 1., -1.),
+                        v(1., -1., -1.),
+                    ]),
+                    quad([
+                        v(-1., -1., -1.),
+                        v(-1., -1., 1.),
+                        v(-1., 1., 1.),
+                        v(-1., 1., -1.),
+                    ]),
+                    quad([
+                        v(1., -1., -1.),
+                        v(1., 1., -1.),
+                        v(1., 1., 1.),
+                        v(1., -1., 1.),
+                    ]),
+                ])
+                .collect()
         }
         // A box and a holed sheet together.
         _ => vec![
@@ -352,7 +421,7 @@ fn box_crease_facing_the_beam_exits_silhouette_does_not() {
 }
 
 #[test]
-fn shared_border_of_two_sheets_is_kept() {
+fn seam_between_two_sheets_is_a_flat_edge_not_a_border() {
     let params = ApertureParams::new(LAMBDA);
     let r = params.search_radius();
     let lattice = |i: u32, j: u32| DVec3::new(i as f64 - 8.0, j as f64 - 8.0, 0.0);
@@ -361,11 +430,118 @@ fn shared_border_of_two_sheets_is_kept() {
         sheet(8, 16, |i, j| lattice(i + 8, j), |_, _| true),
     ]);
     let stats = scene.diffracting_edges().stats();
-    // Each sheet keeps its 4 borders (8 + 16 + 8 + 16 edges), including the shared one.
-    assert_eq!(stats.always_edges, 2 * 48, "{stats:?}");
+    // Each sheet has 4 borders (8 + 16 + 8 + 16 edges); the 16 they share are one seam, indexed
+    // once as flat edges between the two meshes.
+    assert_eq!(scene.border_partners().len(), 2 * 16);
+    assert_eq!(stats.always_edges, 2 * 48 - 2 * 16, "{stats:?}");
     let at = |x: f64| ScreenFrame::new(DVec3::new(x, 0.5, 0.0), DVec3::NEG_Z, DVec3::Y);
-    assert!(scene.fsd_edges_within_reach(&at(0.5), &params, r));
+    // 7.5σ from every true border: the seam alone is near, and it does not diffract.
+    assert!(!scene.fsd_edges_within_reach(&at(0.5), &params, r));
     let mut scratch = FsdRegionScratch::new();
-    // The full construction welds the coincident border across the shapes: no edge there.
-    assert!(scene.fsd_lobe(at(0.5), params, r, &mut scratch).is_none());
+    assert!(scene
+        .fsd_lobe_with(at(0.5), params, r, &mut scratch, FsdEarlyExit::Off)
+        .is_none());
+    // Grazing the plane, the seam is a silhouette of edge-on triangles: the index defers.
+    let grazing = ScreenFrame::new(DVec3::new(0.5, 0.5, 0.0), DVec3::X, DVec3::Z);
+    assert!(scene.fsd_edges_within_reach(&grazing, &params, r));
+}
+
+/// Two 2-triangle walls of a box (separate meshes) meeting at a right-angle corner, like the
+/// `rectangle`s of a Cornell box: a hit on one wall 4σ from the corner (beyond the 3σ search
+/// radius, so the other wall is not in the region, but within the 5.26σ reach on the screen).
+#[test]
+fn box_corner_of_separate_walls_is_not_an_edge() {
+    let params = ApertureParams::new(LAMBDA);
+    let r = params.search_radius();
+    let quad = |c: [DVec3; 4]| TriangleMesh {
+        positions: c.iter().map(|p| p.as_vec3()).collect(),
+        indices: vec![[0, 1, 2], [0, 2, 3]],
+        ..Default::default()
+    };
+    let h = 40.0;
+    // Floor y = 0 (x, z ∈ [0, 2h]) and wall x = 0 (y, z ∈ [0, 2h]), sharing the line x = y = 0.
+    let floor = quad([
+        DVec3::new(0.0, 0.0, 0.0),
+        DVec3::new(0.0, 0.0, 2.0 * h),
+        DVec3::new(2.0 * h, 0.0, 2.0 * h),
+        DVec3::new(2.0 * h, 0.0, 0.0),
+    ]);
+    let wall = quad([
+        DVec3::new(0.0, 0.0, 0.0),
+        DVec3::new(0.0, 2.0 * h, 0.0),
+        DVec3::new(0.0, 2.0 * h, 2.0 * h),
+        DVec3::new(0.0, 0.0, 2.0 * h),
+    ]);
+    let scene = scene_of(vec![floor, wall]);
+    let mut scratch = FsdRegionScratch::new();
+    let p = DVec3::new(4.0, 0.0, h);
+    // Light from inside the box toward the corner: both walls face it, the corner is concave.
+    let inward = ScreenFrame::new(p, DVec3::new(-1.0, -1.0, 0.2).normalize(), DVec3::Z);
+    for mode in [
+        FsdEarlyExit::Off,
+        FsdEarlyExit::Adjacency,
+        FsdEarlyExit::EdgeIndex,
+    ] {
+        assert!(
+            scene
+                .fsd_lobe_with(inward, params, r, &mut scratch, mode)
+                .is_none(),
+            "{mode:?}"
+        );
+    }
+    // Light grazing the wall x = 0 (edge-on): the floor's border is a real silhouette.
+    let grazing = ScreenFrame::new(p, DVec3::new(0.0, -1.0, 0.3).normalize(), DVec3::X);
+    assert!(scene.fsd_lobe(grazing, params, r, &mut scratch).is_some());
+}
+
+/// A screen standing on a floor split along its foot (three meshes' borders on one line, as in
+/// the Fig. 8 scenes): the foot is no edge — light on the floor next to it, or on the screen
+/// just above it, sees a concave corner. On an unsplit floor the foot lies inside a floor
+/// triangle, where Alg. 1 cannot see it is covered: it diffracts (the limitation the split
+/// removes; docs/scenes.md).
+#[test]
+fn screen_foot_on_a_split_floor_is_not_an_edge() {
+    let params = ApertureParams::new(LAMBDA);
+    let r = params.search_radius();
+    let quad = |c: [DVec3; 4]| TriangleMesh {
+        positions: c.iter().map(|p| p.as_vec3()).collect(),
+        indices: vec![[0, 1, 2], [0, 2, 3]],
+        ..Default::default()
+    };
+    let h = 40.0;
+    let v = DVec3::new;
+    let screen = quad([v(0., 0., -h), v(0., h, -h), v(0., h, h), v(0., 0., h)]);
+    let split = vec![
+        quad([v(-h, 0., -h), v(0., 0., -h), v(0., 0., h), v(-h, 0., h)]),
+        quad([v(0., 0., -h), v(h, 0., -h), v(h, 0., h), v(0., 0., h)]),
+        screen.clone(),
+    ];
+    let whole = vec![
+        quad([v(-h, 0., -h), v(h, 0., -h), v(h, 0., h), v(-h, 0., h)]),
+        screen,
+    ];
+    let mut scratch = FsdRegionScratch::new();
+    // On the floor 2σ from the foot (the screen in the search region), and on the screen 4σ
+    // above it (the floor outside the region, the foot within reach), light from the −x side.
+    let hits = [
+        ScreenFrame::new(v(-2.0, 0.0, 1.0), v(1.0, -1.0, 0.1).normalize(), DVec3::Z),
+        ScreenFrame::new(v(0.0, 4.0, 1.0), v(1.0, -0.5, 0.1).normalize(), DVec3::Z),
+    ];
+    let split = scene_of(split);
+    let whole = scene_of(whole);
+    for hit in hits {
+        for mode in [
+            FsdEarlyExit::Off,
+            FsdEarlyExit::Adjacency,
+            FsdEarlyExit::EdgeIndex,
+        ] {
+            assert!(
+                split
+                    .fsd_lobe_with(hit, params, r, &mut scratch, mode)
+                    .is_none(),
+                "{mode:?} {hit:?}"
+            );
+        }
+        assert!(whole.fsd_lobe(hit, params, r, &mut scratch).is_some());
+    }
 }

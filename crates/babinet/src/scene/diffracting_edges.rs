@@ -27,6 +27,7 @@
 //! The index is conservative only: edges shared by different meshes (two sheets with a
 //! coincident border) stay "always" edges here and are resolved by the full construction.
 
+use super::border_partners::BorderPartners;
 use crate::geometry::adjacency::{EdgeAdjacency, NO_EDGE};
 use crate::geometry::TriangleMesh;
 use crate::optics::fsd::{segment_distance_to_origin, ScreenFrame};
@@ -197,11 +198,23 @@ impl DiffractingEdges {
     /// Builds the index over `shapes`: (mesh, its welded adjacency, two-sided = open sheet).
     /// O(E log E) for E edges; allocates the index once.
     pub fn build(shapes: &[(&TriangleMesh, &EdgeAdjacency, bool)]) -> DiffractingEdges {
+        Self::build_with_seams(shapes, &BorderPartners::default())
+    }
+
+    /// [`DiffractingEdges::build`] with the seams between meshes: a border edge that one
+    /// border edge of another mesh of the same sidedness shares is indexed once, as a crease
+    /// (or flat edge) between the two meshes' triangles, not as an "always" edge. FSD Alg. 1
+    /// welds the two (exact positions), and `Scene::fsd_lobe` treats the far side as a region
+    /// cut, so such a seam diffracts only where the two triangles disagree on facing the beam.
+    pub fn build_with_seams(
+        shapes: &[(&TriangleMesh, &EdgeAdjacency, bool)],
+        seams: &BorderPartners,
+    ) -> DiffractingEdges {
         let mut entries = Vec::new();
         let mut edges = Vec::new();
         let (mut flat, mut creases) = (Vec::new(), Vec::new());
         let mut stats = DiffractingEdgeStats::default();
-        for &(mesh, adjacency, two_sided) in shapes {
+        for (shape, &(mesh, adjacency, two_sided)) in shapes.iter().enumerate() {
             // Per triangle once: its box and (normal, margin).
             let tri: Vec<TriangleInfo> = (0..mesh.triangle_count())
                 .map(|t| {
@@ -219,14 +232,33 @@ impl DiffractingEdges {
                         continue;
                     }
                     let tris = adjacency.triangles_of_edge(e);
-                    let (lo, hi) = tris.iter().map(|&t| tri[t as usize].0).fold(
+                    let (mut lo, mut hi) = tris.iter().map(|&t| tri[t as usize].0).fold(
                         (Vec3::splat(f32::INFINITY), Vec3::splat(f32::NEG_INFINITY)),
                         union,
                     );
-                    let pair = match tris {
+                    let mut pair = match tris {
                         &[a, b] => tri[a as usize].1.zip(tri[b as usize].1),
                         _ => None,
                     };
+                    // A seam: the partner mesh's triangle stands in for the missing neighbour.
+                    if let (&[a], Some(p)) = (tris, seams.partner(shape, e)) {
+                        let (other, _, other_two_sided) = shapes[p.shape as usize];
+                        if (p.shape as usize) < shape && other_two_sided == two_sided {
+                            continue; // indexed from the partner's side
+                        }
+                        if other_two_sided == two_sided {
+                            let v = other.vertices(p.triangle as usize);
+                            let corners = v.map(|x| x.as_vec3());
+                            (lo, hi) = union(
+                                (lo, hi),
+                                (
+                                    corners[0].min(corners[1]).min(corners[2]),
+                                    corners[0].max(corners[1]).max(corners[2]),
+                                ),
+                            );
+                            pair = tri[a as usize].1.zip(normal_and_margin(v));
+                        }
+                    }
                     let Some(((n0, m0), (n1, m1))) = pair else {
                         stats.always_edges += 1;
                         entries.push(Entry {

@@ -154,7 +154,12 @@ impl Scene {
                     continue;
                 }
                 let &[a, b] = adjacency.triangles_of_edge(edge) else {
-                    return true; // a mesh border or a non-manifold edge
+                    // A seam with another mesh whose side faces the beam is interior (or a cut);
+                    // any other border or non-manifold edge may diffract.
+                    if self.seam_is_interior(shape, edge, frame) {
+                        continue;
+                    }
+                    return true;
                 };
                 let other = if a as usize == tri { b } else { a };
                 if !CandidateTriangle::new(mesh.vertices(other as usize), two_sided)
@@ -180,12 +185,17 @@ impl Scene {
             if edge == NO_EDGE {
                 continue;
             }
-            c.rim[k] = adjacency.triangles_of_edge(edge).iter().any(|&n| {
-                n as usize != tri
-                    && region.binary_search(&(first + n)).is_err()
-                    && CandidateTriangle::new(mesh.vertices(n as usize), two_sided)
-                        .faces_beam(frame)
-            });
+            let across = adjacency.triangles_of_edge(edge);
+            c.rim[k] = if across.len() == 1 {
+                self.seam_is_cut(shape, edge, frame, region)
+            } else {
+                across.iter().any(|&n| {
+                    n as usize != tri
+                        && region.binary_search(&(first + n)).is_err()
+                        && CandidateTriangle::new(mesh.vertices(n as usize), two_sided)
+                            .faces_beam(frame)
+                })
+            };
         }
         c
     }

@@ -85,6 +85,7 @@ mod render_scene;
 pub use render_scene::{Scene, SurfaceInteraction};
 mod builder;
 pub use builder::SceneBuilder;
+pub mod border_partners;
 pub mod diffracting_edges;
 pub use diffracting_edges::DiffractingEdges;
 mod fsd_region;

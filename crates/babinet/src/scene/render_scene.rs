@@ -1,6 +1,7 @@
 //! The render-ready scene: shapes concatenated into one BVH, with the maps from BVH primitives
 //! back to shapes, the light-selection distribution and ray offsets scaled to the scene.
 
+use super::border_partners::BorderPartners;
 use super::diffracting_edges::DiffractingEdges;
 use super::{IntegratorDesc, SceneDescription, Shape};
 use crate::accel::{Bvh, Ray};
@@ -57,6 +58,8 @@ pub struct Scene {
     /// Index of the edges that can ever diffract (borders, non-manifold edges, creases) over
     /// all shapes, built on first use from the adjacency: the FSD early exit's one query.
     diffracting_edges: OnceLock<DiffractingEdges>,
+    /// Border edges shared by two meshes (seams), built on first use.
+    border_partners: OnceLock<BorderPartners>,
 }
 
 impl Scene {
@@ -109,6 +112,7 @@ impl Scene {
         Ok(Scene {
             adjacency,
             diffracting_edges: OnceLock::new(),
+            border_partners: OnceLock::new(),
             shapes: desc.shapes,
             bsdfs: desc.bsdfs.into_iter().map(|b| b.bsdf).collect(),
             emitters: desc.emitters,
@@ -212,8 +216,12 @@ impl Scene {
                     (&self.shapes[s].mesh, &t.adjacency, t.open)
                 })
                 .collect();
-            DiffractingEdges::build(&shapes)
+            DiffractingEdges::build_with_seams(&shapes, self.border_partners())
         })
+    }
+
+    pub(super) fn border_partners_cell(&self) -> &OnceLock<BorderPartners> {
+        &self.border_partners
     }
 
     /// The BVH over all shapes' triangles (primitive ids: see [`Scene::locate_primitive`]).

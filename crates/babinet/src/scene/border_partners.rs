@@ -1,0 +1,283 @@
+//! Border edges that two meshes share: the seams of scenes assembled from separate shapes (a
+//! Cornell box of six `rectangle`s, a city whose walls and roofs are separate meshes).
+//!
+//! Each mesh's own adjacency (`geometry::adjacency`) sees such a seam as a mesh border. FSD
+//! Alg. 1 welds across meshes by position, so a seam whose two triangles both lie in the search
+//! region is interior — but when only one of them does (the hit is more than the search radius
+//! from the other mesh, yet the seam is within the beam's reach on the screen), the seam looked
+//! like a boundary: a false diffracting edge along every box corner, and a full construction at
+//! every hit near one. Pairing the border edges across meshes lets the search region treat the
+//! far side as a region cut (`CandidateTriangle::rim`), exactly as it does inside one mesh, and
+//! lets the diffracting-edge index treat a seam as a crease instead of an "always" edge.
+//!
+//! Pairing uses exact position equality (±0 alike), like the per-mesh adjacency, so every pair
+//! found here is also welded by FSD Alg. 1 (whose tolerance is > 0). A seam used by three or
+//! more border edges (a T-junction of sheets) has no partner: it stays a border everywhere.
+
+use super::render_scene::Scene;
+use crate::geometry::adjacency::EdgeAdjacency;
+use crate::geometry::TriangleMesh;
+use crate::optics::fsd::{CandidateTriangle, ScreenFrame};
+use glam::Vec3;
+
+/// One border edge of a seam: edge `edge` of shape `shape`, used by triangle `triangle`.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub struct SeamPartner {
+    pub shape: u32,
+    pub triangle: u32,
+    pub edge: u32,
+}
+
+/// The seams of a scene: groups of ≥ 2 border edges of different meshes at the same position
+/// (2: two sheets meeting; ≥ 3: a T-junction, e.g. a screen standing on a floor split along
+/// its foot). Sorted by (shape, edge id) for binary search; only seams are stored.
+#[derive(Debug, Default)]
+pub struct BorderPartners {
+    /// (shape, edge) → range of its group in `members`.
+    seams: Vec<((u32, u32), (u32, u32))>,
+    members: Vec<SeamPartner>,
+}
+
+/// Bits of a coordinate with −0 mapped to +0 (the adjacency welds them alike).
+fn key_bits(x: f32) -> u32 {
+    if x == 0.0 {
+        0
+    } else {
+        x.to_bits()
+    }
+}
+
+fn point_key(p: Vec3) -> [u32; 3] {
+    [key_bits(p.x), key_bits(p.y), key_bits(p.z)]
+}
+
+impl BorderPartners {
+    /// Groups the border edges of `shapes` (mesh and its adjacency). O(B log B) for B border
+    /// edges in all.
+    pub fn build(shapes: &[(&TriangleMesh, &EdgeAdjacency)]) -> BorderPartners {
+        let mut borders: Vec<([[u32; 3]; 2], SeamPartner)> = Vec::new();
+        for (s, &(mesh, adjacency)) in shapes.iter().enumerate() {
+            for e in adjacency.boundary_edges() {
+                let t = adjacency.triangles_of_edge(e)[0];
+                let idx = mesh.indices[t as usize];
+                // The triangle's corners k, k + 1 on this edge.
+                let k = adjacency
+                    .edges_of_triangle(t)
+                    .iter()
+                    .position(|&x| x == e)
+                    .expect("a boundary edge is an edge of its triangle");
+                let [a, b] =
+                    [idx[k], idx[(k + 1) % 3]].map(|v| point_key(mesh.positions[v as usize]));
+                let key = if a <= b { [a, b] } else { [b, a] };
+                let member = SeamPartner {
+                    shape: s as u32,
+                    triangle: t,
+                    edge: e,
+                };
+                borders.push((key, member));
+            }
+        }
+        borders.sort_unstable_by_key(|b| (b.0, b.1.shape, b.1.edge));
+        let (mut seams, mut members) = (Vec::new(), Vec::new());
+        let mut i = 0;
+        while i < borders.len() {
+            let mut j = i + 1;
+            while j < borders.len() && borders[j].0 == borders[i].0 {
+                j += 1;
+            }
+            // One mesh's adjacency welds its own coincident edges, so a group spans ≥ 2 meshes.
+            if j - i >= 2 {
+                let range = (members.len() as u32, (j - i) as u32);
+                for b in &borders[i..j] {
+                    seams.push(((b.1.shape, b.1.edge), range));
+                    members.push(b.1);
+                }
+            }
+            i = j;
+        }
+        seams.sort_unstable_by_key(|s| s.0);
+        seams.shrink_to_fit();
+        members.shrink_to_fit();
+        BorderPartners { seams, members }
+    }
+
+    /// The other border edges at the position of border edge `edge` of shape `shape` (empty if
+    /// it is no seam).
+    pub fn partners(&self, shape: usize, edge: u32) -> impl Iterator<Item = SeamPartner> + '_ {
+        let group = match self
+            .seams
+            .binary_search_by_key(&(shape as u32, edge), |s| s.0)
+        {
+            Ok(i) => {
+                let (start, len) = self.seams[i].1;
+                &self.members[start as usize..(start + len) as usize]
+            }
+            Err(_) => &[][..],
+        };
+        group
+            .iter()
+            .copied()
+            .filter(move |m| (m.shape, m.edge) != (shape as u32, edge))
+    }
+
+    /// The partner of border edge `edge` of `shape` if exactly one other mesh's border edge
+    /// shares it (a plain seam; `None` for T-junctions and non-seams).
+    pub fn partner(&self, shape: usize, edge: u32) -> Option<SeamPartner> {
+        let mut it = self.partners(shape, edge);
+        let first = it.next()?;
+        it.next().is_none().then_some(first)
+    }
+
+    /// Number of border edges that belong to a seam.
+    pub fn len(&self) -> usize {
+        self.seams.len()
+    }
+
+    pub fn is_empty(&self) -> bool {
+        self.seams.is_empty()
+    }
+}
+
+impl Scene {
+    /// The scene's seams between meshes (see [`BorderPartners`]), built once on first use.
+    pub fn border_partners(&self) -> &BorderPartners {
+        self.border_partners_cell().get_or_init(|| {
+            let shapes: Vec<_> = (0..self.shapes.len())
+                .map(|s| (&self.shapes[s].mesh, self.adjacency(s)))
+                .collect();
+            BorderPartners::build(&shapes)
+        })
+    }
+}
+
+impl Scene {
+    /// How many of the other border edges at the seam of border edge `edge` of `shape` belong
+    /// to triangles facing the beam, and whether any of those lies outside the search region
+    /// (`region`: sorted BVH primitive ids; `None` skips that test). (0, false) if no seam.
+    fn seam_facing(
+        &self,
+        shape: usize,
+        edge: u32,
+        frame: &ScreenFrame,
+        region: Option<&[u32]>,
+    ) -> (usize, bool) {
+        let (mut facing, mut outside) = (0, false);
+        for p in self.border_partners().partners(shape, edge) {
+            let s = p.shape as usize;
+            let t = CandidateTriangle::new(
+                self.shapes[s].mesh.vertices(p.triangle as usize),
+                self.is_open(s),
+            );
+            if t.faces_beam(frame) {
+                facing += 1;
+                outside |= region.is_some_and(|r| {
+                    r.binary_search(&(self.first_primitive(s) + p.triangle))
+                        .is_err()
+                });
+            }
+        }
+        (facing, outside)
+    }
+
+    /// Is border edge `edge` of a beam-facing triangle of `shape` surely no boundary, because
+    /// another mesh's beam-facing triangle shares it (so FSD Alg. 1 over the whole scene
+    /// counts it at least twice)? `false` if no seam.
+    pub(super) fn seam_is_interior(&self, shape: usize, edge: u32, frame: &ScreenFrame) -> bool {
+        self.seam_facing(shape, edge, frame, None).0 >= 1
+    }
+
+    /// Region cut across a seam: should this use of border edge `edge` of `shape` be dropped
+    /// from the search region's boundary test? Yes when other meshes' beam-facing triangles
+    /// share it and one of them lies outside the region — Alg. 1 over the whole scene counts
+    /// the edge at least twice, so it is no boundary, but the region would see fewer uses. (When
+    /// they all lie inside, the region counts every use itself.)
+    pub(super) fn seam_is_cut(
+        &self,
+        shape: usize,
+        edge: u32,
+        frame: &ScreenFrame,
+        region: &[u32],
+    ) -> bool {
+        let (facing, outside) = self.seam_facing(shape, edge, frame, Some(region));
+        facing >= 1 && outside
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn quad(corners: [Vec3; 4]) -> TriangleMesh {
+        TriangleMesh {
+            positions: corners.to_vec(),
+            indices: vec![[0, 1, 2], [0, 2, 3]],
+            ..Default::default()
+        }
+    }
+
+    #[test]
+    fn pairs_a_shared_border_only_between_two_meshes() {
+        // Two unit squares meeting along x = 1 (one with −0 in a coordinate), and a third square
+        // hanging off the same seam's first half only (not the same edge).
+        let a = quad([
+            Vec3::new(0.0, 0.0, 0.0),
+            Vec3::new(1.0, 0.0, 0.0),
+            Vec3::new(1.0, 1.0, 0.0),
+            Vec3::new(0.0, 1.0, 0.0),
+        ]);
+        let b = quad([
+            Vec3::new(1.0, -0.0, 0.0),
+            Vec3::new(2.0, 0.0, 0.0),
+            Vec3::new(2.0, 1.0, 0.0),
+            Vec3::new(1.0, 1.0, 0.0),
+        ]);
+        let c = quad([
+            Vec3::new(1.0, 0.0, 0.0),
+            Vec3::new(1.0, 0.5, 0.0),
+            Vec3::new(1.0, 0.5, 1.0),
+            Vec3::new(1.0, 0.0, 1.0),
+        ]);
+        let (ja, jb, jc) = (
+            EdgeAdjacency::new(&a),
+            EdgeAdjacency::new(&b),
+            EdgeAdjacency::new(&c),
+        );
+        let p = BorderPartners::build(&[(&a, &ja), (&b, &jb), (&c, &jc)]);
+        assert_eq!(p.len(), 2, "one seam, both sides");
+        // a's edge 1–2 (triangle 0, corners 1 → 2) pairs with b's edge 3–0 (triangle 1).
+        let ea = ja.edges_of_triangle(0)[1];
+        let eb = jb.edges_of_triangle(1)[2];
+        assert_eq!(
+            p.partner(0, ea),
+            Some(SeamPartner {
+                shape: 1,
+                triangle: 1,
+                edge: eb
+            })
+        );
+        assert_eq!(
+            p.partner(1, eb),
+            Some(SeamPartner {
+                shape: 0,
+                triangle: 0,
+                edge: ea
+            })
+        );
+        // Every other border (c's included) has none.
+        for (s, j) in [(0usize, &ja), (1, &jb), (2, &jc)] {
+            let paired = j.boundary_edges().filter(|&e| p.partner(s, e).is_some());
+            assert_eq!(paired.count(), usize::from(s < 2));
+        }
+        // Three uses of one seam (a and two copies of b): a T-junction, no plain partner, two
+        // partners each; the copies' other three borders coincide pairwise.
+        let jb2 = EdgeAdjacency::new(&b);
+        let t = BorderPartners::build(&[(&a, &ja), (&b, &jb), (&b, &jb2)]);
+        assert_eq!(t.partner(0, ea), None);
+        assert_eq!(t.partners(0, ea).count(), 2);
+        assert_eq!(
+            t.partners(2, eb).map(|m| m.shape).collect::<Vec<_>>(),
+            [0, 1]
+        );
+        assert_eq!(t.len(), 3 + 2 * 3);
+    }
+}
