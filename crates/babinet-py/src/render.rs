@@ -153,6 +153,7 @@ pub fn render<'py>(
     stats.set_item("seconds", s.seconds)?;
     stats.set_item("samples", s.samples)?;
     stats.set_item("rays", s.rays)?;
+    stats.set_item("fsd_lobes", s.fsd_lobes)?;
     stats.set_item("invalid_samples", s.invalid_samples)?;
     stats.set_item("threads", s.threads)?;
     Ok((sums, counts, stats, out.interrupted))

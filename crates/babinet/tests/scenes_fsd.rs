@@ -13,6 +13,14 @@ fn scenes_dir() -> PathBuf {
 }
 
 fn render_mean(path: &std::path::Path, defines: &[(&str, &str)], spp: u32) -> Vec<f64> {
+    render_with_stats(path, defines, spp).0
+}
+
+fn render_with_stats(
+    path: &std::path::Path,
+    defines: &[(&str, &str)],
+    spp: u32,
+) -> (Vec<f64>, babinet::render::RenderStats) {
     let defines: Vec<(String, String)> = defines
         .iter()
         .map(|(a, b)| (a.to_string(), b.to_string()))
@@ -29,7 +37,7 @@ fn render_mean(path: &std::path::Path, defines: &[(&str, &str)], spp: u32) -> Ve
         &|_, _| {},
     )
     .unwrap();
-    out.film.means()
+    (out.film.means(), out.stats)
 }
 
 #[test]
@@ -67,4 +75,20 @@ fn the_double_slit_diffracts_only_with_fsd_on() {
     let (on, off) = (sum_off_centre("true"), sum_off_centre("false"));
     assert!(on > 0.0, "no diffracted light with FSD on");
     assert_eq!(off, 0.0, "ray optics put light beside the slits");
+}
+
+#[test]
+fn bidirectional_renders_count_rays_and_fsd_lobes() {
+    // Every light subpath of the Fig. 8 double slit meets the slits: ≥ 1 lobe per sample with
+    // FSD on (light side), none with it off; at least the camera subpath's first ray per sample.
+    let path = scenes_dir().join("fig8-double-slit.xml");
+    for (fsd, lobes) in [("true", true), ("false", false)] {
+        let (_, stats) = render_with_stats(&path, &[("res", "8"), ("fsd", fsd)], 2);
+        assert!(stats.rays >= stats.samples, "{fsd}: {stats:?}");
+        if lobes {
+            assert!(stats.fsd_lobes >= stats.samples * 9 / 10, "{stats:?}");
+        } else {
+            assert_eq!(stats.fsd_lobes, 0, "{stats:?}");
+        }
+    }
 }

@@ -172,11 +172,24 @@ pub struct BidirScratch {
     camera: Vec<Vertex>,
     mis: MisPath,
     fsd: FsdRegionScratch,
+    /// Rays traced (closest hits, shadow rays, exit-point tests) since the render job last
+    /// took the count ([`BidirScratch::take_counts`]).
+    rays: u64,
+    /// FSD lobes built (FSD events that passed the early exit) since then.
+    fsd_lobes: u64,
 }
 
 impl BidirScratch {
     pub fn new() -> Self {
         Self::default()
+    }
+
+    /// (rays traced, FSD lobes built) since the last call; resets both.
+    pub fn take_counts(&mut self) -> (u64, u64) {
+        (
+            std::mem::take(&mut self.rays),
+            std::mem::take(&mut self.fsd_lobes),
+        )
     }
 }
 
@@ -443,6 +456,7 @@ impl BidirIntegrator {
         while path.len() < max_vertices {
             let prev = path.len() - 1;
             let origin = path[prev].exit;
+            scratch.rays += 1;
             let Some(hit) = scene.intersect(origin, dir, f64::INFINITY) else {
                 break;
             };
@@ -469,13 +483,13 @@ impl BidirIntegrator {
             // Light side: the FSD event for this incident direction, also needed when the
             // subpath ends here (its connections evaluate the lobe).
             let event = if mode == TransportMode::Importance {
-                FsdEvent::at(scene, &fsd, sp.lambda, s.p, dir, &mut scratch.fsd, rng)
+                Self::fsd_event(scene, &fsd, sp.lambda, s.p, dir, scratch, rng)
             } else {
                 None
             };
             if let Some(ev) = &event {
                 let fallback = scene.spawn_origin(s.p, s.ng, dir);
-                v.fsd_exit = ev.exit_point(scene, rng, fallback);
+                v.fsd_exit = ev.exit_point(scene, rng, fallback, &mut scratch.rays);
             }
             if path.len() + 1 >= max_vertices {
                 v.fsd = event;
@@ -537,15 +551,8 @@ impl BidirIntegrator {
                     next_dir = v.frame.to_world(bs.wi);
                     // The light would arrive from next_dir: its FSD event decides ŝ and the
                     // light-side selection probability of the material.
-                    let event = FsdEvent::at(
-                        scene,
-                        &fsd,
-                        sp.lambda,
-                        s.p,
-                        -next_dir,
-                        &mut scratch.fsd,
-                        rng,
-                    );
+                    let event =
+                        Self::fsd_event(scene, &fsd, sp.lambda, s.p, -next_dir, scratch, rng);
                     let share = event.as_ref().map_or(1.0, |e| e.material_share);
                     v.camera_lobe = event.is_some();
                     let sel = if v.camera_lobe {
@@ -580,6 +587,22 @@ impl BidirIntegrator {
             dir = next_dir;
             density = FirstDensity::Solid(pdf_solid);
         }
+    }
+
+    /// [`FsdEvent::at`], counting the lobes built and the exit point's rays.
+    #[allow(clippy::too_many_arguments)]
+    fn fsd_event(
+        scene: &Scene,
+        fsd: &FsdSettings,
+        lambda: f64,
+        p: DVec3,
+        z: DVec3,
+        scratch: &mut BidirScratch,
+        rng: &mut SampleStream,
+    ) -> Option<FsdEvent> {
+        let event = FsdEvent::at(scene, fsd, lambda, p, z, &mut scratch.fsd, rng);
+        scratch.fsd_lobes += u64::from(event.is_some());
+        event
     }
 
     // ----------------------------------------------------------------------------------------
@@ -850,15 +873,7 @@ impl BidirIntegrator {
             if bsdf.is_delta() {
                 return 0.0;
             }
-            let event = FsdEvent::at(
-                scene,
-                self.fsd(),
-                sp.lambda,
-                z.p,
-                -es.wi,
-                &mut scratch.fsd,
-                rng,
-            );
+            let event = Self::fsd_event(scene, self.fsd(), sp.lambda, z.p, -es.wi, scratch, rng);
             let share = event.as_ref().map_or(1.0, |e| e.material_share);
             let prev = &camera[t - 2];
             let to_prev = (prev.p - z.p).normalize();
@@ -895,6 +910,7 @@ impl BidirIntegrator {
         } else {
             f64::INFINITY
         };
+        scratch.rays += 1;
         if dist.is_nan() || dist <= 0.0 || scene.occluded(origin, es.wi, dist) {
             return 0.0;
         }
@@ -1002,6 +1018,7 @@ impl BidirIntegrator {
                 continue;
             }
             let origin = Self::light_origin(scene, y, x.p, label);
+            scratch.rays += 1;
             if !Self::visible(scene, origin, x.p, x.ng, ps.shape().is_none()) {
                 continue;
             }
@@ -1064,6 +1081,7 @@ impl BidirIntegrator {
                 continue;
             }
             let origin = Self::light_origin(scene, y, conn.position, label);
+            scratch.rays += 1;
             if !Self::visible(scene, origin, conn.position, DVec3::ZERO, true) {
                 continue;
             }
@@ -1120,15 +1138,7 @@ impl BidirIntegrator {
         }
         let w_yz = d / r2.sqrt();
         // Material at z for light arriving along w_yz.
-        let event_z = FsdEvent::at(
-            scene,
-            self.fsd(),
-            sp.lambda,
-            z.p,
-            w_yz,
-            &mut scratch.fsd,
-            rng,
-        );
+        let event_z = Self::fsd_event(scene, self.fsd(), sp.lambda, z.p, w_yz, scratch, rng);
         let share_z = event_z.as_ref().map_or(1.0, |e| e.material_share);
         let to_prev = (z_prev - z.p).normalize();
         let wo_z = z.frame.to_local(to_prev);
@@ -1155,6 +1165,7 @@ impl BidirIntegrator {
                 continue;
             }
             let origin = Self::light_origin(scene, y, z.p, label);
+            scratch.rays += 1;
             if !Self::visible(scene, origin, z.p, z.ng, false) {
                 continue;
             }
@@ -1230,6 +1241,7 @@ impl BidirIntegrator {
                         } else {
                             f64::INFINITY
                         };
+                        scratch.rays += u64::from(c > 0.0 && es.value > 0.0);
                         if c > 0.0 && es.value > 0.0 && !scene.occluded(origin, es.wi, dist) {
                             splats.push(Splat {
                                 pixel,
@@ -1259,6 +1271,7 @@ impl BidirIntegrator {
                             continue;
                         }
                         let origin = Self::light_origin(scene, y, x, label);
+                        scratch.rays += 1;
                         if Self::visible(scene, origin, x, n, virtual_sensor) {
                             value += y.beta * k * cos_x / r2;
                         }

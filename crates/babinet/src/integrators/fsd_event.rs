@@ -120,7 +120,14 @@ impl FsdEvent {
     /// O + q along ẑ crosses no geometry within the search radius, so the diffracted ray leaves
     /// through the aperture and cannot re-hit the diffracting mesh. Falls back to `fallback`
     /// after [`EXIT_POINT_TRIALS`].
-    pub fn exit_point(&self, scene: &Scene, rng: &mut SampleStream, fallback: DVec3) -> DVec3 {
+    /// `rays` counts the test rays cast.
+    pub fn exit_point(
+        &self,
+        scene: &Scene,
+        rng: &mut SampleStream,
+        fallback: DVec3,
+        rays: &mut u64,
+    ) -> DVec3 {
         let frame = &self.lobe.aperture().frame;
         let sigma = self.lobe.aperture().params.beam_sigma;
         let reach = self.radius;
@@ -133,6 +140,7 @@ impl FsdEvent {
                 continue;
             }
             let c = frame.origin + frame.x * q.x + frame.y * q.y;
+            *rays += 1;
             if !scene.occluded(c - frame.z * reach, frame.z, 2.0 * reach) {
                 return c;
             }

@@ -56,6 +56,7 @@ pub(super) fn render_bidirectional(
 
     let total = spp as u64 * width as u64 * height as u64;
     let done = AtomicU64::new(0);
+    let (rays, fsd_lobes) = (AtomicU64::new(0), AtomicU64::new(0));
     let mut completed = 0u64;
     let mut invalid = 0u64;
     let start = Instant::now();
@@ -114,6 +115,9 @@ pub(super) fn render_bidirectional(
                             );
                         }
                     }
+                    let (r, l) = scratch.take_counts();
+                    rays.fetch_add(r, Ordering::Relaxed);
+                    fsd_lobes.fetch_add(l, Ordering::Relaxed);
                     let d = done.fetch_add(count as u64 * width as u64, Ordering::Relaxed)
                         + count as u64 * width as u64;
                     progress(d, total);
@@ -141,7 +145,8 @@ pub(super) fn render_bidirectional(
     let stats = RenderStats {
         seconds: start.elapsed().as_secs_f64(),
         samples: completed,
-        rays: 0,
+        rays: rays.load(Ordering::Relaxed),
+        fsd_lobes: fsd_lobes.load(Ordering::Relaxed),
         invalid_samples: invalid,
         threads,
     };

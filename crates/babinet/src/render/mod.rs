@@ -56,6 +56,9 @@ pub struct RenderStats {
     /// Camera samples taken (pixel samples).
     pub samples: u64,
     pub rays: u64,
+    /// Free-space-diffraction lobes built (hits near diffracting edges; bidirectional
+    /// integrators only).
+    pub fsd_lobes: u64,
     /// Samples whose estimate was NaN or infinite and was discarded (counted as zero).
     pub invalid_samples: u64,
     pub threads: usize,
@@ -236,6 +239,7 @@ fn render_pixels(
         seconds: start.elapsed().as_secs_f64(),
         samples,
         rays: rays.load(Ordering::Relaxed),
+        fsd_lobes: 0,
         invalid_samples: invalid.load(Ordering::Relaxed),
         threads,
     };
