@@ -283,3 +283,60 @@ fn plane_sensors_write_images() {
     assert_eq!(plane.len(), 1);
     assert!((plane[0] - 8.0).abs() < 0.01, "{}", plane[0]);
 }
+
+/// A radio-wavelength film with a Mitsuba `<spectrum value="1"/>` emitter (D65-based: zero
+/// outside 360–830 nm) would render black: the CLI says why and exits 1. The same scene with a
+/// `uniform` spectrum renders.
+#[test]
+fn dark_emitter_at_the_film_wavelength_is_an_error() {
+    let dir = tmp("radio");
+    let write = |name: &str, spectrum: &str| {
+        let scene = dir.join(name);
+        std::fs::write(
+            &scene,
+            format!(
+                r#"<scene version="3.0.0">
+    <sensor type="perspective">
+        <string name="measure" value="irradiance"/>
+        <transform name="to_world"><lookat origin="0, 0, 1" target="0, 0, 0" up="0, 1, 0"/></transform>
+        <sampler type="independent"><integer name="sample_count" value="1"/></sampler>
+        <film type="hdrfilm">
+            <integer name="width" value="4"/><integer name="height" value="4"/>
+            <string name="wavelength" value="10cm"/>
+        </film>
+    </sensor>
+    <shape type="rectangle"><transform name="to_world"><scale value="20"/></transform></shape>
+    <emitter type="point">
+        <point name="position" x="0" y="0" z="1"/>
+        {spectrum}
+    </emitter>
+</scene>
+"#
+            ),
+        )
+        .unwrap();
+        babinet()
+            .args([
+                "render",
+                scene.to_str().unwrap(),
+                "-o",
+                dir.to_str().unwrap(),
+                "--quiet",
+            ])
+            .output()
+            .unwrap()
+    };
+    let dark = write("dark.xml", r#"<spectrum name="intensity" value="1"/>"#);
+    assert_eq!(dark.status.code(), Some(1));
+    let e = stderr(&dark);
+    assert!(
+        e.contains("no emitter emits") && e.contains("uniform"),
+        "{e}"
+    );
+    assert!(!dir.join("dark.npy").exists());
+    let lit = write(
+        "lit.xml",
+        r#"<spectrum name="intensity" type="uniform"><float name="value" value="1"/></spectrum>"#,
+    );
+    assert!(lit.status.success(), "{}", stderr(&lit));
+}

@@ -11,7 +11,7 @@ use crate::rng::SampleStream;
 use crate::scene::IntegratorKind;
 use crate::scene::Scene;
 use crate::sensors::{Sensor, SensorDesc};
-use crate::spectrum::{SpectralMeasure, WavelengthSampler};
+use crate::spectrum::{SensorResponse, SpectralMeasure, WavelengthSampler};
 use rayon::prelude::*;
 
 mod bidir;
@@ -72,6 +72,33 @@ pub struct RenderOutput {
     pub interrupted: bool,
 }
 
+/// A monochrome film at a wavelength where every emitter is dark would render a silently
+/// black image. The usual cause is Mitsuba's emitter spectra: `<spectrum value="…"/>` and `<rgb>`
+/// are D65-based and vanish outside 360–830 nm, so an infrared or radio film sees nothing.
+fn check_emission_at_film_wavelength(scene: &Scene, response: SensorResponse) -> Result<()> {
+    let SensorResponse::Monochrome { wavelength } = response else {
+        return Ok(());
+    };
+    let emits = |s: &crate::spectrum::Spectrum| {
+        s.eval(wavelength) > 0.0
+            || s.line_list()
+                .iter()
+                .any(|&(l, w)| w > 0.0 && (l - wavelength).abs() <= 1e-9 * wavelength)
+    };
+    if scene.emitters.is_empty() || scene.emitters.iter().any(|e| emits(e.spectrum())) {
+        return Ok(());
+    }
+    Err(Error::invalid(
+        "scene",
+        format!(
+            "no emitter emits at the film's wavelength ({wavelength:e} m): the image would be \
+             black. Mitsuba's <spectrum value=\"…\"/> and <rgb> emitter spectra are D65-based and \
+             zero outside 360–830 nm; for infrared or radio films write <spectrum type=\"uniform\">\
+             <float name=\"value\" value=\"…\"/></spectrum> (or a blackbody)"
+        ),
+    ))
+}
+
 /// Called from worker threads with (samples done, samples total).
 pub type ProgressFn<'a> = dyn Fn(u64, u64) + Sync + 'a;
 
@@ -91,6 +118,7 @@ pub fn render(
         )
     })?;
     let sensor_model = Sensor::new(desc, scene)?;
+    check_emission_at_film_wavelength(scene, desc.film.response)?;
     match scene.integrator.kind {
         IntegratorKind::Path => {}
         kind => {
