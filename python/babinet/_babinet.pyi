@@ -65,7 +65,38 @@ class SceneBuilder:
         spp: int,
         seed: int,
     ) -> None: ...
-    def set_integrator(self, max_depth: int, rr_depth: int, hide_emitters: bool) -> None: ...
+    def add_irradiance_plane(
+        self,
+        center: Sequence[float],
+        normal: Sequence[float],
+        up: Sequence[float],
+        size: Tuple[float, float],
+        width: int,
+        height: int,
+        wavelength_nm: Optional[float],
+        spp: int,
+        seed: int,
+    ) -> None: ...
+    def add_irradiance_meter(
+        self,
+        shape: int,
+        width: int,
+        height: int,
+        wavelength_nm: Optional[float],
+        spp: int,
+        seed: int,
+    ) -> None: ...
+    def set_integrator(
+        self,
+        max_depth: int,
+        rr_depth: int,
+        hide_emitters: bool,
+        kind: str,
+        fsd: bool,
+        fsd_probability: float,
+        fsd_beam_sigma: float,
+        fsd_search_radius: float,
+    ) -> None: ...
     def build(self) -> Scene: ...
 
 def spectrum_uniform(value: float) -> Spectrum: ...

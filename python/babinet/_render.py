@@ -39,6 +39,8 @@ class RenderStats:
     rays: int
     invalid_samples: int
     threads: int
+    #: Free-space-diffraction lobes built (ptracer and bdpt with FSD; 0 otherwise).
+    fsd_lobes: int = 0
 
     @staticmethod
     def summed(stats: Iterable["RenderStats"]) -> "RenderStats":
@@ -50,6 +52,7 @@ class RenderStats:
             rays=sum(x.rays for x in s),
             invalid_samples=sum(x.invalid_samples for x in s),
             threads=max((x.threads for x in s), default=0),
+            fsd_lobes=sum(x.fsd_lobes for x in s),
         )
 
 

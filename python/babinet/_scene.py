@@ -224,17 +224,91 @@ class Scene:
             height=height, wavelength_nm=wavelength_nm, measure=measure, spp=spp, seed=seed,
         )
 
-    def set_integrator(
-        self, max_depth: int = -1, rr_depth: int = 5, hide_emitters: bool = False
+    def add_irradiance_plane(
+        self,
+        center: Vec3,
+        normal: Vec3,
+        up: Vec3 = (0.0, 1.0, 0.0),
+        size: Tuple[float, float] = (1.0, 1.0),
+        width: int = 64,
+        height: int = 64,
+        *,
+        wavelength_nm: Optional[float] = None,
+        spp: int = 16,
+        seed: int = 0,
     ) -> None:
-        """Path tracer settings: ``max_depth`` segments (−1 unbounded; 1 = emitters seen
-        directly), Russian roulette from ``rr_depth``, ``hide_emitters``."""
+        """Virtual irradiance plane (XML ``irradianceplane``): not geometry, records W/m² of the
+        light arriving from the side ``normal`` points to, over a ``size`` = (columns extent,
+        rows extent) rectangle in metres centred at ``center``. Rows run along ``up`` (top row
+        at +up), columns along up × normal. RGB film, or monochrome at ``wavelength_nm``."""
+        self._check_open()
+        for name, v in (("width", width), ("height", height), ("spp", spp), ("seed", seed)):
+            if int(v) != v or v < 0:
+                raise ValueError(f"{name} must be a non-negative integer, got {v!r}")
+        self._builder.add_irradiance_plane(  # type: ignore[union-attr]
+            _vec3("center", center), _vec3("normal", normal), _vec3("up", up),
+            (float(size[0]), float(size[1])), int(width), int(height),
+            None if wavelength_nm is None else float(wavelength_nm), int(spp), int(seed),
+        )
+        self._record(
+            "add_irradiance_plane", center=center, normal=normal, up=up, size=size, width=width,
+            height=height, wavelength_nm=wavelength_nm, spp=spp, seed=seed,
+        )
+
+    def add_irradiance_meter(
+        self,
+        shape: int,
+        width: int = 64,
+        height: int = 64,
+        *,
+        wavelength_nm: Optional[float] = None,
+        spp: int = 16,
+        seed: int = 0,
+    ) -> None:
+        """Irradiance on a planar rectangular mesh (XML ``irradiancemeter``): ``shape`` is the
+        index :meth:`add_mesh` returned; it measures on the side of the triangles' normal."""
+        self._check_open()
+        for name, v in (("width", width), ("height", height), ("spp", spp), ("seed", seed)):
+            if int(v) != v or v < 0:
+                raise ValueError(f"{name} must be a non-negative integer, got {v!r}")
+        self._builder.add_irradiance_meter(  # type: ignore[union-attr]
+            int(shape), int(width), int(height),
+            None if wavelength_nm is None else float(wavelength_nm), int(spp), int(seed),
+        )
+        self._record(
+            "add_irradiance_meter", shape=shape, width=width, height=height,
+            wavelength_nm=wavelength_nm, spp=spp, seed=seed,
+        )
+
+    def set_integrator(
+        self,
+        max_depth: int = -1,
+        rr_depth: int = 5,
+        hide_emitters: bool = False,
+        *,
+        kind: str = "path",
+        fsd: Optional[bool] = None,
+        fsd_probability: float = 0.9,
+        fsd_beam_sigma: float = 25.0,
+        fsd_search_radius: float = 3.0,
+    ) -> None:
+        """Integrator settings: ``kind`` "path" (ray optics, the default), "ptracer" (light
+        tracer) or "bdpt" (bidirectional, the FSD paper's choice); ``max_depth`` segments (−1
+        unbounded; 1 = emitters seen directly), Russian roulette from ``rr_depth``,
+        ``hide_emitters``. Free-space diffraction (``fsd``, default on for ptracer and bdpt, as
+        in XML): FSD probability, beam σ in wavelengths, search radius in σ (FSD §6)."""
         self._check_open()
         if rr_depth < 0:
             raise ValueError(f"rr_depth must be ≥ 0, got {rr_depth}")
-        self._builder.set_integrator(int(max_depth), int(rr_depth), bool(hide_emitters))  # type: ignore
+        on = (kind != "path") if fsd is None else bool(fsd)
+        self._builder.set_integrator(  # type: ignore[union-attr]
+            int(max_depth), int(rr_depth), bool(hide_emitters), str(kind), on,
+            float(fsd_probability), float(fsd_beam_sigma), float(fsd_search_radius),
+        )
         self._record(
-            "set_integrator", max_depth=max_depth, rr_depth=rr_depth, hide_emitters=hide_emitters
+            "set_integrator", max_depth=max_depth, rr_depth=rr_depth, hide_emitters=hide_emitters,
+            kind=kind, fsd=fsd, fsd_probability=fsd_probability, fsd_beam_sigma=fsd_beam_sigma,
+            fsd_search_radius=fsd_search_radius,
         )
 
     def _check_open(self) -> None:

@@ -161,3 +161,86 @@ def test_progress_errors_stop_the_render_and_propagate():
     s = babinet.load_scene(CORNELL, spp=4096, resx=64, resy=64)
     with pytest.raises(RuntimeError, match="stop here"):
         s.render(progress=boom, threads=1)
+
+
+def plane_pixel_means(intensity, h, size, n, sub=32):
+    """Mean of I·h/r³ over each pixel of an n×n plane of side `size` at distance h (quadrature)."""
+    u = (np.arange(n * sub) + 0.5) / (n * sub) * size - size / 2
+    e = intensity * h / (h * h + u[:, None] ** 2 + u[None, :] ** 2) ** 1.5
+    return e.reshape(n, sub, n, sub).mean(axis=(1, 3))
+
+
+@pytest.mark.parametrize("kind", ["path", "ptracer", "bdpt"])
+def test_irradiance_plane_and_meter_match_the_inverse_square_law(kind):
+    intensity, h, size, n = 2.5, 1.0, 0.6, 5
+    s = babinet.Scene()
+    # A black floor far below.
+    s.add_mesh(*quad(10.0, z=-2.0), babinet.Bsdf.diffuse(0.0))
+    meter = s.add_mesh(
+        np.float32([[-size / 2, -size / 2, -0.5], [size / 2, -size / 2, -0.5],
+                    [size / 2, size / 2, -0.5], [-size / 2, size / 2, -0.5]]),
+        np.uint32([[0, 1, 2], [0, 2, 3]]), babinet.Bsdf.diffuse(0.0))
+    s.add_point_light((0, 0, h), intensity)
+    # The virtual plane at z = 0 (light from +z); the meter on the quad at z = −0.5 — the plane
+    # is not geometry, so the quad behind it is lit too.
+    spp = 1024
+    s.add_irradiance_plane((0, 0, 0), (0, 0, 1), (0, 1, 0), (size, size), n, n,
+                           wavelength_nm=500, spp=spp)
+    s.add_irradiance_meter(meter, n, n, wavelength_nm=500, spp=spp)
+    s.set_integrator(kind=kind)
+    plane, on_quad = s.render_all(seed=4)
+    # path and bdpt connect each pixel's own sensor point to the light (exact up to the pixel
+    # integral); the light tracer splats one random sensor point per light path: ≈ 3 % noise
+    # per pixel at this spp, so its pixels get 4σ and its mean 2 %.
+    rtol = 0.12 if kind == "ptracer" else 0.02
+    for r, dist in ((plane, h), (on_quad, h + 0.5)):
+        expected = plane_pixel_means(intensity, dist, size, n)
+        np.testing.assert_allclose(r.image, expected, rtol=rtol)
+        assert abs(r.image.mean() / expected.mean() - 1) < 0.02
+    assert len(s.sensors) == 2
+
+
+def test_set_integrator_and_sensors_reject_bad_values():
+    s = babinet.Scene()
+    s.add_mesh(*quad(1.0), babinet.Bsdf.diffuse(0.5))
+    with pytest.raises(ValueError, match="kind"):
+        s.set_integrator(kind="whitted")
+    with pytest.raises(ValueError, match="ray optics"):
+        s.set_integrator(kind="path", fsd=True)
+    with pytest.raises(ValueError, match="fsd_probability"):
+        s.set_integrator(kind="bdpt", fsd_probability=1.5)
+    with pytest.raises(ValueError, match="size"):
+        s.add_irradiance_plane((0, 0, 0), (0, 0, 1), size=(0.0, 1.0))
+    with pytest.raises(ValueError, match="parallel"):
+        s.add_irradiance_plane((0, 0, 0), (0, 1, 0), up=(0, 1, 0))
+    with pytest.raises(ValueError, match="does not exist"):
+        s.add_irradiance_meter(3)
+
+
+def test_bdpt_with_fsd_diffracts_through_a_slit():
+    # A 4λ slit (λ = 500 nm) in a two-sided screen at z = 0, a narrow spot 2 mm above it, and a
+    # virtual plane 1 mm below: with FSD, light reaches the plane beside the slit's geometric
+    # image; with ray optics it cannot.
+    lam = 500e-9
+    w, big = 2 * lam, 2e-3
+    screen_p = np.float32([[-big, -big, 0], [-w, -big, 0], [-w, big, 0], [-big, big, 0],
+                           [w, -big, 0], [big, -big, 0], [big, big, 0], [w, big, 0]])
+    screen_i = np.uint32([[0, 1, 2], [0, 2, 3], [4, 5, 6], [4, 6, 7]])
+
+    def off_axis(fsd):
+        s = babinet.Scene()
+        s.add_mesh(screen_p, screen_i, babinet.Bsdf.twosided(babinet.Bsdf.diffuse(0.0)))
+        s.add_spot_light((0, 0, 2e-3), (0, 0, 0), 1.0, cutoff_deg=0.2, beam_width_deg=0.2)
+        s.add_irradiance_plane((0, 0, -1e-3), (0, 0, 1), (0, 1, 0), (4e-4, 4e-4), 16, 4,
+                               wavelength_nm=500, spp=4)
+        s.set_integrator(max_depth=3, kind="bdpt", fsd=fsd)
+        r = s.render(seed=1)
+        img = r.image
+        # Columns beyond the slit's ray-optics image (|x| > 2w ≈ the footprint's spread there).
+        x = (np.arange(16) + 0.5) / 16 * 4e-4 - 2e-4
+        return img[:, np.abs(x) > 5e-5].sum(), r.stats
+
+    on, stats = off_axis(True)
+    off, _ = off_axis(False)
+    assert on > 0 and off == 0
+    assert stats.fsd_lobes > 0

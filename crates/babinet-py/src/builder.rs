@@ -7,9 +7,11 @@ use crate::scene::Scene;
 use crate::spectra::Spectrum;
 use babinet::emitters::Emitter;
 use babinet::geometry::{Transform, TriangleMesh};
+use babinet::integrators::FsdSettings;
 use babinet::optics::bsdf::Bsdf as EngineBsdf;
+use babinet::scene::IntegratorKind;
 use babinet::scene::{IntegratorDesc, Scene as EngineScene, SceneBuilder as EngineBuilder};
-use babinet::sensors::{Measure, SamplerDesc};
+use babinet::sensors::{FilmDesc, Measure, PlaneSensor, SamplerDesc, SensorDesc, SensorKind};
 use babinet::spectrum::{SensorResponse, Spectrum as EngineSpectrum};
 use glam::{DVec3, Vec2, Vec3};
 use numpy::{PyReadonlyArray2, PyUntypedArrayMethods};
@@ -40,6 +42,7 @@ enum Op {
     },
     Emitter(Emitter),
     Perspective(Perspective),
+    Sensor(SensorDesc),
 }
 
 /// Programmatic scene: add meshes, emitters and sensors, then `build()` a render-ready `Scene`.
@@ -49,6 +52,56 @@ pub struct SceneBuilder {
     ops: Vec<Op>,
     integrator: IntegratorDesc,
     shapes: usize,
+}
+
+/// A W×H film, RGB or monochrome at `wavelength_nm`.
+fn film(what: &str, width: u32, height: u32, wavelength_nm: Option<f64>) -> PyResult<FilmDesc> {
+    if width == 0 || height == 0 {
+        return Err(value_error(format!(
+            "{what}: film size {width}×{height} must be at least 1×1"
+        )));
+    }
+    let response = match wavelength_nm {
+        None => SensorResponse::Rgb,
+        Some(w) if w.is_finite() && w > 0.0 => SensorResponse::Monochrome {
+            wavelength: w * 1e-9,
+        },
+        Some(w) => {
+            return Err(value_error(format!(
+                "{what}: wavelength_nm {w} must be positive and finite"
+            )))
+        }
+    };
+    Ok(FilmDesc {
+        width,
+        height,
+        response,
+    })
+}
+
+impl SceneBuilder {
+    fn push_sensor(
+        &mut self,
+        kind: SensorKind,
+        film: FilmDesc,
+        spp: u32,
+        seed: u64,
+    ) -> PyResult<()> {
+        if spp == 0 {
+            return Err(value_error("spp must be at least 1"));
+        }
+        self.ops.push(Op::Sensor(SensorDesc {
+            id: None,
+            kind,
+            film,
+            sampler: SamplerDesc {
+                sample_count: spp,
+                seed,
+            },
+            measure: Measure::Irradiance,
+        }));
+        Ok(())
+    }
 }
 
 fn value_error(msg: impl Into<String>) -> PyErr {
@@ -276,24 +329,127 @@ impl SceneBuilder {
         Ok(())
     }
 
-    /// Path-tracer settings: `max_depth` (−1 unbounded), Russian roulette from `rr_depth`,
-    /// `hide_emitters` (emitters seen directly are black).
+    /// Virtual irradiance plane (not geometry) centred at `center`, measuring light arriving from
+    /// the side `normal` points to, `size` = (extent along the columns, along `up`) in metres;
+    /// film rows run along `up` (top row at +up), columns along up × normal (Mitsuba's "left").
+    #[pyo3(signature = (center, normal, up, size, width, height, wavelength_nm, spp, seed))]
+    #[allow(clippy::too_many_arguments)]
+    fn add_irradiance_plane(
+        &mut self,
+        center: [f64; 3],
+        normal: [f64; 3],
+        up: [f64; 3],
+        size: (f64, f64),
+        width: u32,
+        height: u32,
+        wavelength_nm: Option<f64>,
+        spp: u32,
+        seed: u64,
+    ) -> PyResult<()> {
+        let (center, normal, up) = (
+            vec3("center", center)?,
+            vec3("normal", normal)?,
+            vec3("up", up)?,
+        );
+        let frame = Transform::look_at(center, center + normal, up)
+            .ok_or_else(|| value_error("irradiance plane: normal is zero or parallel to up"))?;
+        let scale = Transform::scale(DVec3::new(0.5 * size.0, 0.5 * size.1, 1.0))
+            .filter(|_| size.0 > 0.0 && size.1 > 0.0 && size.0.is_finite() && size.1.is_finite())
+            .ok_or_else(|| {
+                value_error(format!(
+                    "irradiance plane: size {size:?} must be positive and finite"
+                ))
+            })?;
+        let to_world = frame.then_after(&scale);
+        let film = film("irradiance plane", width, height, wavelength_nm)?;
+        PlaneSensor::virtual_plane(&to_world, width, height)
+            .map_err(|m| value_error(format!("irradiance plane: {m}")))?;
+        self.push_sensor(SensorKind::VirtualPlane { to_world }, film, spp, seed)
+    }
+
+    /// Irradiance meter on shape `shape` (the index `add_mesh` returned), which must be a planar
+    /// rectangle (checked when rendering); it measures on the side of its geometric normal.
+    #[pyo3(signature = (shape, width, height, wavelength_nm, spp, seed))]
+    fn add_irradiance_meter(
+        &mut self,
+        shape: usize,
+        width: u32,
+        height: u32,
+        wavelength_nm: Option<f64>,
+        spp: u32,
+        seed: u64,
+    ) -> PyResult<()> {
+        if shape >= self.shapes {
+            return Err(value_error(format!(
+                "irradiance meter: shape {shape} does not exist ({} shapes added)",
+                self.shapes
+            )));
+        }
+        let film = film("irradiance meter", width, height, wavelength_nm)?;
+        self.push_sensor(SensorKind::ShapeIrradiance { shape }, film, spp, seed)
+    }
+
+    /// Integrator settings. `kind`: "path" (ray optics), "ptracer" (light tracer) or "bdpt";
+    /// `max_depth` (−1 unbounded), Russian roulette from `rr_depth`, `hide_emitters` (path
+    /// only). Free-space diffraction (`fsd`, ptracer and bdpt only) with its probability, beam
+    /// σ in wavelengths and search radius in σ (FSD §6 defaults 0.9, 25, 3).
+    #[pyo3(signature = (max_depth, rr_depth, hide_emitters, kind, fsd, fsd_probability, fsd_beam_sigma, fsd_search_radius))]
+    #[allow(clippy::too_many_arguments)]
     fn set_integrator(
         &mut self,
         max_depth: i32,
         rr_depth: u32,
         hide_emitters: bool,
+        kind: &str,
+        fsd: bool,
+        fsd_probability: f64,
+        fsd_beam_sigma: f64,
+        fsd_search_radius: f64,
     ) -> PyResult<()> {
         if max_depth < -1 {
             return Err(value_error(format!(
                 "max_depth {max_depth} must be -1 (unbounded) or ≥ 0"
             )));
         }
+        let kind = match kind {
+            "path" => IntegratorKind::Path,
+            "ptracer" => IntegratorKind::LightTracer,
+            "bdpt" => IntegratorKind::Bdpt,
+            other => {
+                return Err(value_error(format!(
+                    "integrator kind {other:?}: expected 'path', 'ptracer' or 'bdpt'"
+                )))
+            }
+        };
+        if fsd && kind == IntegratorKind::Path {
+            return Err(value_error(
+                "fsd: free-space diffraction needs kind 'ptracer' or 'bdpt' ('path' is ray optics)",
+            ));
+        }
+        if !(fsd_probability > 0.0 && fsd_probability < 1.0) {
+            return Err(value_error(format!(
+                "fsd_probability {fsd_probability} must be in (0, 1)"
+            )));
+        }
+        for (name, v) in [
+            ("fsd_beam_sigma", fsd_beam_sigma),
+            ("fsd_search_radius", fsd_search_radius),
+        ] {
+            if !(v > 0.0 && v.is_finite()) {
+                return Err(value_error(format!("{name} {v} must be positive")));
+            }
+        }
         self.integrator = IntegratorDesc {
+            kind,
             max_depth,
             rr_depth,
             hide_emitters,
-            ..IntegratorDesc::default()
+            fsd: FsdSettings {
+                enabled: fsd,
+                probability: fsd_probability,
+                beam_sigma_wavelengths: fsd_beam_sigma,
+                search_radius_sigmas: fsd_search_radius,
+            },
         };
         Ok(())
     }
@@ -313,6 +469,9 @@ impl SceneBuilder {
                 }
                 Op::Emitter(e) => {
                     b.add_emitter(e);
+                }
+                Op::Sensor(d) => {
+                    b.add_sensor(d);
                 }
                 Op::Perspective(p) => {
                     b.add_perspective(

@@ -90,6 +90,12 @@ impl SceneBuilder {
         self
     }
 
+    /// Adds any sensor (e.g. an irradiance plane or a meter on a shape added before).
+    pub fn add_sensor(&mut self, sensor: SensorDesc) -> &mut Self {
+        self.desc.sensors.push(sensor);
+        self
+    }
+
     pub fn integrator(&mut self, integrator: IntegratorDesc) -> &mut Self {
         self.desc.integrator = integrator;
         self
