@@ -38,8 +38,16 @@ def render(scene, spp, seed, res, threads, extra=()):
         # The CLI reports the render time without loading and BVH/index builds:
         # "<stem>: N samples in X s on T threads".
         run = subprocess.run(cmd, check=True, capture_output=True, text=True)
-        m = re.search(r"samples in ([0-9.]+) s", run.stderr + run.stdout)
-        seconds = float(m.group(1))
+        text = run.stderr + run.stdout
+        m = re.search(r"(\d+) samples in ([0-9.]+) s", text)
+        samples, seconds = int(m.group(1)), float(m.group(2))
+        rays = re.search(r"([0-9.]+) M rays/s", text)
+        lobes = re.search(r"([0-9.]+) FSD lobes per sample", text)
+        render.last = {
+            "rays_per_sample": float(rays.group(1)) * 1e6 * seconds / samples if rays else 0.0,
+            "lobes_per_sample": float(lobes.group(1)) if lobes else 0.0,
+            "us_per_sample": seconds / samples * 1e6,
+        }
         npy = [f for f in os.listdir(out) if f.endswith(".npy")][0]
         return np.load(os.path.join(out, npy)), seconds
 
@@ -50,8 +58,16 @@ def main():
     ap.add_argument("--ref-spp", type=int, default=1024)
     ap.add_argument("--threads", type=int, default=2)
     ap.add_argument("--cost-spp", type=int, default=16)
+    ap.add_argument("--cost-only", action="store_true", help="skip the convergence study")
     args = ap.parse_args()
     subprocess.run(["cargo", "build", "--release", "-p", "babinet-cli"], cwd=ROOT, check=True)
+    if not args.cost_only:
+        convergence(args)
+    cost(args)
+    return 0
+
+
+def convergence(args):
 
     scene = "scenes/fsd/fig8-double-slit.xml"
     ref, ref_s = render(scene, args.ref_spp, 1_000_003, args.res, args.threads)
@@ -81,17 +97,25 @@ def main():
     print(f"spp to reach 5 % relative RMSE: {reached if reached else '> 256'}")
     print()
 
-    print("| scene | FSD on s/spp | FSD off s/spp | on / off |")
-    print("|---|---|---|---|")
+
+def cost(args):
+    print("| scene | FSD on s/spp | FSD off s/spp | on / off | µs/sample on, off | rays/sample on, off "
+          "| FSD lobes/sample |")
+    print("|---|---|---|---|---|---|---|")
     for name in ["scenes/fsd/fig8-double-slit.xml", "scenes/fsd/fig8-double-slit-dense.xml"]:
         best = {"true": float("inf"), "false": float("inf")}
-        for _ in range(2):
+        info = {}
+        for _ in range(3):
             for fsd in ["true", "false"]:
                 _, s = render(name, args.cost_spp, 1, args.res, args.threads, ["-D", f"fsd={fsd}"])
-                best[fsd] = min(best[fsd], s / args.cost_spp)
+                if s / args.cost_spp < best[fsd]:
+                    best[fsd] = s / args.cost_spp
+                    info[fsd] = render.last
+        on, off = info["true"], info["false"]
         print(f"| {os.path.basename(name)} | {best['true']:.4f} | {best['false']:.4f} | "
-              f"{best['true'] / best['false']:.2f} |")
-    return 0
+              f"{best['true'] / best['false']:.2f} | {on['us_per_sample']:.1f}, "
+              f"{off['us_per_sample']:.1f} | {on['rays_per_sample']:.1f}, "
+              f"{off['rays_per_sample']:.1f} | {on['lobes_per_sample']:.3f} |")
 
 
 if __name__ == "__main__":
