@@ -858,6 +858,24 @@ impl BidirIntegrator {
         if es.value.is_nan() || es.value <= 0.0 {
             return 0.0;
         }
+        // Visibility first: a shadow ray is far cheaper than the FSD event at z, whose early
+        // exit alone costs several (and most connections across a screen are blocked).
+        let virtual_sensor =
+            is_sensor && matches!(sensor, Sensor::Plane(ps) if ps.shape().is_none());
+        let origin = if virtual_sensor {
+            z.p
+        } else {
+            scene.spawn_origin(z.p, z.ng, es.wi)
+        };
+        let dist = if es.dist.is_finite() {
+            (es.p - origin).length() * (1.0 - SHADOW_EPSILON)
+        } else {
+            f64::INFINITY
+        };
+        scratch.rays += 1;
+        if dist.is_nan() || dist <= 0.0 || scene.occluded(origin, es.wi, dist) {
+            return 0.0;
+        }
         // Kernel at z for light arriving along −es.wi, toward the camera side: (material, FSD).
         let (f, f_fsd, camera_pdf, event) = if is_sensor {
             let c = z.ng.dot(es.wi);
@@ -896,22 +914,6 @@ impl BidirIntegrator {
             )
         };
         if f == 0.0 && f_fsd == 0.0 {
-            return 0.0;
-        }
-        let virtual_sensor =
-            is_sensor && matches!(sensor, Sensor::Plane(ps) if ps.shape().is_none());
-        let origin = if virtual_sensor {
-            z.p
-        } else {
-            scene.spawn_origin(z.p, z.ng, es.wi)
-        };
-        let dist = if es.dist.is_finite() {
-            (es.p - origin).length() * (1.0 - SHADOW_EPSILON)
-        } else {
-            f64::INFINITY
-        };
-        scratch.rays += 1;
-        if dist.is_nan() || dist <= 0.0 || scene.occluded(origin, es.wi, dist) {
             return 0.0;
         }
 
@@ -1137,6 +1139,20 @@ impl BidirIntegrator {
             return 0.0;
         }
         let w_yz = d / r2.sqrt();
+        // Visibility per label of y first (the FSD label leaves from y's exit point in the
+        // opening): shadow rays are far cheaper than the FSD event at z, and connections across
+        // a screen are mostly blocked.
+        let visible = [true, false].map(|label| {
+            if label && y.fsd.is_none() {
+                return false;
+            }
+            let origin = Self::light_origin(scene, y, z.p, label);
+            scratch.rays += 1;
+            Self::visible(scene, origin, z.p, z.ng, false)
+        });
+        if !visible[0] && !visible[1] {
+            return 0.0;
+        }
         // Material at z for light arriving along w_yz.
         let event_z = Self::fsd_event(scene, self.fsd(), sp.lambda, z.p, w_yz, scratch, rng);
         let share_z = event_z.as_ref().map_or(1.0, |e| e.material_share);
@@ -1157,16 +1173,11 @@ impl BidirIntegrator {
         let mut total = 0.0;
         for (label, label_z) in [(true, false), (false, false), (true, true), (false, true)] {
             let f_z = if label_z { f_z_fsd } else { f_z_material };
-            if f_z == 0.0 || (label && y.fsd.is_none()) {
+            if f_z == 0.0 || !visible[usize::from(!label)] {
                 continue;
             }
             let k_y = Self::light_end_kernel(scene, sp, y, y_prev, w_yz, label);
             if k_y == 0.0 {
-                continue;
-            }
-            let origin = Self::light_origin(scene, y, z.p, label);
-            scratch.rays += 1;
-            if !Self::visible(scene, origin, z.p, z.ng, false) {
                 continue;
             }
             let c = y.beta * k_y * f_z / r2 * z.beta;
