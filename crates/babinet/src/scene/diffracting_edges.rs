@@ -1,7 +1,7 @@
 //! Index of the only mesh edges that can ever diffract, for the FSD early exit
 //! (issue 3 item 4, docs/performance.md "FSD BSDF", lever 3).
 //!
-//! FSD Alg. 1 (as run by `construct::has_boundary_edge`) reports an edge when exactly one
+//! FSD Alg. 1 (as run by `Aperture::build`) reports an edge when exactly one
 //! beam-facing triangle of the search region uses it. An edge whose two welded triangles (same
 //! mesh) *agree* on facing the beam is used 0 or 2 times — both in the region and facing (2),
 //! the far one outside the region (a cut: `rim`, 0), neither facing (0) — so it never counts,

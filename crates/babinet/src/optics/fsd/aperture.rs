@@ -15,7 +15,7 @@ use super::edge_field::DiffractingEdge;
 use super::power::origin_triangle_gaussian;
 use super::screen::ScreenFrame;
 use super::tables::TABLE_RHO_MAX;
-use super::weld::weld;
+use super::weld::{weld_into, WeldScratch};
 use glam::{DVec2, DVec3};
 use std::f64::consts::PI;
 
@@ -185,15 +185,32 @@ fn depth_gradient(t: &ScreenTriangle) -> DVec2 {
     DVec2::new(z1 * d2.y - z2 * d1.y, d1.x * z2 - d2.x * z1) / det
 }
 
-/// One use of a welded edge by a front-facing triangle (Alg. 1 line 10).
+/// A front-facing triangle of the aperture: projected, welded, with its depth gradient.
 #[derive(Debug, Clone, Copy)]
-struct EdgeUse {
-    key: (u32, u32),
-    triangle: u32,
-    local: u8,
-    rim: bool,
-    /// +1 if the triangle lies to the left of key.0 → key.1 on the screen, else −1.
-    orientation: i32,
+struct FrontTriangle {
+    st: ScreenTriangle,
+    ids: [u32; 3],
+    rim: [bool; 3],
+    gradient: DVec2,
+}
+
+/// Reusable intermediates of [`Aperture::build_with`] (capacity kept between calls; the
+/// aperture's own edge lists are allocated per call, since the lobe keeps them).
+#[derive(Debug, Default, Clone)]
+pub struct ApertureScratch {
+    projected: Vec<(ScreenTriangle, [bool; 3])>,
+    points: Vec<DVec3>,
+    welded: Vec<u32>,
+    weld: WeldScratch,
+    front: Vec<FrontTriangle>,
+    /// Packed edge uses, see `build_with`.
+    uses: Vec<u128>,
+    /// (triangle << 2 | local edge) of the boundary edges and of the fold sides.
+    boundary: Vec<u64>,
+    folds: Vec<u64>,
+    /// (first use as triangle << 2 | local edge, net orientation count) of edges with net ≠ 0.
+    net_edges: Vec<(u64, i32)>,
+    stack: Vec<(f64, f64, f64, f64, u32)>,
 }
 
 /// Appends the tessellated sub-edges of a boundary edge (qa→qb of triangle `t`, third vertex qc).
@@ -287,10 +304,24 @@ fn push_boundary_edge(
 
 impl Aperture {
     /// FSD Alg. 1 over the given candidates. Returns `None` when no diffracting edge is found.
+    /// Allocates its intermediates; [`Aperture::build_with`] reuses them.
     pub fn build(
         frame: ScreenFrame,
         params: ApertureParams,
         triangles: &[CandidateTriangle],
+    ) -> Option<Aperture> {
+        Self::build_with(frame, params, triangles, &mut ApertureScratch::default())
+    }
+
+    /// [`Aperture::build`] with reusable intermediates (bitwise the same result). `None` exactly
+    /// when no boundary edge reaches the beam (folds alone do not diffract); that is decided
+    /// before the obstacle integrals, so a region without edges costs the projection, the weld
+    /// and one sort.
+    pub fn build_with(
+        frame: ScreenFrame,
+        params: ApertureParams,
+        triangles: &[CandidateTriangle],
+        scratch: &mut ApertureScratch,
     ) -> Option<Aperture> {
         assert!(
             params.wavelength > 0.0
@@ -300,58 +331,146 @@ impl Aperture {
                 && params.pl_tolerance >= 0.0,
             "invalid FSD aperture parameters {params:?}"
         );
-        let mut projected: Vec<(ScreenTriangle, [bool; 3])> = Vec::with_capacity(triangles.len());
-        let mut points: Vec<DVec3> = Vec::with_capacity(3 * triangles.len());
+        let ApertureScratch {
+            projected,
+            points,
+            welded,
+            weld,
+            front,
+            uses,
+            boundary,
+            folds,
+            net_edges,
+            stack,
+        } = scratch;
+        projected.clear();
+        points.clear();
         for t in triangles {
             if let Some(st) = project_front_facing(&frame, t) {
                 projected.push((st, t.rim));
                 points.extend_from_slice(&t.vertices);
             }
         }
-        let welded = weld(&points, params.weld_tolerance);
-        let mut front: Vec<(ScreenTriangle, [u32; 3], [bool; 3])> =
-            Vec::with_capacity(projected.len());
-        for (ti, (st, rim)) in projected.into_iter().enumerate() {
+        weld_into(points, params.weld_tolerance, weld, welded);
+        front.clear();
+        for (ti, &(st, rim)) in projected.iter().enumerate() {
             let ids = [welded[3 * ti], welded[3 * ti + 1], welded[3 * ti + 2]];
             if ids[0] == ids[1] || ids[1] == ids[2] || ids[2] == ids[0] {
                 continue; // collapsed by welding: degenerate
             }
-            front.push((st, ids, rim));
+            front.push(FrontTriangle {
+                st,
+                ids,
+                rim,
+                gradient: depth_gradient(&st),
+            });
         }
-        // Every edge use: (welded key, triangle, local edge). Sorted by key, the uses of one edge
-        // are adjacent (no hash map: deterministic and cheap for the ≲ 10³ uses of a hit).
-        let mut uses: Vec<EdgeUse> = Vec::with_capacity(3 * front.len());
-        for (ti, (st, ids, rim)) in front.iter().enumerate() {
-            // +1 if the projected triangle turns counter-clockwise (edge-on ones were dropped).
-            let turn = if (st.q[1] - st.q[0]).perp_dot(st.q[2] - st.q[0]) > 0.0 {
-                1
-            } else {
-                -1
-            };
+        assert!(
+            front.len() < 1 << 28,
+            "FSD region of {} triangles",
+            front.len()
+        );
+        // Every edge use (Alg. 1 line 10) as one integer: welded key (key.0 < key.1), then the
+        // triangle, local edge, region-cut flag and orientation (+1: the triangle lies to the left
+        // of key.0 → key.1 on the screen). Sorted, the uses of one edge are adjacent and ordered
+        // by (triangle, local) — no hash map: deterministic and cheap for the ≲ 10³ uses of a hit.
+        uses.clear();
+        for (ti, f) in front.iter().enumerate() {
+            let q = &f.st.q;
+            // Counter-clockwise on the screen (edge-on triangles were dropped).
+            let ccw = (q[1] - q[0]).perp_dot(q[2] - q[0]) > 0.0;
             for i in 0..3 {
-                let (a, b) = (ids[i], ids[(i + 1) % 3]);
-                uses.push(EdgeUse {
-                    key: (a.min(b), a.max(b)),
-                    triangle: ti as u32,
-                    local: i as u8,
-                    rim: rim[i],
-                    // +1 if the triangle lies to the left of the edge run from key.0 to key.1.
-                    orientation: if a < b { turn } else { -turn },
-                });
+                let (a, b) = (f.ids[i], f.ids[(i + 1) % 3]);
+                let left = ccw == (a < b);
+                let low = (ti as u64) << 4 | (i as u64) << 2 | (f.rim[i] as u64) << 1 | left as u64;
+                uses.push((a.min(b) as u128) << 96 | (a.max(b) as u128) << 64 | low as u128);
             }
         }
-        // Sort packed (key, use index) integers; the use index is 3·triangle + local, so the order
-        // is (key, triangle, local).
-        let mut packed: Vec<u128> = uses
-            .iter()
-            .enumerate()
-            .map(|(n, u)| (u.key.0 as u128) << 96 | (u.key.1 as u128) << 64 | n as u128)
-            .collect();
-        packed.sort_unstable();
-        let uses: Vec<EdgeUse> = packed.iter().map(|&p| uses[p as u32 as usize]).collect();
-        let gradients: Vec<DVec2> = front.iter().map(|(t, _, _)| depth_gradient(t)).collect();
-        let mut boundary: Vec<(usize, usize)> = Vec::new();
-        let mut folds: Vec<(usize, usize)> = Vec::new();
+        uses.sort_unstable();
+        boundary.clear();
+        folds.clear();
+        net_edges.clear();
+        let mut i = 0;
+        while i < uses.len() {
+            let key = uses[i] >> 64;
+            let mut j = i;
+            let mut net = 0i32;
+            let mut real = [0u64; 2];
+            let mut count = 0u32;
+            while j < uses.len() && uses[j] >> 64 == key {
+                let u = uses[j] as u64;
+                net += if u & 1 == 1 { 1 } else { -1 };
+                if u & 2 == 0 {
+                    // Not a cut by the search region: a use of an obstacle edge (Alg. 1).
+                    real[(count as usize).min(1)] = u >> 2;
+                    count += 1;
+                }
+                j += 1;
+            }
+            if net != 0 {
+                net_edges.push(((uses[i] as u64) >> 2, net));
+            }
+            match count {
+                1 => boundary.push(real[0]),
+                2 if front[(real[0] >> 2) as usize]
+                    .gradient
+                    .distance(front[(real[1] >> 2) as usize].gradient)
+                    > FOLD_SLOPE_TOLERANCE =>
+                {
+                    folds.push(real[0]);
+                    folds.push(real[1]);
+                }
+                _ => {}
+            }
+            i = j;
+        }
+        // No boundary edge within the beam's reach (the test of `push_boundary_edge`): no FSD,
+        // decided before any allocation.
+        let reach = EDGE_REACH_SIGMAS * params.beam_sigma;
+        let in_reach = |tl: u64| {
+            let (q, l) = (&front[(tl >> 2) as usize].st.q, (tl & 3) as usize);
+            let (qa, qb) = (q[l], q[(l + 1) % 3]);
+            (qb - qa).length() != 0.0 && segment_distance_to_origin(qa, qb) <= reach
+        };
+        if !boundary.iter().any(|&tl| in_reach(tl)) {
+            return None;
+        }
+        // Edge order by (triangle, local edge), as before.
+        boundary.sort_unstable();
+        folds.sort_unstable();
+        let (mut edges, mut proposal_edges) = (
+            Vec::with_capacity(4 * boundary.len()),
+            Vec::with_capacity(2 * boundary.len()),
+        );
+        for &tl in boundary.iter() {
+            let f = &front[(tl >> 2) as usize];
+            push_boundary_edge(
+                &params,
+                &f.st,
+                (tl & 3) as usize,
+                f.gradient,
+                false,
+                &mut edges,
+                &mut proposal_edges,
+                stack,
+            );
+        }
+        if edges.is_empty() {
+            return None;
+        }
+        for &tl in folds.iter() {
+            let f = &front[(tl >> 2) as usize];
+            push_boundary_edge(
+                &params,
+                &f.st,
+                (tl & 3) as usize,
+                f.gradient,
+                true,
+                &mut edges,
+                &mut proposal_edges,
+                stack,
+            );
+        }
         // P_Ā (FSD Eq. 31) and ∫φ (FSD Eq. 34) of the exact Gaussian over the front-facing
         // triangles, from their edges (power.rs): Σ_T ∫_T g = Σ_edges net·I(key.0 → key.1), where
         // net is the edge's orientation count over all its uses (region cuts included: they
@@ -365,79 +484,17 @@ impl Aperture {
             std::f64::consts::SQRT_2 * params.beam_sigma,
         );
         let (mut power, mut integral) = (0.0, 0.0);
-        let mut i = 0;
-        while i < uses.len() {
-            let mut j = i;
-            let mut net = 0i32;
-            let mut real: [(usize, usize); 2] = [(usize::MAX, 0); 2];
-            let mut count = 0u32;
-            while j < uses.len() && uses[j].key == uses[i].key {
-                let u = &uses[j];
-                net += u.orientation;
-                if !u.rim {
-                    // Not a cut by the search region: a use of an obstacle edge (Alg. 1).
-                    real[(count as usize).min(1)] = (u.triangle as usize, u.local as usize);
-                    count += 1;
-                }
-                j += 1;
+        for &(tl, net) in net_edges.iter() {
+            // The edge as run by the first use (lowest triangle), from key.0 to key.1.
+            let f = &front[(tl >> 2) as usize];
+            let l = (tl & 3) as usize;
+            let (mut qa, mut qb) = (f.st.q[l], f.st.q[(l + 1) % 3]);
+            if f.ids[l] > f.ids[(l + 1) % 3] {
+                std::mem::swap(&mut qa, &mut qb);
             }
-            if net != 0 {
-                let u = &uses[i];
-                let (t, ids) = (&front[u.triangle as usize].0, &front[u.triangle as usize].1);
-                let l = u.local as usize;
-                let (mut qa, mut qb) = (t.q[l], t.q[(l + 1) % 3]);
-                if ids[l] > ids[(l + 1) % 3] {
-                    std::mem::swap(&mut qa, &mut qb);
-                }
-                let n = net as f64;
-                power += n * origin_triangle_gaussian(qa, qb, s_power);
-                integral += n * origin_triangle_gaussian(qa, qb, s_amp);
-            }
-            match count {
-                1 => boundary.push(real[0]),
-                2 if gradients[real[0].0].distance(gradients[real[1].0]) > FOLD_SLOPE_TOLERANCE => {
-                    folds.push(real[0]);
-                    folds.push(real[1]);
-                }
-                _ => {}
-            }
-            i = j;
-        }
-        boundary.sort_unstable(); // edge order by triangle, as before
-        folds.sort_unstable();
-        let (mut edges, mut proposal_edges) = (
-            Vec::with_capacity(4 * boundary.len()),
-            Vec::with_capacity(2 * boundary.len()),
-        );
-        let mut stack = Vec::new();
-        for (ti, i) in boundary {
-            let t = &front[ti].0;
-            push_boundary_edge(
-                &params,
-                t,
-                i,
-                gradients[ti],
-                false,
-                &mut edges,
-                &mut proposal_edges,
-                &mut stack,
-            );
-        }
-        if edges.is_empty() {
-            return None;
-        }
-        for (ti, i) in folds {
-            let t = &front[ti].0;
-            push_boundary_edge(
-                &params,
-                t,
-                i,
-                gradients[ti],
-                true,
-                &mut edges,
-                &mut proposal_edges,
-                &mut stack,
-            );
+            let n = net as f64;
+            power += n * origin_triangle_gaussian(qa, qb, s_power);
+            integral += n * origin_triangle_gaussian(qa, qb, s_amp);
         }
         let k = params.wavenumber();
         Some(Aperture {
@@ -449,7 +506,6 @@ impl Aperture {
             field_at_zero: k / (2.0 * PI) * integral,
         })
     }
-
     /// Number of diffracting boundary (sub-)edges, fold sides excluded.
     pub fn diffracting_edge_count(&self) -> usize {
         self.edges.iter().filter(|e| !e.fold).count()

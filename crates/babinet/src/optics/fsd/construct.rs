@@ -4,12 +4,9 @@
 //! The triangle source and the ball query are closures, so any acceleration structure (e.g.
 //! `accel::Bvh::ball_query`) and any mesh storage plug in without this module knowing them.
 //! [`FsdScratch`] holds reusable buffers: once warm, a hit without diffracting edges costs one
-//! ball query and an in-place sort, with no heap allocation.
+//! ball query, the projection, the weld and one in-place sort, with no heap allocation.
 
-use super::aperture::{
-    project_front_facing, segment_distance_to_origin, Aperture, ApertureParams, CandidateTriangle,
-    EDGE_REACH_SIGMAS,
-};
+use super::aperture::{Aperture, ApertureParams, ApertureScratch, CandidateTriangle};
 use super::lobe::FsdLobe;
 use super::screen::ScreenFrame;
 use glam::DVec3;
@@ -19,77 +16,13 @@ use glam::DVec3;
 pub struct FsdScratch {
     ids: Vec<u32>,
     candidates: Vec<CandidateTriangle>,
-    edge_keys: Vec<[[i64; 3]; 2]>,
+    aperture: ApertureScratch,
 }
 
 impl FsdScratch {
     pub fn new() -> Self {
         Self::default()
     }
-}
-
-/// Snap cell of the early exit: tolerance/√3, so vertices in one cell are within the weld
-/// tolerance of each other. Vertices within tolerance but in different cells make the early
-/// exit report a (false) edge; [`Aperture::build`] then welds them properly. So the early exit
-/// never says "no FSD" where Alg. 1 would find an edge.
-fn snap(p: DVec3, cell: f64) -> [i64; 3] {
-    let c = (p / cell).floor();
-    [c.x as i64, c.y as i64, c.z as i64]
-}
-
-/// Lexicographic ≤ of positions (IEEE comparison, so welded ±0 coordinates order alike).
-fn position_le(a: DVec3, b: DVec3) -> bool {
-    (a.x, a.y, a.z) <= (b.x, b.y, b.z)
-}
-
-/// Does any front-facing candidate have an edge used by no other front-facing candidate?
-/// In-place sort of snapped edge keys: O(n log n), no allocation once `keys` has capacity.
-pub fn has_boundary_edge(
-    frame: &ScreenFrame,
-    params: &ApertureParams,
-    triangles: &[CandidateTriangle],
-    keys: &mut Vec<[[i64; 3]; 2]>,
-) -> bool {
-    let cell = params.weld_tolerance / 3f64.sqrt();
-    let reach = EDGE_REACH_SIGMAS * params.beam_sigma;
-    keys.clear();
-    for t in triangles {
-        let Some(st) = project_front_facing(frame, t) else {
-            continue;
-        };
-        let v = t.vertices.map(|p| snap(p, cell));
-        for i in 0..3 {
-            // An edge out of the beam's reach diffracts nothing, whatever its neighbours; every
-            // use of an edge has the same geometry, so dropping it keeps the use counts honest.
-            // The distance is computed with the endpoints in one canonical (position) order:
-            // `segment_distance_to_origin` is not bitwise symmetric, and both uses of a shared
-            // edge must be kept or dropped together (the edge index relies on it).
-            let j = (i + 1) % 3;
-            let (qa, qb) = if position_le(t.vertices[i], t.vertices[j]) {
-                (st.q[i], st.q[j])
-            } else {
-                (st.q[j], st.q[i])
-            };
-            if t.rim[i] || segment_distance_to_origin(qa, qb) > reach {
-                continue;
-            }
-            let (a, b) = (v[i], v[(i + 1) % 3]);
-            keys.push(if a <= b { [a, b] } else { [b, a] });
-        }
-    }
-    keys.sort_unstable();
-    let mut i = 0;
-    while i < keys.len() {
-        let mut j = i + 1;
-        while j < keys.len() && keys[j] == keys[i] {
-            j += 1;
-        }
-        if j - i == 1 {
-            return true;
-        }
-        i = j;
-    }
-    false
 }
 
 /// Builds the FSD BSDF at hit point `frame.origin` for propagation direction `frame.z`:
@@ -109,10 +42,10 @@ pub fn construct_at_hit(
     scratch
         .candidates
         .extend(scratch.ids.iter().map(|&i| triangle(i)));
-    if !has_boundary_edge(&frame, &params, &scratch.candidates, &mut scratch.edge_keys) {
-        return None;
-    }
-    Aperture::build(frame, params, &scratch.candidates).map(FsdLobe::new)
+    // Alg. 1's own boundary test decides `None` (before any integral or allocation): a separate
+    // pre-check here repeated the projection and a sort of every hit that goes on to build.
+    Aperture::build_with(frame, params, &scratch.candidates, &mut scratch.aperture)
+        .map(FsdLobe::new)
 }
 
 #[cfg(test)]
@@ -208,14 +141,15 @@ mod tests {
         assert!((perimeter - 160.0).abs() < 1e-9, "{perimeter}");
     }
 
+    /// Alg. 1's boundary test (`Aperture::build` is `None` without boundary edges) agrees with
+    /// the quadratic reference `has_diffracting_edge` where every edge is in reach.
     #[test]
-    fn sort_based_and_quadratic_early_exits_agree() {
+    fn build_and_quadratic_early_exits_agree() {
         let params = ApertureParams::new(1.0);
         let frame = ScreenFrame::new(DVec3::ZERO, DVec3::Z, DVec3::Y);
-        let mut keys = Vec::new();
-        let closed_ring: Vec<CandidateTriangle> = {
-            // A closed surface (octahedron) seen from outside: front faces share all edges with
-            // back faces only, so they form a boundary (its silhouette).
+        let octahedron = |two_sided: bool| -> Vec<CandidateTriangle> {
+            // A closed surface seen from outside: front faces share all edges with back faces
+            // only, so they form a boundary (its silhouette).
             let v = [
                 DVec3::X,
                 -DVec3::X,
@@ -238,28 +172,28 @@ mod tests {
             f.iter()
                 .map(|t| CandidateTriangle {
                     vertices: t.map(|i| v[i]),
-                    two_sided: false,
+                    two_sided,
                     rim: [false; 3],
                 })
                 .collect()
         };
-        for tris in [closed_ring, grid_sheet(4, 10.0)] {
-            assert_eq!(
-                has_boundary_edge(&frame, &params, &tris, &mut keys),
-                has_diffracting_edge(&frame, &params, &tris)
-            );
-            assert!(has_boundary_edge(&frame, &params, &tris, &mut keys));
-        }
         // A triangle seen edge-on is not front-facing: no edge.
-        let edge_on = [CandidateTriangle {
+        let edge_on = vec![CandidateTriangle {
             vertices: [DVec3::ZERO, DVec3::X, DVec3::X + DVec3::Z],
             two_sided: true,
             rim: [false; 3],
         }];
-        assert!(!has_boundary_edge(&frame, &params, &edge_on, &mut keys));
-        // Warm scratch: no reallocation on a second call of the same size.
-        let cap = keys.capacity();
-        has_boundary_edge(&frame, &params, &grid_sheet(4, 10.0), &mut keys);
-        assert_eq!(keys.capacity(), cap);
+        // A two-sided octahedron: every edge is used by two facing triangles, the silhouette's
+        // by two of different slope (a fold), so there is no boundary at all.
+        let cases = [
+            (octahedron(false), true),
+            (grid_sheet(4, 10.0), true),
+            (edge_on, false),
+            (octahedron(true), false),
+        ];
+        for (tris, expected) in cases {
+            assert_eq!(has_diffracting_edge(&frame, &params, &tris), expected);
+            assert_eq!(Aperture::build(frame, params, &tris).is_some(), expected);
+        }
     }
 }
