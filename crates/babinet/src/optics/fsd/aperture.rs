@@ -12,7 +12,7 @@
 //! supplemental Fig. 3: edges ≤ σ).
 
 use super::edge_field::DiffractingEdge;
-use super::power::origin_triangle_gaussian;
+use super::power::origin_triangle_beam_pair;
 use super::screen::ScreenFrame;
 use super::tables::TABLE_RHO_MAX;
 use super::weld::{weld_into, WeldScratch};
@@ -479,10 +479,6 @@ impl Aperture {
         // folded over itself, a non-convex closed mesh) the folded-over edge keeps net ±2 and
         // the overlap is counted once per triangle, exactly like the per-triangle sum — so no
         // overlap detection or fallback is needed for this sum.
-        let (s_power, s_amp) = (
-            params.beam_sigma,
-            std::f64::consts::SQRT_2 * params.beam_sigma,
-        );
         let (mut power, mut integral) = (0.0, 0.0);
         for &(tl, net) in net_edges.iter() {
             // The edge as run by the first use (lowest triangle), from key.0 to key.1.
@@ -493,8 +489,10 @@ impl Aperture {
                 std::mem::swap(&mut qa, &mut qb);
             }
             let n = net as f64;
-            power += n * origin_triangle_gaussian(qa, qb, s_power);
-            integral += n * origin_triangle_gaussian(qa, qb, s_amp);
+            // |φ|² = e^{−|q|²/σ²} and φ = e^{−|q|²/2σ²} on shared nodes (power.rs).
+            let (p, a) = origin_triangle_beam_pair(qa, qb, params.beam_sigma);
+            power += n * p;
+            integral += n * a;
         }
         let k = params.wavenumber();
         Some(Aperture {
@@ -816,6 +814,48 @@ mod tests {
             let b = Aperture::build(frame(), params, &tris).unwrap();
             assert_eq!(a.edges, b.edges);
             assert_eq!(a.obstacle_power.to_bits(), b.obstacle_power.to_bits());
+        }
+    }
+
+    /// One scratch reused across different apertures (and a `None` in between) gives bitwise
+    /// the apertures of fresh buffers.
+    #[test]
+    fn warm_scratch_builds_bitwise_identical_apertures() {
+        let params = ApertureParams::new(1.0);
+        let sheet = |h: f64, z: f64| {
+            quad(
+                [
+                    DVec3::new(-h, -h, 0.0),
+                    DVec3::new(-h, h, z),
+                    DVec3::new(h, h, 0.0),
+                    DVec3::new(h, -h, -z),
+                ],
+                true,
+            )
+        };
+        let far: Vec<_> = sheet(5.0, 0.0)
+            .iter()
+            .map(|t| CandidateTriangle::new(t.vertices.map(|v| v + DVec3::X * 500.0), true))
+            .collect();
+        let cases: Vec<Vec<CandidateTriangle>> = vec![
+            sheet(40.0, 3.0).to_vec(),
+            far,
+            sheet(10.0, 0.0).to_vec(),
+            [sheet(40.0, 3.0), sheet(10.0, 1.0)].concat(),
+        ];
+        let mut scratch = ApertureScratch::default();
+        for _ in 0..2 {
+            for tris in &cases {
+                let warm = Aperture::build_with(frame(), params, tris, &mut scratch);
+                let fresh = Aperture::build(frame(), params, tris);
+                assert_eq!(warm.is_some(), fresh.is_some());
+                if let (Some(a), Some(b)) = (warm, fresh) {
+                    assert_eq!(a.edges, b.edges);
+                    assert_eq!(a.proposal_edges, b.proposal_edges);
+                    assert_eq!(a.obstacle_power.to_bits(), b.obstacle_power.to_bits());
+                    assert_eq!(a.field_at_zero.to_bits(), b.field_at_zero.to_bits());
+                }
+            }
         }
     }
 

@@ -30,12 +30,22 @@
 //!   Gauss–Legendre panels with a proven bound: for w = a + ib, |h(d² + w²)| =
 //!   |∫₀¹ e^{−(d²+w²)t} dt| ≤ max(1, e^{b²}), so on a panel of half-width H mapped to [−1, 1]
 //!   the integrand is analytic in every Bernstein ellipse E_ρ with |f| ≤ exp(H²(ρ − 1/ρ)²/4),
-//!   and the n-point rule errs by at most H·(64/15)·M ρ^{−2n}/(ρ² − 1) (Trefethen,
-//!   "Approximation Theory and Approximation Practice", Thm 19.3). [`RULES`] lists, per n, the
-//!   largest H for which the best ρ gives ≤ 10⁻¹³·H (checked by `rule_half_widths_meet_bound`);
-//!   a window is one panel of the smallest rule that covers it, or panels of the 16-point rule.
+//!   and the n-point rule errs by at most H·(64/15)·M ρ^{−2(n−1)}/(ρ² − 1) (Trefethen,
+//!   "Approximation Theory and Approximation Practice", Thm 19.3, whose I_n is the (n+1)-point
+//!   rule; the half-widths used to follow ρ^{−2n}, which let the 3-point rule err by 10⁻¹¹).
+//!   [`RULES`] lists, per n, the largest H for which the best ρ gives ≤ 10⁻¹³·H (checked by
+//!   `rule_half_widths_meet_bound`, and against a fine reference by `rules_meet_bound_on_h`);
+//!   a window is one panel of the smallest rule that covers it, or panels of the 32-point rule.
 //!   Since h ≥ h(40) = 0.025 on the window, each I(A, B) has relative error ≤ 4·10⁻¹² plus
 //!   rounding; over a boundary the absolute error is ≤ 4·10⁻¹²·Σ|I_e|.
+//!
+//! **Both integrals of one edge at once** ([`origin_triangle_beam_pair`], what
+//! [`super::Aperture::build`] uses): s = σ and s = √2σ share the nodes of one set of panels,
+//! sized for s = σ (the stricter, in scene units) over the window of s = √2σ (the wider,
+//! r² < 2·40σ²). With x = r²/2σ², e^{−r²/σ²} = (e^{−x})², so one exp serves both; below
+//! x = 1/2 the series of h replaces expm1. On that window h(r²/σ²) ≥ h(80) = 1/80 and its panels
+//! meet the bound (smaller panels only lower it, since M grows with H), so the relative error
+//! stays ≤ 4·10⁻¹²; the two tails subtend the same angle, so one arctangent serves both.
 
 use glam::DVec2;
 
@@ -51,7 +61,6 @@ struct Rule {
 }
 
 /// Gauss–Legendre nodes and weights (computed with 40-digit arithmetic, rounded to f64).
-const GL2: [(f64, f64); 2] = [(-0.5773502691896257, 1.0), (0.5773502691896257, 1.0)];
 const GL3: [(f64, f64); 3] = [
     (-0.7745966692414834, 0.5555555555555556),
     (0.0, 0.8888888888888888),
@@ -114,36 +123,101 @@ const GL16: [(f64, f64); 16] = [
     (0.9894009349916499, 0.027152459411754096),
 ];
 
+const GL24: [(f64, f64); 24] = [
+    (-0.9951872199970213, 0.0123412297999872),
+    (-0.9747285559713095, 0.028531388628933663),
+    (-0.9382745520027328, 0.04427743881741981),
+    (-0.8864155270044011, 0.05929858491543678),
+    (-0.820001985973903, 0.0733464814110803),
+    (-0.7401241915785544, 0.08619016153195327),
+    (-0.6480936519369755, 0.09761865210411388),
+    (-0.5454214713888396, 0.10744427011596563),
+    (-0.4337935076260451, 0.1155056680537256),
+    (-0.3150426796961634, 0.12167047292780339),
+    (-0.1911188674736163, 0.1258374563468283),
+    (-0.06405689286260563, 0.12793819534675216),
+    (0.06405689286260563, 0.12793819534675216),
+    (0.1911188674736163, 0.1258374563468283),
+    (0.3150426796961634, 0.12167047292780339),
+    (0.4337935076260451, 0.1155056680537256),
+    (0.5454214713888396, 0.10744427011596563),
+    (0.6480936519369755, 0.09761865210411388),
+    (0.7401241915785544, 0.08619016153195327),
+    (0.820001985973903, 0.0733464814110803),
+    (0.8864155270044011, 0.05929858491543678),
+    (0.9382745520027328, 0.04427743881741981),
+    (0.9747285559713095, 0.028531388628933663),
+    (0.9951872199970213, 0.0123412297999872),
+];
+const GL32: [(f64, f64); 32] = [
+    (-0.9972638618494816, 0.007018610009470096),
+    (-0.9856115115452684, 0.01627439473090567),
+    (-0.9647622555875064, 0.02539206530926206),
+    (-0.9349060759377397, 0.03427386291302143),
+    (-0.8963211557660521, 0.04283589802222668),
+    (-0.84936761373257, 0.050998059262376175),
+    (-0.7944837959679424, 0.058684093478535544),
+    (-0.7321821187402897, 0.06582222277636185),
+    (-0.6630442669302152, 0.0723457941088485),
+    (-0.5877157572407623, 0.07819389578707031),
+    (-0.5068999089322294, 0.08331192422694675),
+    (-0.42135127613063533, 0.08765209300440381),
+    (-0.33186860228212767, 0.09117387869576389),
+    (-0.23928736225213706, 0.09384439908080457),
+    (-0.1444719615827965, 0.09563872007927486),
+    (-0.04830766568773832, 0.0965400885147278),
+    (0.04830766568773832, 0.0965400885147278),
+    (0.1444719615827965, 0.09563872007927486),
+    (0.23928736225213706, 0.09384439908080457),
+    (0.33186860228212767, 0.09117387869576389),
+    (0.42135127613063533, 0.08765209300440381),
+    (0.5068999089322294, 0.08331192422694675),
+    (0.5877157572407623, 0.07819389578707031),
+    (0.6630442669302152, 0.0723457941088485),
+    (0.7321821187402897, 0.06582222277636185),
+    (0.7944837959679424, 0.058684093478535544),
+    (0.84936761373257, 0.050998059262376175),
+    (0.8963211557660521, 0.04283589802222668),
+    (0.9349060759377397, 0.03427386291302143),
+    (0.9647622555875064, 0.02539206530926206),
+    (0.9856115115452684, 0.01627439473090567),
+    (0.9972638618494816, 0.007018610009470096),
+];
+
 /// Rules by increasing cost; half-widths from the bound of the module docs (ρ optimised per
 /// rule, rounded down; `rule_half_widths_meet_bound` re-checks them).
-const RULES: [Rule; 7] = [
+const RULES: [Rule; 8] = [
     Rule {
-        half_width: 0.0061,
-        nodes: &GL2,
-    },
-    Rule {
-        half_width: 0.047,
+        half_width: 0.0112,
         nodes: &GL3,
     },
     Rule {
-        half_width: 0.117,
+        half_width: 0.0479,
         nodes: &GL4,
     },
     Rule {
-        half_width: 0.342,
+        half_width: 0.217,
         nodes: &GL6,
     },
     Rule {
-        half_width: 0.643,
+        half_width: 0.485,
         nodes: &GL8,
     },
     Rule {
-        half_width: 1.352,
+        half_width: 1.167,
         nodes: &GL12,
     },
     Rule {
-        half_width: 2.113,
+        half_width: 1.92,
         nodes: &GL16,
+    },
+    Rule {
+        half_width: 3.46,
+        nodes: &GL24,
+    },
+    Rule {
+        half_width: 4.99,
+        nodes: &GL32,
     },
 ];
 
@@ -159,6 +233,123 @@ fn h(x: f64) -> f64 {
     } else {
         (1.0 - (-x).exp()) / x
     }
+}
+
+/// Coefficients of h(x) = Σ_k (−x)^k/(k+1)! (k < 16: the first omitted term is
+/// 2⁻¹⁶/17! = 4·10⁻²⁰ at x = 1/2, far below an ulp of h ≥ 0.78).
+const H_SERIES: [f64; 16] = {
+    let mut c = [1.0; 16];
+    let mut k = 1;
+    while k < 16 {
+        c[k] = -c[k - 1] / (k + 1) as f64;
+        k += 1;
+    }
+    c
+};
+
+/// Below this x, h comes from its series (alternating, no cancellation); above, from exp.
+const H_SERIES_MAX: f64 = 0.5;
+
+/// (h(2x), h(x)) for x ≥ 0, from one exp (e^{−2x} = (e^{−x})²) or, below [`H_SERIES_MAX`], the
+/// series and h(2x) = h(x)·(1 − x·h(x)/2) (from e^{−2x} − 1 = m(m + 2), m = e^{−x} − 1 = −x·h(x)).
+#[inline]
+fn h_pair(x: f64) -> (f64, f64) {
+    if x < H_SERIES_MAX {
+        let mut h = H_SERIES[15];
+        for &c in H_SERIES[..15].iter().rev() {
+            h = c + x * h;
+        }
+        (h * (1.0 - 0.5 * x * h), h)
+    } else {
+        let e = (-x).exp();
+        ((1.0 - e * e) / (2.0 * x), (1.0 - e) / x)
+    }
+}
+
+/// (atan(q/a) − atan(p/a)) for a > 0 and p ≤ q, the angle [p, q] subtends at distance a; scale
+/// invariant. Without cancellation when p, q are on one side of 0.
+#[inline]
+fn angle(a: f64, p: f64, q: f64) -> f64 {
+    if p * q >= 0.0 {
+        (a * (q - p) / (a * a + p * q)).atan()
+    } else {
+        (q / a).atan() - (p / a).atan()
+    }
+}
+
+/// (∫ h(r²/σ²), ∫ h(r²/2σ²)) dw over [c0, c1] (scene units), r² = d2 + w², by Gauss–Legendre
+/// panels sized for σ (module docs).
+fn window_pair(d2: f64, c0: f64, c1: f64, sigma: f64) -> (f64, f64) {
+    let hs = 0.5 * (c1 - c0) / sigma;
+    let last = &RULES[RULES.len() - 1];
+    let (rule, panels) = match RULES.iter().find(|r| r.half_width >= hs) {
+        Some(r) => (r, 1),
+        None => (last, (hs / last.half_width).ceil() as usize),
+    };
+    let hp = 0.5 * (c1 - c0) / panels as f64;
+    let inv_2s2 = 0.5 / (sigma * sigma);
+    let (mut acc1, mut acc2) = (0.0, 0.0);
+    for p in 0..panels {
+        let c = c0 + (2 * p + 1) as f64 * hp;
+        let (mut sum1, mut sum2) = (0.0, 0.0);
+        for &(x, wgt) in rule.nodes {
+            let w = c + hp * x;
+            let (h1, h2) = h_pair((d2 + w * w) * inv_2s2);
+            sum1 += wgt * h1;
+            sum2 += wgt * h2;
+        }
+        acc1 += hp * sum1;
+        acc2 += hp * sum2;
+    }
+    (acc1, acc2)
+}
+
+/// (I_σ(A, B), I_√2σ(A, B)): the origin-triangle integrals of |φ|² = e^{−|q|²/σ²} (Eq. 31) and
+/// φ = e^{−|q|²/2σ²} (Eq. 34) at once, sharing nodes (module docs); each equal to
+/// [`origin_triangle_gaussian`] within the documented accuracy. Antisymmetric bitwise.
+pub fn origin_triangle_beam_pair(a: DVec2, b: DVec2, sigma: f64) -> (f64, f64) {
+    if (b.x, b.y) < (a.x, a.y) {
+        let (p, q) = origin_triangle_beam_pair(b, a, sigma);
+        return (-p, -q);
+    }
+    let e = b - a;
+    let len = e.length();
+    if len == 0.0 {
+        return (0.0, 0.0);
+    }
+    let u = e / len;
+    let d = a.perp_dot(u); // signed distance of the line AB from O (scene units)
+    if d == 0.0 {
+        return (0.0, 0.0); // O on the line: the triangle OAB is degenerate
+    }
+    let w0 = a.dot(u);
+    let w1 = w0 + len;
+    let (d2, ad) = (d * d, d.abs());
+    let s2 = sigma * sigma;
+    // The window of s = √2σ: r²/(2σ²) < TAIL_X.
+    let r2_tail = 2.0 * TAIL_X * s2;
+    let (mut tail, mut win) = (0.0, (0.0, 0.0));
+    if d2 >= r2_tail {
+        tail = angle(ad, w0, w1);
+    } else {
+        let half = (r2_tail - d2).sqrt();
+        if w0 < -half {
+            tail += angle(ad, w0, w1.min(-half));
+        }
+        let (c0, c1) = (w0.max(-half), w1.min(half));
+        if c1 > c0 {
+            win = window_pair(d2, c0, c1, sigma);
+        }
+        if w1 > half {
+            tail += angle(ad, w0.max(half), w1);
+        }
+    }
+    // I_s = (s²/2)·sign(d)·(tail angle) + (d/2)·∫_window h(r²/s²) dw (both in scene units).
+    let st = d.signum() * tail;
+    (
+        0.5 * (s2 * st + d * win.0),
+        0.5 * (2.0 * s2 * st + d * win.1),
+    )
 }
 
 /// ∫_{p}^{q} dw/(a² + w²) for a > 0 and p ≤ q on one side of 0 or with a² ≥ TAIL_X.
@@ -240,7 +431,7 @@ mod tests {
     use super::*;
     use std::f64::consts::PI;
 
-    /// The half-widths in RULES satisfy the Bernstein-ellipse bound H·(64/15)·M ρ^{−2n}/(ρ²−1)
+    /// The half-widths in RULES satisfy the Bernstein-ellipse bound H·(64/15)·M ρ^{−2(n−1)}/(ρ²−1)
     /// ≤ 10⁻¹³·H for some ρ, with M = exp(H²(ρ − 1/ρ)²/4), and every rule integrates
     /// polynomials of degree 2n − 1 exactly.
     #[test]
@@ -249,9 +440,10 @@ mod tests {
             let n = r.nodes.len() as i32;
             let mut best = f64::INFINITY;
             let mut rho: f64 = 1.001;
-            while rho < 200.0 {
+            while rho < 2000.0 {
                 let b = 0.5 * r.half_width * (rho - 1.0 / rho);
-                let bound = 64.0 / 15.0 * (b * b).exp() * rho.powi(-2 * n) / (rho * rho - 1.0);
+                let bound =
+                    64.0 / 15.0 * (b * b).exp() * rho.powi(-2 * (n - 1)) / (rho * rho - 1.0);
                 best = best.min(bound);
                 rho *= 1.001;
             }
@@ -264,6 +456,36 @@ mod tests {
                     0.0
                 };
                 assert!((q - exact).abs() < 1e-15, "n = {n}, degree {deg}: {q}");
+            }
+        }
+    }
+
+    /// Every rule on one panel of its half-width errs by ≤ 10⁻¹³·H on ∫ h(d² + w²) dw, for lines
+    /// through and away from O and panels across and beside its foot (reference: the 32-point
+    /// rule on 64 sub-panels). With the former half-widths the 3-point rule erred by 2·10⁻¹¹·H.
+    #[test]
+    fn rules_meet_bound_on_h() {
+        let gl = |rule: &[(f64, f64)], d2: f64, c: f64, hw: f64| -> f64 {
+            rule.iter()
+                .map(|&(x, w)| w * hw * h(d2 + (c + hw * x).powi(2)))
+                .sum()
+        };
+        for r in &RULES {
+            let hw = r.half_width;
+            for d2 in [0.0, 1e-4, 0.01, 0.3, 1.0, 4.0, 12.0, 39.0] {
+                for c in [0.0, 0.5 * hw, hw, 0.5, 1.0, 2.0, 4.0] {
+                    let got = gl(r.nodes, d2, c, hw);
+                    let sub = hw / 64.0;
+                    let want: f64 = (0..64)
+                        .map(|k| gl(&GL32, d2, c - hw + (2 * k + 1) as f64 * sub, sub))
+                        .sum();
+                    assert!(
+                        (got - want).abs() <= 1e-13 * hw,
+                        "n = {}, d² = {d2}, c = {c}: {:e}",
+                        r.nodes.len(),
+                        (got - want).abs() / hw
+                    );
+                }
             }
         }
     }
@@ -314,6 +536,66 @@ mod tests {
         );
     }
 
+    /// The series of h agrees with expm1 below H_SERIES_MAX, and h(2x) from h(x) with h(2x).
+    #[test]
+    fn h_series_matches_expm1() {
+        for i in 0..=1000 {
+            let x = H_SERIES_MAX * i as f64 / 1000.0;
+            let (h2x, hx) = h_pair(x);
+            assert!((hx / h(x) - 1.0).abs() < 4e-16, "{x}: {hx} vs {}", h(x));
+            assert!((h2x / h(2.0 * x) - 1.0).abs() < 6e-16, "{x}: {h2x}");
+        }
+        for x in [0.5, 0.7, 3.0, 39.0, 41.0] {
+            let (h2x, hx) = h_pair(x);
+            assert!((hx / h(x) - 1.0).abs() < 1e-15 && (h2x / h(2.0 * x) - 1.0).abs() < 1e-15);
+        }
+    }
+
+    /// The shared-node pair equals the single integrals within their bound (4·10⁻¹² relative,
+    /// plus rounding) on edges near, across and far from O, at both scales; antisymmetric.
+    #[test]
+    fn beam_pair_matches_single_integrals() {
+        let sigma = 25.0;
+        let mut state = 7u64;
+        let mut uniform = || {
+            state = state
+                .wrapping_mul(6_364_136_223_846_793_005)
+                .wrapping_add(1_442_695_040_888_963_407);
+            (state >> 11) as f64 / (1u64 << 53) as f64
+        };
+        let mut cases = vec![
+            (DVec2::new(3.0, -40.0), DVec2::new(5.0, 60.0)),
+            (DVec2::new(-1e-3, -400.0), DVec2::new(1e-3, 400.0)),
+            (DVec2::new(100.0, 10.0), DVec2::new(-80.0, 190.0)),
+            (DVec2::new(200.0, -200.0), DVec2::new(200.0, 200.0)),
+            (DVec2::new(12.0, 3.0), DVec2::new(12.5, 4.4)),
+            (DVec2::new(0.1, 0.0), DVec2::new(0.1, 1e-4)),
+            (DVec2::new(-150.0, -149.0), DVec2::new(160.0, 158.0)),
+            (DVec2::new(180.0, -1e4), DVec2::new(190.0, 1e4)), // between the two windows
+        ];
+        for _ in 0..500 {
+            let scale = [2.0, 30.0, 300.0][(uniform() * 3.0) as usize];
+            let mut p = || DVec2::new(uniform() - 0.5, uniform() - 0.5) * 2.0 * scale;
+            cases.push((p(), p()));
+        }
+        for (a, b) in cases {
+            let (p, q) = origin_triangle_beam_pair(a, b, sigma);
+            let (ep, eq) = (
+                origin_triangle_gaussian(a, b, sigma),
+                origin_triangle_gaussian(a, b, std::f64::consts::SQRT_2 * sigma),
+            );
+            assert!(
+                (p - ep).abs() <= 4e-12 * ep.abs() + 1e-14 * sigma * sigma,
+                "{a} {b}: {p} vs {ep}"
+            );
+            assert!(
+                (q - eq).abs() <= 4e-12 * eq.abs() + 1e-14 * sigma * sigma,
+                "{a} {b}: {q} vs {eq}"
+            );
+            assert_eq!(origin_triangle_beam_pair(b, a, sigma), (-p, -q));
+        }
+    }
+
     /// Closed forms: a line at distance d, infinite both ways, gives (s²/2)π erf(d/s); a square
     /// of half-side c centred on O gives π s² erf(c/s)².
     #[test]
@@ -344,6 +626,14 @@ mod tests {
                 .map(|i| origin_triangle_gaussian(c[i], c[(i + 1) % 4], s))
                 .sum();
             assert!((sq / (PI * s * s * e * e) - 1.0).abs() < 1e-12, "{x}: {sq}");
+            // The pair at σ = s: its first integral is the same square.
+            let pair: f64 = (0..4)
+                .map(|i| origin_triangle_beam_pair(c[i], c[(i + 1) % 4], s).0)
+                .sum();
+            assert!(
+                (pair / (PI * s * s * e * e) - 1.0).abs() < 1e-12,
+                "{x}: {pair}"
+            );
         }
     }
 }
