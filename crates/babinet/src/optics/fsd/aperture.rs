@@ -210,7 +210,19 @@ pub struct ApertureScratch {
     folds: Vec<u64>,
     /// (first use as triangle << 2 | local edge, net orientation count) of edges with net ≠ 0.
     net_edges: Vec<(u64, i32)>,
-    stack: Vec<(f64, f64, f64, f64, u32)>,
+    stack: Vec<Interval>,
+    /// The aperture's edge lists, built here and copied out at their exact length.
+    edges: Vec<DiffractingEdge>,
+    proposal_edges: Vec<DiffractingEdge>,
+}
+
+/// A piece of an edge being tessellated: parameters, beam amplitude and |∂²φ/∂t²| at its ends.
+#[derive(Debug, Clone, Copy)]
+pub(super) struct Interval {
+    t: [f64; 2],
+    phi: [f64; 2],
+    curvature: [f64; 2],
+    depth: u32,
 }
 
 /// Appends the tessellated sub-edges of a boundary edge (qa→qb of triangle `t`, third vertex qc).
@@ -223,7 +235,7 @@ fn push_boundary_edge(
     fold: bool,
     edges: &mut Vec<DiffractingEdge>,
     proposal: &mut Vec<DiffractingEdge>,
-    stack: &mut Vec<(f64, f64, f64, f64, u32)>,
+    stack: &mut Vec<Interval>,
 ) {
     let (ia, ib, ic) = (i, (i + 1) % 3, (i + 2) % 3);
     let (qa, qb) = (t.q[ia], t.q[ib]);
@@ -243,13 +255,17 @@ fn push_boundary_edge(
     let n = (len / max_len).ceil().max(1.0) as usize;
     let dir = e / len;
     let sigma2 = params.beam_sigma * params.beam_sigma;
-    // One exp per tessellation point: φ is carried with the interval ends (the bisection used
-    // to re-evaluate the beam five times per interval).
-    let phi_at = |t: f64| params.beam(qa + e * t);
+    // One exp and one curvature per tessellation point: both are carried with the interval
+    // ends (the bisection used to re-evaluate the beam five times per interval, and the
+    // curvature at both ends of every interval).
     // |∂²φ/∂t²| along the edge: φ(q)·|(ê·q)² − σ²|/σ⁴.
-    let curvature = |t: f64, phi: f64| {
+    let point = |t: f64| {
         let q = qa + e * t;
-        phi * ((dir.dot(q)).powi(2) - sigma2).abs() / (sigma2 * sigma2)
+        let phi = params.beam(q);
+        (
+            phi,
+            phi * ((dir.dot(q)).powi(2) - sigma2).abs() / (sigma2 * sigma2),
+        )
     };
     // Uniform pieces ≤ max_len, then bisection until the PL interpolation error of the beam,
     // h²/8·max|φ''| (sampled at the ends and the middle), is below `pl_tolerance`.
@@ -268,31 +284,45 @@ fn push_boundary_edge(
     };
     stack.clear();
     let mut t1 = 1.0;
-    let mut phi1 = phi_at(t1);
+    let (mut phi1, mut c1) = point(t1);
     for s in (0..n).rev() {
         let t0 = s as f64 / n as f64;
-        let phi0 = phi_at(t0);
-        stack.push((t0, t1, phi0, phi1, 0));
-        (t1, phi1) = (t0, phi0);
+        let (phi0, c0) = point(t0);
+        stack.push(Interval {
+            t: [t0, t1],
+            phi: [phi0, phi1],
+            curvature: [c0, c1],
+            depth: 0,
+        });
+        (t1, phi1, c1) = (t0, phi0, c0);
     }
     if !fold {
-        for &(t0, t1, pa, pb, _) in stack.iter().rev() {
-            if pa.max(pb) >= AMPLITUDE_CUTOFF {
-                proposal.push(piece(t0, t1, pa, pb));
+        for v in stack.iter().rev() {
+            if v.phi[0].max(v.phi[1]) >= AMPLITUDE_CUTOFF {
+                proposal.push(piece(v.t[0], v.t[1], v.phi[0], v.phi[1]));
             }
         }
     }
-    while let Some((t0, t1, pa, pb, depth)) = stack.pop() {
+    while let Some(v) = stack.pop() {
+        let ([t0, t1], [pa, pb]) = (v.t, v.phi);
         let h = (t1 - t0) * len;
-        if params.pl_tolerance > 0.0 && depth < MAX_BISECTIONS {
+        if params.pl_tolerance > 0.0 && v.depth < MAX_BISECTIONS {
             let tm = 0.5 * (t0 + t1);
-            let pm = phi_at(tm);
-            let c = curvature(t0, pa)
-                .max(curvature(t1, pb))
-                .max(curvature(tm, pm));
+            let (pm, cm) = point(tm);
+            let c = v.curvature[0].max(v.curvature[1]).max(cm);
             if h * h / 8.0 * c > params.pl_tolerance {
-                stack.push((tm, t1, pm, pb, depth + 1));
-                stack.push((t0, tm, pa, pm, depth + 1));
+                stack.push(Interval {
+                    t: [tm, t1],
+                    phi: [pm, pb],
+                    curvature: [cm, v.curvature[1]],
+                    depth: v.depth + 1,
+                });
+                stack.push(Interval {
+                    t: [t0, tm],
+                    phi: [pa, pm],
+                    curvature: [v.curvature[0], cm],
+                    depth: v.depth + 1,
+                });
                 continue;
             }
         }
@@ -342,6 +372,8 @@ impl Aperture {
             folds,
             net_edges,
             stack,
+            edges,
+            proposal_edges,
         } = scratch;
         projected.clear();
         points.clear();
@@ -438,10 +470,8 @@ impl Aperture {
         // Edge order by (triangle, local edge), as before.
         boundary.sort_unstable();
         folds.sort_unstable();
-        let (mut edges, mut proposal_edges) = (
-            Vec::with_capacity(4 * boundary.len()),
-            Vec::with_capacity(2 * boundary.len()),
-        );
+        edges.clear();
+        proposal_edges.clear();
         for &tl in boundary.iter() {
             let f = &front[(tl >> 2) as usize];
             push_boundary_edge(
@@ -450,8 +480,8 @@ impl Aperture {
                 (tl & 3) as usize,
                 f.gradient,
                 false,
-                &mut edges,
-                &mut proposal_edges,
+                edges,
+                proposal_edges,
                 stack,
             );
         }
@@ -466,8 +496,8 @@ impl Aperture {
                 (tl & 3) as usize,
                 f.gradient,
                 true,
-                &mut edges,
-                &mut proposal_edges,
+                edges,
+                proposal_edges,
                 stack,
             );
         }
@@ -498,8 +528,8 @@ impl Aperture {
         Some(Aperture {
             frame,
             params,
-            edges,
-            proposal_edges,
+            edges: edges.to_vec(),
+            proposal_edges: proposal_edges.to_vec(),
             obstacle_power: power,
             field_at_zero: k / (2.0 * PI) * integral,
         })

@@ -115,10 +115,12 @@ impl FsdLobe {
         let k = aperture.params.wavenumber();
         let t = tables();
         let (j1, j2) = (t.linear.total(), t.mean.total());
+        let sigma = aperture.params.beam_sigma;
         let mut components = Vec::with_capacity(2 * aperture.proposal_edges.len());
+        // [uniform, log-radial, then per component its power inside the horizon]; rescaled and
+        // split below (no second buffer: the transfer share is recomputed from the edge).
         let mut weights = Vec::with_capacity(2 + 2 * aperture.proposal_edges.len());
         weights.extend([DEFENSIVE_UNIFORM, DEFENSIVE_LOG_RADIAL]);
-        let mut lobe_weights = Vec::with_capacity(2 * aperture.proposal_edges.len());
         let mut edge_power_sum = 0.0;
         // The proposal uses the uniformly tessellated boundary (no folds: fold pairs cancel near
         // the axis and the defensive components cover them).
@@ -136,8 +138,8 @@ impl FsdLobe {
                 e2 * (0.5 * (e.amp_a + e.amp_b)).powi(2) * j2,
             ];
             edge_power_sum += p[0] + p[1];
-            for (lobe, &pw) in p.iter().enumerate() {
-                let frac = table(lobe as u8).mass_fraction_within(horizon);
+            let fractions = t.mass_fractions_within(horizon);
+            for (lobe, (&pw, &frac)) in p.iter().zip(&fractions).enumerate() {
                 if pw > 0.0 && frac > 0.0 {
                     components.push(Component {
                         edge: j as u32,
@@ -145,17 +147,24 @@ impl FsdLobe {
                         inv_horizon_fraction: 1.0 / frac,
                     });
                     // Select ∝ the power of the lobe inside the horizon.
-                    lobe_weights.push((
-                        pw * frac,
-                        short_edge_transfer(e.length(), aperture.params.beam_sigma),
-                    ));
+                    weights.push(pw * frac);
                 }
             }
         }
-        let lobe_total: f64 = lobe_weights.iter().map(|w| w.0).sum();
+        let transfer = |c: &Component| {
+            short_edge_transfer(aperture.proposal_edges[c.edge as usize].length(), sigma)
+        };
+        let lobe_total: f64 = weights[2..].iter().sum();
         let scale = (1.0 - DEFENSIVE_UNIFORM - DEFENSIVE_LOG_RADIAL) / lobe_total;
-        weights[1] += scale * lobe_weights.iter().map(|(w, t)| w * t).sum::<f64>();
-        weights.extend(lobe_weights.iter().map(|(w, t)| w * (1.0 - t) * scale));
+        weights[1] += scale
+            * weights[2..]
+                .iter()
+                .zip(&components)
+                .map(|(w, c)| w * transfer(c))
+                .sum::<f64>();
+        for (w, c) in weights[2..].iter_mut().zip(&components) {
+            *w = *w * (1.0 - transfer(c)) * scale; // the former order of rounding
+        }
         let selection =
             Distribution1D::new(&weights).expect("FSD aperture without diffracting power");
         let chi_scale = k * aperture.params.beam_sigma / SIGMA_ZETA;

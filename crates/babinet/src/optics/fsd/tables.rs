@@ -98,7 +98,11 @@ impl LobeTable {
         if r <= 0.0 {
             return 0.0;
         }
-        let i = self.row_of(r);
+        self.mass_fraction_in_row(self.row_of(r), r)
+    }
+
+    /// `mass_fraction_within(r)` for 0 < r < TABLE_RHO_MAX in row i = `row_of(r)`.
+    fn mass_fraction_in_row(&self, i: usize, r: f64) -> f64 {
         let (r0, r1) = (self.rho[i], self.rho[i + 1]);
         let f = (r * r - r0 * r0) / (r1 * r1 - r0 * r0);
         let row = self.radial_cdf[i + 1] - self.radial_cdf[i];
@@ -195,6 +199,24 @@ fn build() -> LobeTables {
     LobeTables {
         linear: LobeTable::from_cell_masses(rho.clone(), &m1),
         mean: LobeTable::from_cell_masses(rho, &m2),
+    }
+}
+
+impl LobeTables {
+    /// (`linear`, `mean`).mass_fraction_within(r) with one row search: both tables are built on
+    /// the same radial grid.
+    pub fn mass_fractions_within(&self, r: f64) -> [f64; 2] {
+        if r >= TABLE_RHO_MAX {
+            return [1.0; 2];
+        }
+        if r <= 0.0 {
+            return [0.0; 2];
+        }
+        let i = self.linear.row_of(r);
+        [
+            self.linear.mass_fraction_in_row(i, r),
+            self.mean.mass_fraction_in_row(i, r),
+        ]
     }
 }
 
@@ -298,6 +320,23 @@ mod tests {
             let z = t.mean.sample(3.0, u);
             assert!(z.length() <= 3.0 + 1e-12);
             assert!(t.mean.density(z) > 0.0);
+        }
+    }
+
+    /// Both fractions from one row search equal the tables' own, bitwise, across the grid.
+    #[test]
+    fn paired_mass_fractions_match() {
+        let t = tables();
+        assert_eq!(t.linear.rho, t.mean.rho);
+        for k in 0..=4000 {
+            let r = TABLE_RHO_MAX * (k as f64 / 4000.0).powi(3) * 1.01 - 1e-3;
+            let [a, b] = t.mass_fractions_within(r);
+            assert_eq!(
+                a.to_bits(),
+                t.linear.mass_fraction_within(r).to_bits(),
+                "{r}"
+            );
+            assert_eq!(b.to_bits(), t.mean.mass_fraction_within(r).to_bits(), "{r}");
         }
     }
 }
