@@ -194,6 +194,21 @@ struct FrontTriangle {
     gradient: DVec2,
 }
 
+/// The uses of one welded edge by front-facing triangles (Alg. 1 line 10); uses are
+/// (triangle << 2 | local edge).
+#[derive(Debug, Clone, Copy)]
+struct EdgeUses {
+    key: u64,
+    /// The first use (lowest triangle): the edge is integrated as that triangle runs it.
+    first: u64,
+    /// The first two uses that are not region cuts.
+    real: [u64; 2],
+    /// Orientation count: Σ ±1 over all uses (region cuts included).
+    net: i32,
+    /// Number of uses that are not region cuts.
+    count: u32,
+}
+
 /// Reusable intermediates of [`Aperture::build_with`] (capacity kept between calls; the
 /// aperture's own edge lists are allocated per call, since the lobe keeps them).
 #[derive(Debug, Default, Clone)]
@@ -203,8 +218,9 @@ pub struct ApertureScratch {
     welded: Vec<u32>,
     weld: WeldScratch,
     front: Vec<FrontTriangle>,
-    /// Packed edge uses, see `build_with`.
-    uses: Vec<u128>,
+    /// Per welded edge, its uses (see `build_with`), and the hash table over them.
+    uses: Vec<EdgeUses>,
+    edge_table: Vec<u32>,
     /// (triangle << 2 | local edge) of the boundary edges and of the fold sides.
     boundary: Vec<u64>,
     folds: Vec<u64>,
@@ -368,6 +384,7 @@ impl Aperture {
             weld,
             front,
             uses,
+            edge_table,
             boundary,
             folds,
             net_edges,
@@ -402,10 +419,18 @@ impl Aperture {
             "FSD region of {} triangles",
             front.len()
         );
-        // Every edge use (Alg. 1 line 10) as one integer: welded key (key.0 < key.1), then the
-        // triangle, local edge, region-cut flag and orientation (+1: the triangle lies to the left
-        // of key.0 → key.1 on the screen). Sorted, the uses of one edge are adjacent and ordered
-        // by (triangle, local) — no hash map: deterministic and cheap for the ≲ 10³ uses of a hit.
+        // Every edge use (Alg. 1 line 10), gathered per welded edge (key.0 < key.1) by a small
+        // open-addressing table, edges in order of first use — deterministic, and no sort of the
+        // uses (a sort of packed keys cost ~5 % of a construction). Per edge: the net
+        // orientation count (+1: the triangle lies to the left of key.0 → key.1 on the screen),
+        // the uses that are not region cuts, and the first use (lowest triangle).
+        let bits = (2 * 3 * front.len())
+            .next_power_of_two()
+            .max(16)
+            .trailing_zeros();
+        let mask = (1usize << bits) - 1;
+        edge_table.clear();
+        edge_table.resize(1 << bits, u32::MAX);
         uses.clear();
         for (ti, f) in front.iter().enumerate() {
             let q = &f.st.q;
@@ -413,48 +438,55 @@ impl Aperture {
             let ccw = (q[1] - q[0]).perp_dot(q[2] - q[0]) > 0.0;
             for i in 0..3 {
                 let (a, b) = (f.ids[i], f.ids[(i + 1) % 3]);
-                let left = ccw == (a < b);
-                let low = (ti as u64) << 4 | (i as u64) << 2 | (f.rim[i] as u64) << 1 | left as u64;
-                uses.push((a.min(b) as u128) << 96 | (a.max(b) as u128) << 64 | low as u128);
+                let key = (a.min(b) as u64) << 32 | a.max(b) as u64;
+                let tl = (ti as u64) << 2 | i as u64;
+                // Multiplicative hash (Knuth's 2⁶⁴/φ), top bits.
+                let mut h = (key.wrapping_mul(0x9E37_79B9_7F4A_7C15) >> (64 - bits)) as usize;
+                let u = loop {
+                    let k = edge_table[h];
+                    if k == u32::MAX {
+                        edge_table[h] = uses.len() as u32;
+                        uses.push(EdgeUses {
+                            key,
+                            first: tl,
+                            real: [0; 2],
+                            net: 0,
+                            count: 0,
+                        });
+                        break uses.last_mut().unwrap();
+                    }
+                    if uses[k as usize].key == key {
+                        break &mut uses[k as usize];
+                    }
+                    h = (h + 1) & mask;
+                };
+                u.net += if ccw == (a < b) { 1 } else { -1 };
+                if !f.rim[i] {
+                    // Not a cut by the search region: a use of an obstacle edge (Alg. 1).
+                    u.real[(u.count as usize).min(1)] = tl;
+                    u.count += 1;
+                }
             }
         }
-        uses.sort_unstable();
         boundary.clear();
         folds.clear();
         net_edges.clear();
-        let mut i = 0;
-        while i < uses.len() {
-            let key = uses[i] >> 64;
-            let mut j = i;
-            let mut net = 0i32;
-            let mut real = [0u64; 2];
-            let mut count = 0u32;
-            while j < uses.len() && uses[j] >> 64 == key {
-                let u = uses[j] as u64;
-                net += if u & 1 == 1 { 1 } else { -1 };
-                if u & 2 == 0 {
-                    // Not a cut by the search region: a use of an obstacle edge (Alg. 1).
-                    real[(count as usize).min(1)] = u >> 2;
-                    count += 1;
-                }
-                j += 1;
+        for u in uses.iter() {
+            if u.net != 0 {
+                net_edges.push((u.first, u.net));
             }
-            if net != 0 {
-                net_edges.push(((uses[i] as u64) >> 2, net));
-            }
-            match count {
-                1 => boundary.push(real[0]),
-                2 if front[(real[0] >> 2) as usize]
+            match u.count {
+                1 => boundary.push(u.real[0]),
+                2 if front[(u.real[0] >> 2) as usize]
                     .gradient
-                    .distance(front[(real[1] >> 2) as usize].gradient)
+                    .distance(front[(u.real[1] >> 2) as usize].gradient)
                     > FOLD_SLOPE_TOLERANCE =>
                 {
-                    folds.push(real[0]);
-                    folds.push(real[1]);
+                    folds.push(u.real[0]);
+                    folds.push(u.real[1]);
                 }
                 _ => {}
             }
-            i = j;
         }
         // No boundary edge within the beam's reach (the test of `push_boundary_edge`): no FSD,
         // decided before any allocation.
