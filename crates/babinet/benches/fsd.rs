@@ -14,7 +14,8 @@
 //!   `early_exit_unindexed/*`: the same hits without the diffracting-edge index (ball query and
 //!   adjacency pre-check: the path before the index). The one-off index build time and size
 //!   are printed per case;
-//! - `scene_construct/slit`: `Scene::fsd_lobe` near a real slit (ball query + adjacency + build).
+//! - `scene_construct/slit`: `Scene::fsd_lobe` near a real slit (ball query + adjacency + build);
+//!   `scene_construct/fig8_double_slit`: the same at the real hits of the Fig. 8 double slit.
 //!
 //! Run: `cargo bench -p babinet --bench fsd` (add `-- --quick` for a fast pass).
 
@@ -375,12 +376,59 @@ fn bench_scene_construct(c: &mut Criterion) {
     });
 }
 
+/// `Scene::fsd_lobe` at the real hits of the Fig. 8 double slit (scenes/fsd/fig8-double-slit.xml,
+/// λ = 550 nm, σ = 25λ): 64 fixed points of the 0.1° spot's footprint (radius 14 µm) on the
+/// screen plane, light along +x — the hits examples/fsd_scene_hits profiles (22 triangles in the
+/// region, ≈ 35 evaluation edges).
+fn bench_scene_fig8(c: &mut Criterion) {
+    use babinet::scene::mitsuba;
+    let path = concat!(
+        env!("CARGO_MANIFEST_DIR"),
+        "/../../scenes/fsd/fig8-double-slit.xml"
+    );
+    let scene = mitsuba::load_scene(path.as_ref(), &[])
+        .and_then(Scene::new)
+        .expect("Fig. 8 scene");
+    let p = ApertureParams::new(550e-9);
+    // The screen plane and the spot footprint on it (scenes/fsd/make_scenes.py).
+    let (screen_x, footprint) = (0.00275, 14e-6);
+    let hits: Vec<ScreenFrame> = (0..64)
+        .map(|i| {
+            // A golden-angle spiral: uniform over the disc.
+            let r = footprint * ((i as f64 + 0.5) / 64.0).sqrt();
+            let a = 2.399_963_229_728_653 * i as f64;
+            let o = DVec3::new(screen_x, r * a.cos(), r * a.sin());
+            ScreenFrame::new(o, DVec3::X, DVec3::Y)
+        })
+        .collect();
+    let mut scratch = FsdRegionScratch::new();
+    let edges: usize = hits
+        .iter()
+        .map(|&f| {
+            let lobe = scene.fsd_lobe(f, p, p.search_radius(), &mut scratch);
+            lobe.expect("double slit in reach").aperture().edges.len()
+        })
+        .sum();
+    eprintln!(
+        "scene_construct/fig8_double_slit: {:.1} evaluation edges per hit",
+        edges as f64 / hits.len() as f64
+    );
+    let mut k = 0usize;
+    c.bench_function("scene_construct/fig8_double_slit", |b| {
+        b.iter(|| {
+            k = (k + 1) % hits.len();
+            scene.fsd_lobe(black_box(hits[k]), p, p.search_radius(), &mut scratch)
+        })
+    });
+}
+
 criterion_group!(
     benches,
     bench_construct,
     bench_eval,
     bench_sample,
     bench_early_exit,
-    bench_scene_construct
+    bench_scene_construct,
+    bench_scene_fig8
 );
 criterion_main!(benches);

@@ -275,12 +275,13 @@ fn push_boundary_edge(
     // ends (the bisection used to re-evaluate the beam five times per interval, and the
     // curvature at both ends of every interval).
     // |∂²φ/∂t²| along the edge: φ(q)·|(ê·q)² − σ²|/σ⁴.
+    let inv_sigma4 = 1.0 / (sigma2 * sigma2); // no division per point (only compared)
     let point = |t: f64| {
         let q = qa + e * t;
         let phi = params.beam(q);
         (
             phi,
-            phi * ((dir.dot(q)).powi(2) - sigma2).abs() / (sigma2 * sigma2),
+            phi * ((dir.dot(q)).powi(2) - sigma2).abs() * inv_sigma4,
         )
     };
     // Uniform pieces ≤ max_len, then bisection until the PL interpolation error of the beam,

@@ -261,8 +261,8 @@ fn h_pair(x: f64) -> (f64, f64) {
         }
         (h * (1.0 - 0.5 * x * h), h)
     } else {
-        let e = (-x).exp();
-        ((1.0 - e * e) / (2.0 * x), (1.0 - e) / x)
+        let (e, r) = ((-x).exp(), 1.0 / x); // one division for both
+        ((1.0 - e * e) * (0.5 * r), (1.0 - e) * r)
     }
 }
 
