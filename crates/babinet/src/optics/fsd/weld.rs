@@ -4,10 +4,11 @@
 //!
 //! Two passes over the ≲ 10³ vertices of one hit, with buffers kept in a [`WeldScratch`]:
 //! bitwise duplicates (shared mesh vertices: most of them) are grouped by a small open-addressing
-//! hash table, in input order; then only the groups are swept within the tolerance along the
-//! axis of their widest spread (a screen is often a plane of one x: sweeping along x there would
-//! compare every pair). A hash grid with the std hasher cost 27 SipHash look-ups per vertex
-//! (~80 % of a construction); the previous lexicographic sort of 32-byte keys ~15 %.
+//! hash table, in input order; then only the groups are swept within the tolerance along a
+//! fixed generic direction (a screen is often a plane of one x and a wall a grid of quads:
+//! sweeping along an axis there compares whole rows). A hash grid with the std hasher cost 27
+//! SipHash look-ups per vertex (~80 % of a construction); the previous lexicographic sort of
+//! 32-byte keys ~15 %.
 
 use glam::DVec3;
 
@@ -18,13 +19,22 @@ pub struct WeldScratch {
     table: Vec<u32>,
     /// Per group (in order of first appearance), its first point.
     lead: Vec<u32>,
-    /// Per group, (sweep-axis coordinate as a total-order key) << 32 | group, sorted.
+    /// Per group, (sweep coordinate as a total-order key) << 32 | group, sorted.
     sorted: Vec<u128>,
+    /// Per group, its sweep coordinate.
+    proj: Vec<f64>,
     /// Per group, its position in `sorted`.
     pos: Vec<u32>,
     /// Per group, its representative group.
     rep: Vec<u32>,
 }
+
+/// The sweep direction (1, √2, √3)/√6 (unit length to rounding).
+const SWEEP: DVec3 = DVec3::new(
+    0.408_248_290_463_863_1,
+    0.577_350_269_189_625_8,
+    std::f64::consts::FRAC_1_SQRT_2,
+);
 
 /// f64 bits mapped to an unsigned key with the order of `f64::total_cmp`.
 #[inline]
@@ -95,22 +105,22 @@ pub fn weld_into(points: &[DVec3], tolerance: f64, s: &mut WeldScratch, out: &mu
         out.push(group);
     }
     let g = s.lead.len();
-    // Sweep axis: the widest spread of the groups' positions.
-    let (mut lo, mut hi) = (DVec3::INFINITY, DVec3::NEG_INFINITY);
+    // Sweep coordinate: the projection on a fixed unit direction ∝ (1, √2, √3) (rationally
+    // independent components, so no grid of vertices puts a whole row at one coordinate, as an
+    // axis would for a screen in a plane x = const or a grid of quads). Its rounding, ≤ 3ε·|p|₁
+    // per point, widens the window so that no pair within the tolerance is missed.
+    s.proj.clear();
+    let mut l1 = 0.0f64;
     for &l in &s.lead {
         let p = points[l as usize];
-        lo = lo.min(p);
-        hi = hi.max(p);
+        s.proj.push(p.dot(SWEEP));
+        let n = p.abs().element_sum();
+        if n.is_finite() {
+            l1 = l1.max(n);
+        }
     }
-    let spread = hi - lo;
-    let axis = if spread.x >= spread.y && spread.x >= spread.z {
-        0
-    } else if spread.y >= spread.z {
-        1
-    } else {
-        2
-    };
-    let coord = |k: u32| points[s.lead[k as usize] as usize][axis];
+    let reach = tolerance * (1.0 + 4.0 * f64::EPSILON) + 8.0 * f64::EPSILON * l1;
+    let coord = |k: u32| s.proj[k as usize];
     s.sorted.clear();
     s.sorted
         .extend((0..g as u32).map(|k| (total_key(coord(k)) as u128) << 32 | k as u128));
@@ -121,13 +131,13 @@ pub fn weld_into(points: &[DVec3], tolerance: f64, s: &mut WeldScratch, out: &mu
         s.pos[e as u32 as usize] = k as u32;
     }
     // Greedy in input order: a group welds to the lowest-index earlier representative group
-    // within the tolerance (looking only at neighbours within the tolerance along the axis).
+    // within the tolerance (looking only at neighbours within `reach` along the sweep).
     let t2 = tolerance * tolerance;
     s.rep.clear();
     s.rep.resize(g, u32::MAX);
     for k in 0..g {
         let p = points[s.lead[k] as usize];
-        let c = p[axis];
+        let c = s.proj[k];
         let at = s.pos[k] as usize;
         let mut best = k as u32;
         let mut consider = |h: u32| {
@@ -140,14 +150,14 @@ pub fn weld_into(points: &[DVec3], tolerance: f64, s: &mut WeldScratch, out: &mu
         };
         for &e in s.sorted[..at].iter().rev() {
             let h = e as u32;
-            if c - coord(h) > tolerance {
+            if c - coord(h) > reach {
                 break;
             }
             consider(h);
         }
         for &e in &s.sorted[at + 1..] {
             let h = e as u32;
-            if coord(h) - c > tolerance {
+            if coord(h) - c > reach {
                 break;
             }
             consider(h);
@@ -183,7 +193,9 @@ mod tests {
         let mut out: Vec<u32> = Vec::with_capacity(points.len());
         for (i, p) in points.iter().enumerate() {
             let r = (0..i)
-                .find(|&j| out[j] == j as u32 && points[j].distance(*p) <= tolerance)
+                .find(|&j| {
+                    out[j] == j as u32 && points[j].distance_squared(*p) <= tolerance * tolerance
+                })
                 .unwrap_or(i);
             out.push(r as u32);
         }
@@ -191,7 +203,7 @@ mod tests {
     }
 
     /// Random clusters (bitwise duplicates, near misses inside and outside the tolerance, ±0,
-    /// whole planes of one coordinate): equal to the definition, with one scratch reused.
+    /// whole planes of one coordinate, far from the origin): equal to the definition, with one scratch reused.
     #[test]
     fn matches_definition_on_random_clusters() {
         let mut state = 0x1234_5678_9abc_def0u64;
@@ -224,6 +236,12 @@ mod tests {
             if case % 3 == 0 {
                 for p in &mut pts {
                     p.x = if case % 2 == 0 { 0.0 } else { -0.0 }; // one plane, ±0
+                }
+            }
+            if case % 5 == 1 {
+                // Far from the origin: the sweep coordinate's rounding is ~10⁻¹² here.
+                for p in &mut pts {
+                    *p += DVec3::new(1e4, -3e4, 2e4);
                 }
             }
             weld_into(&pts, tol, &mut scratch, &mut out);
