@@ -12,10 +12,10 @@
 //! supplemental Fig. 3: edges ≤ σ).
 
 use super::edge_field::DiffractingEdge;
-use super::power::origin_triangle_gaussian;
+use super::power::origin_triangle_beam_pair;
 use super::screen::ScreenFrame;
 use super::tables::TABLE_RHO_MAX;
-use super::weld::weld;
+use super::weld::{weld_into, WeldScratch};
 use glam::{DVec2, DVec3};
 use std::f64::consts::PI;
 
@@ -185,15 +185,60 @@ fn depth_gradient(t: &ScreenTriangle) -> DVec2 {
     DVec2::new(z1 * d2.y - z2 * d1.y, d1.x * z2 - d2.x * z1) / det
 }
 
-/// One use of a welded edge by a front-facing triangle (Alg. 1 line 10).
+/// A front-facing triangle of the aperture: projected, welded, with its depth gradient.
 #[derive(Debug, Clone, Copy)]
-struct EdgeUse {
-    key: (u32, u32),
-    triangle: u32,
-    local: u8,
-    rim: bool,
-    /// +1 if the triangle lies to the left of key.0 → key.1 on the screen, else −1.
-    orientation: i32,
+struct FrontTriangle {
+    st: ScreenTriangle,
+    ids: [u32; 3],
+    rim: [bool; 3],
+    gradient: DVec2,
+}
+
+/// The uses of one welded edge by front-facing triangles (Alg. 1 line 10); uses are
+/// (triangle << 2 | local edge).
+#[derive(Debug, Clone, Copy)]
+struct EdgeUses {
+    key: u64,
+    /// The first use (lowest triangle): the edge is integrated as that triangle runs it.
+    first: u64,
+    /// The first two uses that are not region cuts.
+    real: [u64; 2],
+    /// Orientation count: Σ ±1 over all uses (region cuts included).
+    net: i32,
+    /// Number of uses that are not region cuts.
+    count: u32,
+}
+
+/// Reusable intermediates of [`Aperture::build_with`] (capacity kept between calls; the
+/// aperture's own edge lists are allocated per call, since the lobe keeps them).
+#[derive(Debug, Default, Clone)]
+pub struct ApertureScratch {
+    projected: Vec<(ScreenTriangle, [bool; 3])>,
+    points: Vec<DVec3>,
+    welded: Vec<u32>,
+    weld: WeldScratch,
+    front: Vec<FrontTriangle>,
+    /// Per welded edge, its uses (see `build_with`), and the hash table over them.
+    uses: Vec<EdgeUses>,
+    edge_table: Vec<u32>,
+    /// (triangle << 2 | local edge) of the boundary edges and of the fold sides.
+    boundary: Vec<u64>,
+    folds: Vec<u64>,
+    /// (first use as triangle << 2 | local edge, net orientation count) of edges with net ≠ 0.
+    net_edges: Vec<(u64, i32)>,
+    stack: Vec<Interval>,
+    /// The aperture's edge lists, built here and copied out at their exact length.
+    edges: Vec<DiffractingEdge>,
+    proposal_edges: Vec<DiffractingEdge>,
+}
+
+/// A piece of an edge being tessellated: parameters, beam amplitude and |∂²φ/∂t²| at its ends.
+#[derive(Debug, Clone, Copy)]
+pub(super) struct Interval {
+    t: [f64; 2],
+    phi: [f64; 2],
+    curvature: [f64; 2],
+    depth: u32,
 }
 
 /// Appends the tessellated sub-edges of a boundary edge (qa→qb of triangle `t`, third vertex qc).
@@ -206,7 +251,7 @@ fn push_boundary_edge(
     fold: bool,
     edges: &mut Vec<DiffractingEdge>,
     proposal: &mut Vec<DiffractingEdge>,
-    stack: &mut Vec<(f64, f64, f64, f64, u32)>,
+    stack: &mut Vec<Interval>,
 ) {
     let (ia, ib, ic) = (i, (i + 1) % 3, (i + 2) % 3);
     let (qa, qb) = (t.q[ia], t.q[ib]);
@@ -226,13 +271,18 @@ fn push_boundary_edge(
     let n = (len / max_len).ceil().max(1.0) as usize;
     let dir = e / len;
     let sigma2 = params.beam_sigma * params.beam_sigma;
-    // One exp per tessellation point: φ is carried with the interval ends (the bisection used
-    // to re-evaluate the beam five times per interval).
-    let phi_at = |t: f64| params.beam(qa + e * t);
+    // One exp and one curvature per tessellation point: both are carried with the interval
+    // ends (the bisection used to re-evaluate the beam five times per interval, and the
+    // curvature at both ends of every interval).
     // |∂²φ/∂t²| along the edge: φ(q)·|(ê·q)² − σ²|/σ⁴.
-    let curvature = |t: f64, phi: f64| {
+    let inv_sigma4 = 1.0 / (sigma2 * sigma2); // no division per point (only compared)
+    let point = |t: f64| {
         let q = qa + e * t;
-        phi * ((dir.dot(q)).powi(2) - sigma2).abs() / (sigma2 * sigma2)
+        let phi = params.beam(q);
+        (
+            phi,
+            phi * ((dir.dot(q)).powi(2) - sigma2).abs() * inv_sigma4,
+        )
     };
     // Uniform pieces ≤ max_len, then bisection until the PL interpolation error of the beam,
     // h²/8·max|φ''| (sampled at the ends and the middle), is below `pl_tolerance`.
@@ -251,31 +301,45 @@ fn push_boundary_edge(
     };
     stack.clear();
     let mut t1 = 1.0;
-    let mut phi1 = phi_at(t1);
+    let (mut phi1, mut c1) = point(t1);
     for s in (0..n).rev() {
         let t0 = s as f64 / n as f64;
-        let phi0 = phi_at(t0);
-        stack.push((t0, t1, phi0, phi1, 0));
-        (t1, phi1) = (t0, phi0);
+        let (phi0, c0) = point(t0);
+        stack.push(Interval {
+            t: [t0, t1],
+            phi: [phi0, phi1],
+            curvature: [c0, c1],
+            depth: 0,
+        });
+        (t1, phi1, c1) = (t0, phi0, c0);
     }
     if !fold {
-        for &(t0, t1, pa, pb, _) in stack.iter().rev() {
-            if pa.max(pb) >= AMPLITUDE_CUTOFF {
-                proposal.push(piece(t0, t1, pa, pb));
+        for v in stack.iter().rev() {
+            if v.phi[0].max(v.phi[1]) >= AMPLITUDE_CUTOFF {
+                proposal.push(piece(v.t[0], v.t[1], v.phi[0], v.phi[1]));
             }
         }
     }
-    while let Some((t0, t1, pa, pb, depth)) = stack.pop() {
+    while let Some(v) = stack.pop() {
+        let ([t0, t1], [pa, pb]) = (v.t, v.phi);
         let h = (t1 - t0) * len;
-        if params.pl_tolerance > 0.0 && depth < MAX_BISECTIONS {
+        if params.pl_tolerance > 0.0 && v.depth < MAX_BISECTIONS {
             let tm = 0.5 * (t0 + t1);
-            let pm = phi_at(tm);
-            let c = curvature(t0, pa)
-                .max(curvature(t1, pb))
-                .max(curvature(tm, pm));
+            let (pm, cm) = point(tm);
+            let c = v.curvature[0].max(v.curvature[1]).max(cm);
             if h * h / 8.0 * c > params.pl_tolerance {
-                stack.push((tm, t1, pm, pb, depth + 1));
-                stack.push((t0, tm, pa, pm, depth + 1));
+                stack.push(Interval {
+                    t: [tm, t1],
+                    phi: [pm, pb],
+                    curvature: [cm, v.curvature[1]],
+                    depth: v.depth + 1,
+                });
+                stack.push(Interval {
+                    t: [t0, tm],
+                    phi: [pa, pm],
+                    curvature: [v.curvature[0], cm],
+                    depth: v.depth + 1,
+                });
                 continue;
             }
         }
@@ -287,10 +351,24 @@ fn push_boundary_edge(
 
 impl Aperture {
     /// FSD Alg. 1 over the given candidates. Returns `None` when no diffracting edge is found.
+    /// Allocates its intermediates; [`Aperture::build_with`] reuses them.
     pub fn build(
         frame: ScreenFrame,
         params: ApertureParams,
         triangles: &[CandidateTriangle],
+    ) -> Option<Aperture> {
+        Self::build_with(frame, params, triangles, &mut ApertureScratch::default())
+    }
+
+    /// [`Aperture::build`] with reusable intermediates (bitwise the same result). `None` exactly
+    /// when no boundary edge reaches the beam (folds alone do not diffract); that is decided
+    /// before the obstacle integrals, so a region without edges costs the projection, the weld
+    /// and one sort.
+    pub fn build_with(
+        frame: ScreenFrame,
+        params: ApertureParams,
+        triangles: &[CandidateTriangle],
+        scratch: &mut ApertureScratch,
     ) -> Option<Aperture> {
         assert!(
             params.wavelength > 0.0
@@ -300,58 +378,162 @@ impl Aperture {
                 && params.pl_tolerance >= 0.0,
             "invalid FSD aperture parameters {params:?}"
         );
-        let mut projected: Vec<(ScreenTriangle, [bool; 3])> = Vec::with_capacity(triangles.len());
-        let mut points: Vec<DVec3> = Vec::with_capacity(3 * triangles.len());
+        let ApertureScratch {
+            projected,
+            points,
+            welded,
+            weld,
+            front,
+            uses,
+            edge_table,
+            boundary,
+            folds,
+            net_edges,
+            stack,
+            edges,
+            proposal_edges,
+        } = scratch;
+        projected.clear();
+        points.clear();
         for t in triangles {
             if let Some(st) = project_front_facing(&frame, t) {
                 projected.push((st, t.rim));
                 points.extend_from_slice(&t.vertices);
             }
         }
-        let welded = weld(&points, params.weld_tolerance);
-        let mut front: Vec<(ScreenTriangle, [u32; 3], [bool; 3])> =
-            Vec::with_capacity(projected.len());
-        for (ti, (st, rim)) in projected.into_iter().enumerate() {
+        weld_into(points, params.weld_tolerance, weld, welded);
+        front.clear();
+        for (ti, &(st, rim)) in projected.iter().enumerate() {
             let ids = [welded[3 * ti], welded[3 * ti + 1], welded[3 * ti + 2]];
             if ids[0] == ids[1] || ids[1] == ids[2] || ids[2] == ids[0] {
                 continue; // collapsed by welding: degenerate
             }
-            front.push((st, ids, rim));
+            front.push(FrontTriangle {
+                st,
+                ids,
+                rim,
+                gradient: depth_gradient(&st),
+            });
         }
-        // Every edge use: (welded key, triangle, local edge). Sorted by key, the uses of one edge
-        // are adjacent (no hash map: deterministic and cheap for the ≲ 10³ uses of a hit).
-        let mut uses: Vec<EdgeUse> = Vec::with_capacity(3 * front.len());
-        for (ti, (st, ids, rim)) in front.iter().enumerate() {
-            // +1 if the projected triangle turns counter-clockwise (edge-on ones were dropped).
-            let turn = if (st.q[1] - st.q[0]).perp_dot(st.q[2] - st.q[0]) > 0.0 {
-                1
-            } else {
-                -1
-            };
+        assert!(
+            front.len() < 1 << 28,
+            "FSD region of {} triangles",
+            front.len()
+        );
+        // Every edge use (Alg. 1 line 10), gathered per welded edge (key.0 < key.1) by a small
+        // open-addressing table, edges in order of first use — deterministic, and no sort of the
+        // uses (a sort of packed keys cost ~5 % of a construction). Per edge: the net
+        // orientation count (+1: the triangle lies to the left of key.0 → key.1 on the screen),
+        // the uses that are not region cuts, and the first use (lowest triangle).
+        let bits = (2 * 3 * front.len())
+            .next_power_of_two()
+            .max(16)
+            .trailing_zeros();
+        let mask = (1usize << bits) - 1;
+        edge_table.clear();
+        edge_table.resize(1 << bits, u32::MAX);
+        uses.clear();
+        for (ti, f) in front.iter().enumerate() {
+            let q = &f.st.q;
+            // Counter-clockwise on the screen (edge-on triangles were dropped).
+            let ccw = (q[1] - q[0]).perp_dot(q[2] - q[0]) > 0.0;
             for i in 0..3 {
-                let (a, b) = (ids[i], ids[(i + 1) % 3]);
-                uses.push(EdgeUse {
-                    key: (a.min(b), a.max(b)),
-                    triangle: ti as u32,
-                    local: i as u8,
-                    rim: rim[i],
-                    // +1 if the triangle lies to the left of the edge run from key.0 to key.1.
-                    orientation: if a < b { turn } else { -turn },
-                });
+                let (a, b) = (f.ids[i], f.ids[(i + 1) % 3]);
+                let key = (a.min(b) as u64) << 32 | a.max(b) as u64;
+                let tl = (ti as u64) << 2 | i as u64;
+                // Multiplicative hash (Knuth's 2⁶⁴/φ), top bits.
+                let mut h = (key.wrapping_mul(0x9E37_79B9_7F4A_7C15) >> (64 - bits)) as usize;
+                let u = loop {
+                    let k = edge_table[h];
+                    if k == u32::MAX {
+                        edge_table[h] = uses.len() as u32;
+                        uses.push(EdgeUses {
+                            key,
+                            first: tl,
+                            real: [0; 2],
+                            net: 0,
+                            count: 0,
+                        });
+                        break uses.last_mut().unwrap();
+                    }
+                    if uses[k as usize].key == key {
+                        break &mut uses[k as usize];
+                    }
+                    h = (h + 1) & mask;
+                };
+                u.net += if ccw == (a < b) { 1 } else { -1 };
+                if !f.rim[i] {
+                    // Not a cut by the search region: a use of an obstacle edge (Alg. 1).
+                    u.real[(u.count as usize).min(1)] = tl;
+                    u.count += 1;
+                }
             }
         }
-        // Sort packed (key, use index) integers; the use index is 3·triangle + local, so the order
-        // is (key, triangle, local).
-        let mut packed: Vec<u128> = uses
-            .iter()
-            .enumerate()
-            .map(|(n, u)| (u.key.0 as u128) << 96 | (u.key.1 as u128) << 64 | n as u128)
-            .collect();
-        packed.sort_unstable();
-        let uses: Vec<EdgeUse> = packed.iter().map(|&p| uses[p as u32 as usize]).collect();
-        let gradients: Vec<DVec2> = front.iter().map(|(t, _, _)| depth_gradient(t)).collect();
-        let mut boundary: Vec<(usize, usize)> = Vec::new();
-        let mut folds: Vec<(usize, usize)> = Vec::new();
+        boundary.clear();
+        folds.clear();
+        net_edges.clear();
+        for u in uses.iter() {
+            if u.net != 0 {
+                net_edges.push((u.first, u.net));
+            }
+            match u.count {
+                1 => boundary.push(u.real[0]),
+                2 if front[(u.real[0] >> 2) as usize]
+                    .gradient
+                    .distance(front[(u.real[1] >> 2) as usize].gradient)
+                    > FOLD_SLOPE_TOLERANCE =>
+                {
+                    folds.push(u.real[0]);
+                    folds.push(u.real[1]);
+                }
+                _ => {}
+            }
+        }
+        // No boundary edge within the beam's reach (the test of `push_boundary_edge`): no FSD,
+        // decided before any allocation.
+        let reach = EDGE_REACH_SIGMAS * params.beam_sigma;
+        let in_reach = |tl: u64| {
+            let (q, l) = (&front[(tl >> 2) as usize].st.q, (tl & 3) as usize);
+            let (qa, qb) = (q[l], q[(l + 1) % 3]);
+            (qb - qa).length() != 0.0 && segment_distance_to_origin(qa, qb) <= reach
+        };
+        if !boundary.iter().any(|&tl| in_reach(tl)) {
+            return None;
+        }
+        // Edge order by (triangle, local edge), as before.
+        boundary.sort_unstable();
+        folds.sort_unstable();
+        edges.clear();
+        proposal_edges.clear();
+        for &tl in boundary.iter() {
+            let f = &front[(tl >> 2) as usize];
+            push_boundary_edge(
+                &params,
+                &f.st,
+                (tl & 3) as usize,
+                f.gradient,
+                false,
+                edges,
+                proposal_edges,
+                stack,
+            );
+        }
+        if edges.is_empty() {
+            return None;
+        }
+        for &tl in folds.iter() {
+            let f = &front[(tl >> 2) as usize];
+            push_boundary_edge(
+                &params,
+                &f.st,
+                (tl & 3) as usize,
+                f.gradient,
+                true,
+                edges,
+                proposal_edges,
+                stack,
+            );
+        }
         // P_Ā (FSD Eq. 31) and ∫φ (FSD Eq. 34) of the exact Gaussian over the front-facing
         // triangles, from their edges (power.rs): Σ_T ∫_T g = Σ_edges net·I(key.0 → key.1), where
         // net is the edge's orientation count over all its uses (region cuts included: they
@@ -360,96 +542,31 @@ impl Aperture {
         // folded over itself, a non-convex closed mesh) the folded-over edge keeps net ±2 and
         // the overlap is counted once per triangle, exactly like the per-triangle sum — so no
         // overlap detection or fallback is needed for this sum.
-        let (s_power, s_amp) = (
-            params.beam_sigma,
-            std::f64::consts::SQRT_2 * params.beam_sigma,
-        );
         let (mut power, mut integral) = (0.0, 0.0);
-        let mut i = 0;
-        while i < uses.len() {
-            let mut j = i;
-            let mut net = 0i32;
-            let mut real: [(usize, usize); 2] = [(usize::MAX, 0); 2];
-            let mut count = 0u32;
-            while j < uses.len() && uses[j].key == uses[i].key {
-                let u = &uses[j];
-                net += u.orientation;
-                if !u.rim {
-                    // Not a cut by the search region: a use of an obstacle edge (Alg. 1).
-                    real[(count as usize).min(1)] = (u.triangle as usize, u.local as usize);
-                    count += 1;
-                }
-                j += 1;
+        for &(tl, net) in net_edges.iter() {
+            // The edge as run by the first use (lowest triangle), from key.0 to key.1.
+            let f = &front[(tl >> 2) as usize];
+            let l = (tl & 3) as usize;
+            let (mut qa, mut qb) = (f.st.q[l], f.st.q[(l + 1) % 3]);
+            if f.ids[l] > f.ids[(l + 1) % 3] {
+                std::mem::swap(&mut qa, &mut qb);
             }
-            if net != 0 {
-                let u = &uses[i];
-                let (t, ids) = (&front[u.triangle as usize].0, &front[u.triangle as usize].1);
-                let l = u.local as usize;
-                let (mut qa, mut qb) = (t.q[l], t.q[(l + 1) % 3]);
-                if ids[l] > ids[(l + 1) % 3] {
-                    std::mem::swap(&mut qa, &mut qb);
-                }
-                let n = net as f64;
-                power += n * origin_triangle_gaussian(qa, qb, s_power);
-                integral += n * origin_triangle_gaussian(qa, qb, s_amp);
-            }
-            match count {
-                1 => boundary.push(real[0]),
-                2 if gradients[real[0].0].distance(gradients[real[1].0]) > FOLD_SLOPE_TOLERANCE => {
-                    folds.push(real[0]);
-                    folds.push(real[1]);
-                }
-                _ => {}
-            }
-            i = j;
-        }
-        boundary.sort_unstable(); // edge order by triangle, as before
-        folds.sort_unstable();
-        let (mut edges, mut proposal_edges) = (
-            Vec::with_capacity(4 * boundary.len()),
-            Vec::with_capacity(2 * boundary.len()),
-        );
-        let mut stack = Vec::new();
-        for (ti, i) in boundary {
-            let t = &front[ti].0;
-            push_boundary_edge(
-                &params,
-                t,
-                i,
-                gradients[ti],
-                false,
-                &mut edges,
-                &mut proposal_edges,
-                &mut stack,
-            );
-        }
-        if edges.is_empty() {
-            return None;
-        }
-        for (ti, i) in folds {
-            let t = &front[ti].0;
-            push_boundary_edge(
-                &params,
-                t,
-                i,
-                gradients[ti],
-                true,
-                &mut edges,
-                &mut proposal_edges,
-                &mut stack,
-            );
+            let n = net as f64;
+            // |φ|² = e^{−|q|²/σ²} and φ = e^{−|q|²/2σ²} on shared nodes (power.rs).
+            let (p, a) = origin_triangle_beam_pair(qa, qb, params.beam_sigma);
+            power += n * p;
+            integral += n * a;
         }
         let k = params.wavenumber();
         Some(Aperture {
             frame,
             params,
-            edges,
-            proposal_edges,
+            edges: edges.to_vec(),
+            proposal_edges: proposal_edges.to_vec(),
             obstacle_power: power,
             field_at_zero: k / (2.0 * PI) * integral,
         })
     }
-
     /// Number of diffracting boundary (sub-)edges, fold sides excluded.
     pub fn diffracting_edge_count(&self) -> usize {
         self.edges.iter().filter(|e| !e.fold).count()
@@ -760,6 +877,48 @@ mod tests {
             let b = Aperture::build(frame(), params, &tris).unwrap();
             assert_eq!(a.edges, b.edges);
             assert_eq!(a.obstacle_power.to_bits(), b.obstacle_power.to_bits());
+        }
+    }
+
+    /// One scratch reused across different apertures (and a `None` in between) gives bitwise
+    /// the apertures of fresh buffers.
+    #[test]
+    fn warm_scratch_builds_bitwise_identical_apertures() {
+        let params = ApertureParams::new(1.0);
+        let sheet = |h: f64, z: f64| {
+            quad(
+                [
+                    DVec3::new(-h, -h, 0.0),
+                    DVec3::new(-h, h, z),
+                    DVec3::new(h, h, 0.0),
+                    DVec3::new(h, -h, -z),
+                ],
+                true,
+            )
+        };
+        let far: Vec<_> = sheet(5.0, 0.0)
+            .iter()
+            .map(|t| CandidateTriangle::new(t.vertices.map(|v| v + DVec3::X * 500.0), true))
+            .collect();
+        let cases: Vec<Vec<CandidateTriangle>> = vec![
+            sheet(40.0, 3.0).to_vec(),
+            far,
+            sheet(10.0, 0.0).to_vec(),
+            [sheet(40.0, 3.0), sheet(10.0, 1.0)].concat(),
+        ];
+        let mut scratch = ApertureScratch::default();
+        for _ in 0..2 {
+            for tris in &cases {
+                let warm = Aperture::build_with(frame(), params, tris, &mut scratch);
+                let fresh = Aperture::build(frame(), params, tris);
+                assert_eq!(warm.is_some(), fresh.is_some());
+                if let (Some(a), Some(b)) = (warm, fresh) {
+                    assert_eq!(a.edges, b.edges);
+                    assert_eq!(a.proposal_edges, b.proposal_edges);
+                    assert_eq!(a.obstacle_power.to_bits(), b.obstacle_power.to_bits());
+                    assert_eq!(a.field_at_zero.to_bits(), b.field_at_zero.to_bits());
+                }
+            }
         }
     }
 
