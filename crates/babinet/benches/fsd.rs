@@ -6,7 +6,7 @@
 //!   N triangles in total (the slit's geometry stays fixed, only the triangle count grows);
 //! - `eval/hole_edges/n`: `FsdLobe::clamped_intensity` over 64 directions for the n-gon holes
 //!   (time per edge = time / (64 · diffracting edges), printed by the bench for each case);
-//! - `sample/*`: one `FsdLobe::sample`;
+//! - `sample/*`: one `FsdLobe::sample`; `pdf/*`: `FsdLobe::pdf_sines` at the 64 eval directions;
 //! - `early_exit/*`: `Scene::fsd_lobe` at a hit in the middle of a tessellated wall (returns
 //!   `None`), for 800λ walls of quads of 4λ (≈2 300 triangles in the 3σ ball), 25λ = σ (≈76)
 //!   and 2λ (≈9 300; 320 000 triangles in all), and on a face of a closed 800λ box of 8λ quads
@@ -165,6 +165,23 @@ fn bench_sample(c: &mut Criterion) {
                     (0.5 + f * 0.549_700_477_901_970_4) % 1.0,
                 ];
                 lobe.sample(black_box(u))
+            })
+        });
+    }
+    g.finish();
+    // `FsdLobe::pdf_sines` (the MIS density of every connection) at the 64 eval directions.
+    let dirs = directions();
+    let mut g = c.benchmark_group("pdf");
+    for (name, tris) in [("slit", slit(2)), ("hole64", polygon_hole(64))] {
+        let lobe = lobe_of(&tris);
+        g.throughput(Throughput::Elements(dirs.len() as u64));
+        g.bench_function(name, |b| {
+            b.iter(|| {
+                let mut s = 0.0;
+                for &xi in &dirs {
+                    s += lobe.pdf_sines(black_box(xi));
+                }
+                s
             })
         });
     }

@@ -256,12 +256,21 @@ impl FsdLobe {
             p += self.selection.pmf(1) / (2.0 * PI * r * r * (1.0 / r_min).ln());
         }
         let edges = &self.aperture.proposal_edges;
+        let t = tables();
+        // An edge's two lobes are consecutive components and the tables share their grid: find
+        // ζ's cell once per edge.
+        let (mut last, mut cell, mut s) = (u32::MAX, None, 0.0);
         for (c, comp) in self.components.iter().enumerate() {
-            let e: &DiffractingEdge = &edges[comp.edge as usize];
-            let s = self.k * e.length();
-            let zeta = e.zeta(self.k, xi);
+            if comp.edge != last {
+                last = comp.edge;
+                let e: &DiffractingEdge = &edges[comp.edge as usize];
+                s = self.k * e.length();
+                cell = t.linear.cell_of(e.zeta(self.k, xi));
+            }
+            let Some(cell) = cell else { continue };
+            let lobe = if comp.lobe == 0 { &t.linear } else { &t.mean };
             p += self.selection.pmf(c + 2)
-                * table(comp.lobe).density(zeta)
+                * lobe.density_in(cell)
                 * s
                 * s
                 * comp.inv_horizon_fraction;

@@ -9,7 +9,13 @@
 //! |ξ| < 1 of an edge, R = k e_j) only rescales the radial draw: no rejection.
 //!
 //! Built deterministically on first use: 2 × 512 × 128 cells, 4×4 Gauss–Legendre per cell
-//! (~10⁶ lobe evaluations), ~1 MB in memory.
+//! (~10⁶ lobe evaluations), ~2 MB in memory (the CDFs and, for `density`, each cell's density).
+//!
+//! `density` is on the hot path (the MIS pdf, once per edge lobe per connection), so it needs no
+//! transcendental: the row comes from a lookup on the bits of 1 + ρ/c (the grid is geometric in
+//! it) and the angular cell from a lookup on |ζ_y|/(|ζ_x| + |ζ_y|), both refined by exact
+//! comparisons against the cell boundaries, which are the sampler's (ρ_i; the rays at angles
+//! l·Δϕ, compared by the sign of a cross product).
 
 use super::edge_field::lobes;
 use glam::DVec2;
@@ -23,6 +29,14 @@ pub const TABLE_RHO_MAX: f64 = 2000.0;
 const RHO_SCALE: f64 = 0.5;
 const N_RHO: usize = 512;
 const N_PHI: usize = 128;
+/// Mantissa bits of u = 1 + ρ/c kept by the row lookup: 2⁶ bins per octave of u, finer than the
+/// rows (N_RHO/log₂(1 + ρ_max/c) = 42.8 per octave), so a bin holds at most one row boundary.
+const ROW_BIN_BITS: u32 = 6;
+/// Octaves of u = 1 + ρ/c covered: u < 1 + 2000/0.5 = 4001 < 2¹².
+const ROW_OCTAVES: usize = 12;
+/// Bins of t = |ζ_y|/(|ζ_x| + |ζ_y|) ∈ [0, 1] for the angular lookup. dϕ/dt = (sin ϕ + cos ϕ)²
+/// ≤ 2, so a bin spans ≤ 2/256 rad < Δϕ = π/256: at most one cell boundary per bin.
+const PHI_BINS: usize = 256;
 
 /// 4-point Gauss–Legendre nodes and weights on [−1, 1].
 const GL4: [(f64, f64); 4] = [
@@ -32,6 +46,10 @@ const GL4: [(f64, f64); 4] = [
     (0.861_136_311_594_052_6, 0.347_854_845_137_453_9),
 ];
 
+/// A cell of the polar grid shared by both tables (row-major index).
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub struct Cell(u32);
+
 /// One lobe's piecewise-constant density on the polar grid (one quadrant, mirrored).
 #[derive(Debug, Clone)]
 pub struct LobeTable {
@@ -40,6 +58,30 @@ pub struct LobeTable {
     radial_cdf: Vec<f64>,
     /// Per row, the normalised angular CDF (N_PHI + 1 entries per row).
     phi_cdf: Vec<f64>,
+    /// Density of cell (i, l) per unit area of the whole plane, at i·N_PHI + l: the cell's
+    /// mass fraction over its area (what `sample` draws, uniform in ρ² and ϕ inside a cell).
+    cell_density: Vec<f64>,
+    /// Row of the lower end of each bin of u = 1 + ρ/c (see [`row_bin`]).
+    row_guess: Vec<u16>,
+    /// Cell of the lower end of each bin of t = |ζ_y|/(|ζ_x| + |ζ_y|).
+    phi_guess: Vec<u8>,
+    /// (cos, sin) of the cell boundaries l·Δϕ, l = 0..=N_PHI.
+    phi_rays: Vec<[f64; 2]>,
+}
+
+/// Bin of u = 1 + ρ/c in the row lookup: exponent and top [`ROW_BIN_BITS`] mantissa bits of u
+/// (u ≥ 1, so the IEEE bits are monotone in ρ), clamped to the table.
+#[inline]
+fn row_bin(r: f64) -> usize {
+    let u = 1.0 + r / RHO_SCALE;
+    let bin = (u.to_bits() >> (52 - ROW_BIN_BITS)) - (1023u64 << ROW_BIN_BITS);
+    (bin as usize).min((ROW_OCTAVES << ROW_BIN_BITS) - 1)
+}
+
+/// Bin of t = |ζ_y|/(|ζ_x| + |ζ_y|) > 0 (monotone in the angle).
+#[inline]
+fn phi_bin(ax: f64, ay: f64) -> usize {
+    ((ay / (ax + ay) * PHI_BINS as f64) as usize).min(PHI_BINS - 1)
 }
 
 fn log_span() -> f64 {
@@ -65,11 +107,76 @@ impl LobeTable {
             }
             radial_cdf.push(radial_cdf[i] + total);
         }
-        LobeTable {
+        let dphi = FRAC_PI_2 / N_PHI as f64;
+        let mut cell_density = Vec::with_capacity(N_RHO * N_PHI);
+        for i in 0..N_RHO {
+            let row = &phi_cdf[i * (N_PHI + 1)..(i + 1) * (N_PHI + 1)];
+            let area = 0.5 * (rho[i + 1].powi(2) - rho[i].powi(2)) * dphi;
+            for l in 0..N_PHI {
+                let mass = (radial_cdf[i + 1] - radial_cdf[i]) * (row[l + 1] - row[l]);
+                cell_density.push(mass / area / (4.0 * radial_cdf[N_RHO]));
+            }
+        }
+        let phi_rays: Vec<[f64; 2]> = (0..=N_PHI)
+            .map(|l| {
+                let (s, c) = (l as f64 * dphi).sin_cos();
+                [c, s]
+            })
+            .collect();
+        let mut t = LobeTable {
             rho,
             radial_cdf,
             phi_cdf,
+            cell_density,
+            row_guess: Vec::new(),
+            phi_guess: Vec::new(),
+            phi_rays,
+        };
+        // Lookups from the lower end of each bin, located by the exact searches; at most one
+        // boundary lies inside a bin, and `row_of`/`phi_cell` step over it (and over rounding).
+        t.row_guess = (0..ROW_OCTAVES << ROW_BIN_BITS)
+            .map(|b| {
+                let u = f64::from_bits((1023u64 << 52) + ((b as u64) << (52 - ROW_BIN_BITS)));
+                let r = (u - 1.0) * RHO_SCALE;
+                let i = t.rho.partition_point(|&x| x <= r).max(1) - 1;
+                i.min(N_RHO - 1) as u16
+            })
+            .collect();
+        t.phi_guess = (0..PHI_BINS)
+            .map(|b| {
+                // t = b/M ⇔ tan ϕ = t/(1 − t).
+                let tb = b as f64 / PHI_BINS as f64;
+                let (ax, ay) = (1.0 - tb, tb);
+                (1..N_PHI).take_while(|&l| t.above_ray(ax, ay, l)).count() as u8
+            })
+            .collect();
+        t
+    }
+
+    /// Whether (ax, ay) in the first quadrant lies at or beyond the ray at angle l·Δϕ:
+    /// sin(ϕ − lΔϕ) ≥ 0, i.e. ay cos(lΔϕ) − ax sin(lΔϕ) ≥ 0.
+    #[inline]
+    fn above_ray(&self, ax: f64, ay: f64, l: usize) -> bool {
+        let [c, s] = self.phi_rays[l];
+        ay * c - ax * s >= 0.0
+    }
+
+    /// Angular cell l of (ax, ay) = (|ζ_x|, |ζ_y|): lΔϕ ≤ ϕ < (l+1)Δϕ, the last cell closed.
+    #[inline]
+    fn phi_cell(&self, ax: f64, ay: f64) -> usize {
+        if ax + ay == 0.0 {
+            return 0; // ζ = 0: atan2(0, 0) = 0, as before
         }
+        let mut l = self.phi_guess[phi_bin(ax, ay)] as usize;
+        // At most one boundary inside a bin; the loops only run on rounding at a boundary.
+        l += (l + 1 < N_PHI && self.above_ray(ax, ay, l + 1)) as usize;
+        while l > 0 && !self.above_ray(ax, ay, l) {
+            l -= 1;
+        }
+        while l + 1 < N_PHI && self.above_ray(ax, ay, l + 1) {
+            l += 1;
+        }
+        l
     }
 
     /// Total mass of the lobe over the plane within ρ_max (= 4 × the quadrant mass): the table's
@@ -78,9 +185,12 @@ impl LobeTable {
         4.0 * self.radial_cdf[N_RHO]
     }
 
+    /// Row i with ρ_i ≤ r < ρ_{i+1} (clamped to the table).
+    #[inline]
     fn row_of(&self, r: f64) -> usize {
-        let t = (1.0 + r / RHO_SCALE).ln() / log_span();
-        let mut i = ((t * N_RHO as f64) as usize).min(N_RHO - 1);
+        let mut i = self.row_guess[row_bin(r)] as usize;
+        // At most one row boundary inside a bin; the loops only run on rounding at a boundary.
+        i += (i + 1 < N_RHO && r >= self.rho[i + 1]) as usize;
         while i > 0 && r < self.rho[i] {
             i -= 1;
         }
@@ -106,19 +216,28 @@ impl LobeTable {
     }
 
     /// Density per unit area of the ζ-plane of the untruncated table (integrates to 1).
+    #[inline]
     pub fn density(&self, zeta: DVec2) -> f64 {
+        self.cell_of(zeta).map_or(0.0, |c| self.density_in(c))
+    }
+
+    /// The cell of ζ (None beyond ρ_max). Both tables share the grid, so a cell found with one
+    /// is valid for the other.
+    #[inline]
+    pub fn cell_of(&self, zeta: DVec2) -> Option<Cell> {
         let r = zeta.length();
         if r >= TABLE_RHO_MAX {
-            return 0.0;
+            return None;
         }
         let i = self.row_of(r);
-        let phi = zeta.y.abs().atan2(zeta.x.abs());
-        let dphi = FRAC_PI_2 / N_PHI as f64;
-        let l = ((phi / dphi) as usize).min(N_PHI - 1);
-        let row = &self.phi_cdf[i * (N_PHI + 1)..(i + 1) * (N_PHI + 1)];
-        let mass = (self.radial_cdf[i + 1] - self.radial_cdf[i]) * (row[l + 1] - row[l]);
-        let area = 0.5 * (self.rho[i + 1].powi(2) - self.rho[i].powi(2)) * dphi;
-        mass / area / (4.0 * self.radial_cdf[N_RHO])
+        let l = self.phi_cell(zeta.x.abs(), zeta.y.abs());
+        Some(Cell((i * N_PHI + l) as u32))
+    }
+
+    /// [`LobeTable::density`] inside a cell from [`LobeTable::cell_of`].
+    #[inline]
+    pub fn density_in(&self, cell: Cell) -> f64 {
+        self.cell_density[cell.0 as usize]
     }
 
     /// Draws ζ with |ζ| < r_max from the table truncated there (density: `density`/
@@ -283,6 +402,90 @@ mod tests {
             assert!((acc - 1.0).abs() < 1e-9, "∫density = {acc}");
             assert!((table.mass_fraction_within(TABLE_RHO_MAX) - 1.0).abs() < 1e-15);
             assert!(table.mass_fraction_within(5.0) < table.mass_fraction_within(50.0));
+        }
+    }
+
+    /// The previous `density`: row by ln, cell by atan2, value from the CDFs.
+    fn density_by_atan2(t: &LobeTable, zeta: DVec2) -> f64 {
+        let r = zeta.length();
+        let g = ((1.0 + r / RHO_SCALE).ln() / log_span() * N_RHO as f64) as usize;
+        let i = t.rho.partition_point(|&x| x <= r).max(1) - 1;
+        assert!(
+            i.abs_diff(g.min(N_RHO - 1)) <= 1,
+            "grid is geometric in 1 + ρ/c"
+        );
+        let dphi = FRAC_PI_2 / N_PHI as f64;
+        let l = ((zeta.y.abs().atan2(zeta.x.abs()) / dphi) as usize).min(N_PHI - 1);
+        let row = &t.phi_cdf[i * (N_PHI + 1)..(i + 1) * (N_PHI + 1)];
+        let mass = (t.radial_cdf[i + 1] - t.radial_cdf[i]) * (row[l + 1] - row[l]);
+        let area = 0.5 * (t.rho[i + 1].powi(2) - t.rho[i].powi(2)) * dphi;
+        mass / area / (4.0 * t.radial_cdf[N_RHO])
+    }
+
+    /// The lookups find the same cell as ln/atan2 (bitwise the same density) everywhere except
+    /// within rounding of a cell boundary, including points on and next to the boundaries.
+    #[test]
+    fn density_lookup_matches_atan2_cells() {
+        let t = tables();
+        let dphi = FRAC_PI_2 / N_PHI as f64;
+        let mut state = 0x0DDB_1A5E_5BAD_5EEDu64;
+        let mut next = || {
+            state ^= state << 13;
+            state ^= state >> 7;
+            state ^= state << 17;
+            (state >> 11) as f64 / (1u64 << 53) as f64
+        };
+        // Points off the boundaries (random) must all agree; on/next to them, only the
+        // neighbouring cell is allowed.
+        let (mut n, mut differ, mut differ_random) = (0, 0, 0);
+        for table in [&t.linear, &t.mean] {
+            for k in 0..400_000 {
+                let (r, phi) = match k % 4 {
+                    // On a row boundary, or one ulp either side of it.
+                    0 => {
+                        let b = table.rho[1 + (next() * (N_RHO - 1) as f64) as usize];
+                        let d = [-1i64, 0, 1][k / 4 % 3];
+                        (
+                            f64::from_bits((b.to_bits() as i64 + d) as u64),
+                            next() * 2.0 * PI,
+                        )
+                    }
+                    // On a ray l·Δϕ in any quadrant.
+                    1 => (
+                        (next() * 7.0).exp() * 0.01,
+                        (next() * 4.0 * N_PHI as f64).floor() * dphi,
+                    ),
+                    _ => ((next() * 12.0).exp() * 1e-3, next() * 2.0 * PI),
+                };
+                if r >= TABLE_RHO_MAX {
+                    continue;
+                }
+                let z = r * DVec2::from_angle(phi);
+                let (got, want) = (table.density(z), density_by_atan2(table, z));
+                n += 1;
+                if got.to_bits() != want.to_bits() {
+                    differ += 1;
+                    differ_random += (k % 4 >= 2) as usize;
+                    // Only where the point is within rounding of a boundary of its cell.
+                    let rr = z.length();
+                    let i = table.row_of(rr);
+                    let near_row = [table.rho[i], table.rho[i + 1]]
+                        .iter()
+                        .any(|b| (rr - b).abs() <= 1e-14 * b);
+                    let a = z.y.abs().atan2(z.x.abs()) / dphi;
+                    let near_ray = (a - a.round()).abs() <= 1e-12 * a.max(1.0);
+                    assert!(near_row || near_ray, "ζ = {z:?}: {got} vs {want}");
+                }
+            }
+        }
+        println!("density lookup: {differ} of {n} points in the neighbouring cell (at a boundary)");
+        assert!(differ_random <= 2, "{differ_random} random points differ");
+        assert!(differ * 10 < n, "{differ} of {n}");
+        // ζ = 0 and the axes (|ζ_x| + |ζ_y| = 0 and t = 0, 1).
+        for z in [DVec2::ZERO, DVec2::new(3.0, 0.0), DVec2::new(0.0, -3.0)] {
+            for table in [&t.linear, &t.mean] {
+                assert_eq!(table.density(z), density_by_atan2(table, z), "{z:?}");
+            }
         }
     }
 
