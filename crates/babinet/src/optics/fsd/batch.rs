@@ -1,22 +1,23 @@
 //! Batched evaluation of ψ̄(ξ) = Σ_j ψ̄_j(ξ) (FSD Eq. 22–27) over a struct-of-arrays copy of the
-//! aperture's edges, written so the compiler vectorises it: lanes of [`LANES`] edges, no
+//! aperture's edges, written so the compiler vectorises it: lane groups of [`LANES`] edges, no
 //! branches (selects only), and a polynomial sincos with explicit range reduction instead of
 //! the scalar libm calls. Per edge and direction: two sincos (the phase e^{−ikξ·v} and
-//! y = ζ_x/2, shared by α₁ and α₂), one division for sinc, one for 1/|ζ|², and the edge length
-//! is precomputed.
+//! y = ζ_x/2, shared by α₁ and α₂) and one division (1/(y|ζ|²) gives 1/y for sinc and 1/|ζ|²
+//! for α and the gradient term); the edge length, k e²/(2π) and the amplitudes are folded into
+//! the columns.
 //!
 //! Determinism: every lane performs the same IEEE operations (Rust never contracts a·b + c
-//! into an FMA), the per-lane partial sums are added in a fixed order at the end, and the AVX2
-//! build of the same code (chosen at run time) executes the identical operation sequence, so the
-//! result is a pure function of the edges and ξ — bitwise the same with or without AVX2 and for
-//! any thread count. It differs from the scalar [`DiffractingEdge::field`] sum only by rounding
-//! (tested to 10⁻¹² relative).
+//! into an FMA), the lane groups are summed in one fixed order ([`EdgeBatch::finish`]), and the
+//! SSE2, AVX2 and AVX-512 builds of the same code (chosen at run time) execute the identical
+//! operation sequence per lane, so the result is a pure function of the edges and ξ — bitwise
+//! the same on any x86_64 CPU and for any thread count. It differs from the scalar
+//! [`DiffractingEdge::field`] sum only by rounding (tested to 10⁻¹² relative).
 
 use super::complex::Complex;
-use super::edge_field::DiffractingEdge;
+use super::edge_field::{DiffractingEdge, SERIES_HALF_X};
 use std::f64::consts::PI;
 
-/// Edges per lane group (4 × f64 = one AVX2 register, two SSE2 registers).
+/// Edges per lane group (4 × f64 = one AVX2 register, two SSE2 registers, half an AVX-512 one).
 pub const LANES: usize = 4;
 
 /// Largest |argument| the polynomial sincos reduces exactly: n = round(2x/π) < 2²⁰, so n times
@@ -73,10 +74,8 @@ pub fn sincos_poly(x: f64) -> (f64, f64) {
     (sin, cos)
 }
 
-/// [`LANES`] f64 lanes. On x86_64: two SSE2 registers (SSE2 is the baseline of the target, so
-/// no detection is needed; inside the AVX2 build LLVM may fuse them into one 256-bit op). The
-/// selects are bit masks, so no lane branches. Elsewhere: plain arrays.
-/// Operations of a group of [`LANES`] f64 lanes (IEEE per lane, no fused operations).
+/// Operations of a group of f64 lanes (IEEE per lane, no fused operations). Bit operations act
+/// on the IEEE bits of each lane.
 trait Lane:
     Copy
     + std::ops::Add<Output = Self>
@@ -84,22 +83,29 @@ trait Lane:
     + std::ops::Mul<Output = Self>
     + std::ops::Div<Output = Self>
 {
-    type M: Mask;
+    type M: Copy;
+    /// Lanes (4, or 8 for AVX-512).
+    const N: usize;
     fn splat(x: f64) -> Self;
+    /// Lanes j..j+N of `s`.
     fn load(s: &[f64], j: usize) -> Self;
-    fn to_array(self) -> [f64; LANES];
+    /// Writes the N lanes to `out[..N]`.
+    fn store(self, out: &mut [f64]);
     fn abs(self) -> Self;
-    fn neg(self) -> Self;
-    fn eq(self, o: Self) -> Self::M;
     fn lt(self, o: Self) -> Self::M;
-    fn ge(self, o: Self) -> Self::M;
-    fn gt(self, o: Self) -> Self::M;
     /// m ? a : b per lane.
     fn select(m: Self::M, a: Self, b: Self) -> Self;
-}
-
-trait Mask: Copy {
-    fn or(self, o: Self) -> Self;
+    /// maxpd semantics: self > o ? self : o.
+    fn max(self, o: Self) -> Self;
+    fn and(self, o: Self) -> Self;
+    fn xor(self, o: Self) -> Self;
+    /// The bits shifted left by 62 (bit 1 of the integer part of a [`ROUND_MAGIC`] sum to the
+    /// sign).
+    fn shl62(self) -> Self;
+    /// The bits plus one (as a 64-bit integer).
+    fn inc_bits(self) -> Self;
+    /// Per lane: bit 0 of `t`'s bits set ? a : b.
+    fn select_odd(t: Self, a: Self, b: Self) -> Self;
 }
 
 #[cfg(target_arch = "x86_64")]
@@ -109,6 +115,7 @@ mod lanes {
     use super::{Lane, LANES};
     use std::arch::x86_64::*;
 
+    /// Four lanes in two SSE2 registers (SSE2 is the x86_64 baseline: no detection needed).
     #[derive(Clone, Copy)]
     pub struct V(pub __m128d, pub __m128d);
     #[derive(Clone, Copy)]
@@ -117,12 +124,20 @@ mod lanes {
     macro_rules! each {
         ($f:ident, $a:expr, $b:expr) => {
             // SAFETY: SSE2 is part of the x86_64 baseline.
-            unsafe { ($f($a.0, $b.0), $f($a.1, $b.1)) }
+            unsafe { V($f($a.0, $b.0), $f($a.1, $b.1)) }
         };
     }
+    macro_rules! each_int {
+        ($a:expr, |$x:ident| $body:expr) => {{
+            // SAFETY: SSE2 is part of the x86_64 baseline.
+            let f = |$x: __m128d| unsafe { _mm_castsi128_pd($body) };
+            V(f($a.0), f($a.1))
+        }};
+    }
 
-    impl super::Lane for V {
+    impl Lane for V {
         type M = M;
+        const N: usize = LANES;
         #[inline(always)]
         fn splat(x: f64) -> V {
             // SAFETY: SSE2 baseline.
@@ -131,170 +146,265 @@ mod lanes {
         }
         #[inline(always)]
         fn load(s: &[f64], j: usize) -> V {
-            let s = &s[j..j + LANES];
+            let s = &s[j..j + 4];
             // SAFETY: s has 4 elements; unaligned loads.
             unsafe { V(_mm_loadu_pd(s.as_ptr()), _mm_loadu_pd(s.as_ptr().add(2))) }
         }
         #[inline(always)]
-        fn to_array(self) -> [f64; LANES] {
-            let mut out = [0.0; LANES];
+        fn store(self, out: &mut [f64]) {
+            let out = &mut out[..4];
             // SAFETY: out has 4 elements.
             unsafe {
                 _mm_storeu_pd(out.as_mut_ptr(), self.0);
                 _mm_storeu_pd(out.as_mut_ptr().add(2), self.1);
             }
-            out
         }
         #[inline(always)]
         fn abs(self) -> V {
-            let m = V::splat(-0.0);
-            let (a, b) = each!(_mm_andnot_pd, m, self);
-            V(a, b)
-        }
-        #[inline(always)]
-        fn neg(self) -> V {
-            let m = V::splat(-0.0);
-            let (a, b) = each!(_mm_xor_pd, self, m);
-            V(a, b)
-        }
-        #[inline(always)]
-        fn eq(self, o: V) -> M {
-            let (a, b) = each!(_mm_cmpeq_pd, self, o);
-            M(a, b)
+            each!(_mm_andnot_pd, V::splat(-0.0), self)
         }
         #[inline(always)]
         fn lt(self, o: V) -> M {
-            let (a, b) = each!(_mm_cmplt_pd, self, o);
-            M(a, b)
+            let v = each!(_mm_cmplt_pd, self, o);
+            M(v.0, v.1)
         }
-        #[inline(always)]
-        fn ge(self, o: V) -> M {
-            let (a, b) = each!(_mm_cmpge_pd, self, o);
-            M(a, b)
-        }
-        #[inline(always)]
-        fn gt(self, o: V) -> M {
-            let (a, b) = each!(_mm_cmpgt_pd, self, o);
-            M(a, b)
-        }
-        /// m ? a : b per lane.
         #[inline(always)]
         fn select(m: M, a: V, b: V) -> V {
-            let (x0, x1) = each!(_mm_and_pd, m, a);
-            let (y0, y1) = each!(_mm_andnot_pd, m, b);
-            let (r0, r1) = each!(_mm_or_pd, V(x0, x1), V(y0, y1));
-            V(r0, r1)
+            let m = V(m.0, m.1);
+            let x = each!(_mm_and_pd, m, a);
+            let y = each!(_mm_andnot_pd, m, b);
+            each!(_mm_or_pd, x, y)
         }
-    }
-
-    impl super::Mask for M {
         #[inline(always)]
-        fn or(self, o: M) -> M {
-            let (a, b) = each!(_mm_or_pd, self, o);
-            M(a, b)
+        fn max(self, o: V) -> V {
+            each!(_mm_max_pd, self, o)
+        }
+        #[inline(always)]
+        fn and(self, o: V) -> V {
+            each!(_mm_and_pd, self, o)
+        }
+        #[inline(always)]
+        fn xor(self, o: V) -> V {
+            each!(_mm_xor_pd, self, o)
+        }
+        #[inline(always)]
+        fn shl62(self) -> V {
+            each_int!(self, |x| _mm_slli_epi64::<62>(_mm_castpd_si128(x)))
+        }
+        #[inline(always)]
+        fn inc_bits(self) -> V {
+            each_int!(self, |x| _mm_add_epi64(
+                _mm_castpd_si128(x),
+                _mm_set1_epi64x(1)
+            ))
+        }
+        #[inline(always)]
+        fn select_odd(t: V, a: V, b: V) -> V {
+            // Bit 0 to the sign, the sign over the high dword, the high dwords over the lane.
+            let m = each_int!(t, |x| _mm_shuffle_epi32::<0b11_11_01_01>(_mm_srai_epi32::<
+                31,
+            >(
+                _mm_slli_epi64::<63>(_mm_castpd_si128(x))
+            )));
+            V::select(M(m.0, m.1), a, b)
         }
     }
 
     macro_rules! binop {
-        ($tr:ident, $f:ident, $op:ident) => {
-            impl std::ops::$tr for V {
-                type Output = V;
+        ($ty:ident, $tr:ident, $f:ident, $op:ident) => {
+            impl std::ops::$tr for $ty {
+                type Output = $ty;
                 #[inline(always)]
-                fn $f(self, o: V) -> V {
-                    let (a, b) = each!($op, self, o);
-                    V(a, b)
+                fn $f(self, o: $ty) -> $ty {
+                    each!($op, self, o)
                 }
             }
         };
     }
-    binop!(Add, add, _mm_add_pd);
-    binop!(Sub, sub, _mm_sub_pd);
-    binop!(Mul, mul, _mm_mul_pd);
-    binop!(Div, div, _mm_div_pd);
+    binop!(V, Add, add, _mm_add_pd);
+    binop!(V, Sub, sub, _mm_sub_pd);
+    binop!(V, Mul, mul, _mm_mul_pd);
+    binop!(V, Div, div, _mm_div_pd);
 
     /// Four lanes in one AVX register: the same per-lane operations as [`V`] (so the same bits),
     /// used only inside `#[target_feature(enable = "avx2")]` code, where these always-inlined
     /// wrappers let the intrinsics inline.
     #[derive(Clone, Copy)]
     pub struct W(__m256d);
-    #[derive(Clone, Copy)]
-    pub struct WM(__m256d);
 
+    // SAFETY (all W methods): only reached from AVX2-enabled code (`field_avx2`, `field_avx512`).
     impl Lane for W {
-        type M = WM;
+        type M = W;
+        const N: usize = LANES;
         #[inline(always)]
         fn splat(x: f64) -> W {
-            // SAFETY (all W methods): only reached from AVX2-enabled code (`field_avx2`).
             unsafe { W(_mm256_set1_pd(x)) }
         }
         #[inline(always)]
         fn load(s: &[f64], j: usize) -> W {
-            let s = &s[j..j + LANES];
+            let s = &s[j..j + 4];
             unsafe { W(_mm256_loadu_pd(s.as_ptr())) }
         }
         #[inline(always)]
-        fn to_array(self) -> [f64; LANES] {
-            let mut out = [0.0; LANES];
+        fn store(self, out: &mut [f64]) {
+            let out = &mut out[..4];
             unsafe { _mm256_storeu_pd(out.as_mut_ptr(), self.0) };
-            out
         }
         #[inline(always)]
         fn abs(self) -> W {
             unsafe { W(_mm256_andnot_pd(_mm256_set1_pd(-0.0), self.0)) }
         }
         #[inline(always)]
-        fn neg(self) -> W {
-            unsafe { W(_mm256_xor_pd(self.0, _mm256_set1_pd(-0.0))) }
+        fn lt(self, o: W) -> W {
+            unsafe { W(_mm256_cmp_pd::<_CMP_LT_OS>(self.0, o.0)) }
         }
         #[inline(always)]
-        fn eq(self, o: W) -> WM {
-            unsafe { WM(_mm256_cmp_pd::<_CMP_EQ_OQ>(self.0, o.0)) }
+        fn select(m: W, a: W, b: W) -> W {
+            // The masks are all-ones or zero: blendv (sign bit) is the and/andnot/or select.
+            unsafe { W(_mm256_blendv_pd(b.0, a.0, m.0)) }
         }
         #[inline(always)]
-        fn lt(self, o: W) -> WM {
-            unsafe { WM(_mm256_cmp_pd::<_CMP_LT_OS>(self.0, o.0)) }
+        fn max(self, o: W) -> W {
+            unsafe { W(_mm256_max_pd(self.0, o.0)) }
         }
         #[inline(always)]
-        fn ge(self, o: W) -> WM {
-            unsafe { WM(_mm256_cmp_pd::<_CMP_GE_OS>(self.0, o.0)) }
+        fn and(self, o: W) -> W {
+            unsafe { W(_mm256_and_pd(self.0, o.0)) }
         }
         #[inline(always)]
-        fn gt(self, o: W) -> WM {
-            unsafe { WM(_mm256_cmp_pd::<_CMP_GT_OS>(self.0, o.0)) }
+        fn xor(self, o: W) -> W {
+            unsafe { W(_mm256_xor_pd(self.0, o.0)) }
         }
         #[inline(always)]
-        fn select(m: WM, a: W, b: W) -> W {
+        fn shl62(self) -> W {
             unsafe {
-                W(_mm256_or_pd(
-                    _mm256_and_pd(m.0, a.0),
-                    _mm256_andnot_pd(m.0, b.0),
-                ))
+                W(_mm256_castsi256_pd(_mm256_slli_epi64::<62>(
+                    _mm256_castpd_si256(self.0),
+                )))
             }
         }
-    }
-
-    impl super::Mask for WM {
         #[inline(always)]
-        fn or(self, o: WM) -> WM {
-            unsafe { WM(_mm256_or_pd(self.0, o.0)) }
+        fn inc_bits(self) -> W {
+            unsafe {
+                W(_mm256_castsi256_pd(_mm256_add_epi64(
+                    _mm256_castpd_si256(self.0),
+                    _mm256_set1_epi64x(1),
+                )))
+            }
+        }
+        #[inline(always)]
+        fn select_odd(t: W, a: W, b: W) -> W {
+            // blendv reads the sign bit: bit 0 shifted there.
+            unsafe {
+                let m = _mm256_slli_epi64::<63>(_mm256_castpd_si256(t.0));
+                W(_mm256_blendv_pd(b.0, a.0, _mm256_castsi256_pd(m)))
+            }
         }
     }
 
     macro_rules! wop {
-        ($tr:ident, $f:ident, $op:ident) => {
-            impl std::ops::$tr for W {
-                type Output = W;
+        ($ty:ident, $tr:ident, $f:ident, $op:ident) => {
+            impl std::ops::$tr for $ty {
+                type Output = $ty;
                 #[inline(always)]
-                fn $f(self, o: W) -> W {
-                    unsafe { W($op(self.0, o.0)) }
+                fn $f(self, o: $ty) -> $ty {
+                    unsafe { $ty($op(self.0, o.0)) }
                 }
             }
         };
     }
-    wop!(Add, add, _mm256_add_pd);
-    wop!(Sub, sub, _mm256_sub_pd);
-    wop!(Mul, mul, _mm256_mul_pd);
-    wop!(Div, div, _mm256_div_pd);
+    wop!(W, Add, add, _mm256_add_pd);
+    wop!(W, Sub, sub, _mm256_sub_pd);
+    wop!(W, Mul, mul, _mm256_mul_pd);
+    wop!(W, Div, div, _mm256_div_pd);
+
+    /// Eight lanes in one AVX-512 register (two lane groups of [`LANES`] side by side), the same
+    /// per-lane operations again; only inside `#[target_feature(enable = "avx512f")]` code.
+    #[derive(Clone, Copy)]
+    pub struct Z(__m512d);
+
+    // SAFETY (all Z methods): only reached from AVX-512F-enabled code (`field_avx512`).
+    impl Lane for Z {
+        type M = __mmask8;
+        const N: usize = 2 * LANES;
+        #[inline(always)]
+        fn splat(x: f64) -> Z {
+            unsafe { Z(_mm512_set1_pd(x)) }
+        }
+        #[inline(always)]
+        fn load(s: &[f64], j: usize) -> Z {
+            let s = &s[j..j + 8];
+            unsafe { Z(_mm512_loadu_pd(s.as_ptr())) }
+        }
+        #[inline(always)]
+        fn store(self, out: &mut [f64]) {
+            let out = &mut out[..8];
+            unsafe { _mm512_storeu_pd(out.as_mut_ptr(), self.0) };
+        }
+        #[inline(always)]
+        fn abs(self) -> Z {
+            unsafe { Z(_mm512_abs_pd(self.0)) }
+        }
+        #[inline(always)]
+        fn lt(self, o: Z) -> __mmask8 {
+            unsafe { _mm512_cmp_pd_mask::<_CMP_LT_OS>(self.0, o.0) }
+        }
+        #[inline(always)]
+        fn select(m: __mmask8, a: Z, b: Z) -> Z {
+            unsafe { Z(_mm512_mask_blend_pd(m, b.0, a.0)) }
+        }
+        #[inline(always)]
+        fn max(self, o: Z) -> Z {
+            unsafe { Z(_mm512_max_pd(self.0, o.0)) }
+        }
+        #[inline(always)]
+        fn and(self, o: Z) -> Z {
+            unsafe {
+                Z(_mm512_castsi512_pd(_mm512_and_si512(
+                    _mm512_castpd_si512(self.0),
+                    _mm512_castpd_si512(o.0),
+                )))
+            }
+        }
+        #[inline(always)]
+        fn xor(self, o: Z) -> Z {
+            unsafe {
+                Z(_mm512_castsi512_pd(_mm512_xor_si512(
+                    _mm512_castpd_si512(self.0),
+                    _mm512_castpd_si512(o.0),
+                )))
+            }
+        }
+        #[inline(always)]
+        fn shl62(self) -> Z {
+            unsafe {
+                Z(_mm512_castsi512_pd(_mm512_slli_epi64::<62>(
+                    _mm512_castpd_si512(self.0),
+                )))
+            }
+        }
+        #[inline(always)]
+        fn inc_bits(self) -> Z {
+            unsafe {
+                Z(_mm512_castsi512_pd(_mm512_add_epi64(
+                    _mm512_castpd_si512(self.0),
+                    _mm512_set1_epi64(1),
+                )))
+            }
+        }
+        #[inline(always)]
+        fn select_odd(t: Z, a: Z, b: Z) -> Z {
+            unsafe {
+                let m = _mm512_test_epi64_mask(_mm512_castpd_si512(t.0), _mm512_set1_epi64(1));
+                Z(_mm512_mask_blend_pd(m, b.0, a.0))
+            }
+        }
+    }
+
+    wop!(Z, Add, add, _mm512_add_pd);
+    wop!(Z, Sub, sub, _mm512_sub_pd);
+    wop!(Z, Mul, mul, _mm512_mul_pd);
+    wop!(Z, Div, div, _mm512_div_pd);
 }
 
 #[cfg(not(target_arch = "x86_64"))]
@@ -303,48 +413,60 @@ mod lanes {
 
     #[derive(Debug, Clone, Copy)]
     pub struct V(pub [f64; LANES]);
-    #[derive(Debug, Clone, Copy)]
-    pub struct M([bool; LANES]);
 
-    impl super::Lane for V {
-        type M = M;
+    impl V {
+        fn bits(self, f: impl Fn(u64) -> u64) -> V {
+            V(self.0.map(|x| f64::from_bits(f(x.to_bits()))))
+        }
+        fn zip(self, o: V, f: impl Fn(f64, f64) -> f64) -> V {
+            V(std::array::from_fn(|l| f(self.0[l], o.0[l])))
+        }
+    }
+
+    impl Lane for V {
+        type M = [bool; LANES];
+        const N: usize = LANES;
         fn splat(x: f64) -> V {
             V([x; LANES])
         }
         fn load(s: &[f64], j: usize) -> V {
             V(std::array::from_fn(|l| s[j + l]))
         }
-        fn to_array(self) -> [f64; LANES] {
-            self.0
+        fn store(self, out: &mut [f64]) {
+            out[..LANES].copy_from_slice(&self.0);
         }
         fn abs(self) -> V {
             V(self.0.map(f64::abs))
         }
-        fn neg(self) -> V {
-            V(self.0.map(|x| -x))
+        fn lt(self, o: V) -> [bool; LANES] {
+            std::array::from_fn(|l| self.0[l] < o.0[l])
         }
-        fn eq(self, o: V) -> M {
-            M(std::array::from_fn(|l| self.0[l] == o.0[l]))
+        fn select(m: [bool; LANES], a: V, b: V) -> V {
+            V(std::array::from_fn(|l| if m[l] { a.0[l] } else { b.0[l] }))
         }
-        fn lt(self, o: V) -> M {
-            M(std::array::from_fn(|l| self.0[l] < o.0[l]))
+        fn max(self, o: V) -> V {
+            self.zip(o, |a, b| if a > b { a } else { b })
         }
-        fn ge(self, o: V) -> M {
-            M(std::array::from_fn(|l| self.0[l] >= o.0[l]))
+        fn and(self, o: V) -> V {
+            self.zip(o, |a, b| f64::from_bits(a.to_bits() & b.to_bits()))
         }
-        fn gt(self, o: V) -> M {
-            M(std::array::from_fn(|l| self.0[l] > o.0[l]))
+        fn xor(self, o: V) -> V {
+            self.zip(o, |a, b| f64::from_bits(a.to_bits() ^ b.to_bits()))
         }
-        fn select(m: M, a: V, b: V) -> V {
-            V(std::array::from_fn(
-                |l| if m.0[l] { a.0[l] } else { b.0[l] },
-            ))
+        fn shl62(self) -> V {
+            self.bits(|b| b << 62)
         }
-    }
-
-    impl super::Mask for M {
-        fn or(self, o: M) -> M {
-            M(std::array::from_fn(|l| self.0[l] || o.0[l]))
+        fn inc_bits(self) -> V {
+            self.bits(|b| b.wrapping_add(1))
+        }
+        fn select_odd(t: V, a: V, b: V) -> V {
+            V(std::array::from_fn(|l| {
+                if t.0[l].to_bits() & 1 == 1 {
+                    a.0[l]
+                } else {
+                    b.0[l]
+                }
+            }))
         }
     }
 
@@ -353,7 +475,7 @@ mod lanes {
             impl std::ops::$tr for V {
                 type Output = V;
                 fn $f(self, o: V) -> V {
-                    V(std::array::from_fn(|l| self.0[l] $op o.0[l]))
+                    self.zip(o, |a, b| a $op b)
                 }
             }
         };
@@ -366,13 +488,16 @@ mod lanes {
 
 use lanes::V;
 #[cfg(target_arch = "x86_64")]
-use lanes::W;
+use lanes::{W, Z};
 
-/// [`sincos_poly`] on [`LANES`] arguments: the identical operation sequence per lane.
+/// [`sincos_poly`] on a lane group: the identical floating-point operations per lane (so the same
+/// bits), with the quadrant q = n mod 4 read from the low bits of t = x·2/π + 1.5·2⁵² (whose
+/// ulp is 1, so its mantissa holds 2⁵¹ + n) instead of recomputed in floating point.
 #[inline(always)]
 fn sincos_v<V: Lane>(x: V) -> (V, V) {
     let c = V::splat;
-    let n = (x * c(TWO_OVER_PI) + c(ROUND_MAGIC)) - c(ROUND_MAGIC);
+    let t = x * c(TWO_OVER_PI) + c(ROUND_MAGIC);
+    let n = t - c(ROUND_MAGIC);
     let r = ((x - n * c(PIO2_1)) - n * c(PIO2_2)) - n * c(PIO2_3);
     let z = r * r;
     let s = r + r * z * (c(S1) + z * (c(S2) + z * (c(S3) + z * (c(S4) + z * (c(S5) + z * c(S6))))));
@@ -381,14 +506,24 @@ fn sincos_v<V: Lane>(x: V) -> (V, V) {
     let co = w
         + (((c(1.0) - w) - hz)
             + z * z * (c(C1) + z * (c(C2) + z * (c(C3) + z * (c(C4) + z * (c(C5) + z * c(C6)))))));
-    let m = (n * c(0.25) - c(0.375) + c(ROUND_MAGIC)) - c(ROUND_MAGIC);
-    let q = n - c(4.0) * m;
-    let odd = q.eq(c(1.0)).or(q.eq(c(3.0)));
-    let (sv, cv) = (V::select(odd, co, s), V::select(odd, s, co));
-    let sin = V::select(q.ge(c(2.0)), sv.neg(), sv);
-    let cos = V::select(q.eq(c(1.0)).or(q.eq(c(2.0))), cv.neg(), cv);
+    // Odd q: sin ↔ cos. sin flips sign for q ∈ {2, 3} (bit 1 of q), cos for q ∈ {1, 2} (bit 1
+    // of q + 1).
+    let (sv, cv) = (V::select_odd(t, co, s), V::select_odd(t, s, co));
+    let sign = c(-0.0);
+    let sin = sv.xor(t.shl62().and(sign));
+    let cos = cv.xor(t.inc_bits().shl62().and(sign));
     (sin, cos)
 }
+
+/// Below this |y| = |ζ_x|/2, sinc y = 1 (in f64 already below 2⁻²⁶) and y is replaced by 1 in
+/// the shared reciprocal, so that y|ζ|² ≥ 4|y|³ > 10⁻³⁰⁰ stays a normal number above it.
+const Y_TINY: f64 = 1e-100;
+/// Floor of the product whose reciprocal gives 1/y and 1/|ζ|²: reached only at ζ = 0 (padding,
+/// ξ_eff = 0, where every term is 0 anyway) or |ζ| < 10⁻¹⁵⁰, which `field` routes to the exact
+/// scalar sum (|ξ|² < [`XI2_EXACT_MIN`]) unless ξ_eff cancels (|∇z| ≥ 2, a measure-zero set).
+const D_MIN: f64 = 1e-300;
+/// Directions with |ξ|² below this take the scalar path with plain divisions (see [`D_MIN`]).
+const XI2_EXACT_MIN: f64 = 1e-200;
 
 /// Columns of [`EdgeBatch`] (struct of arrays, one allocation).
 const KEX: usize = 0; // k e_x, k e_y: ζ_x = k ξ_eff·e
@@ -402,40 +537,41 @@ const KMY: usize = 7;
 const KDEPTH: usize = 8; // k z(v_j): depth phase k z (1 − cos θ_o)
 const GX: usize = 9; // ∇z of the edge's triangle
 const GY: usize = 10;
-const AMP_A: usize = 11;
-const AMP_B: usize = 12;
-const KE2: usize = 13; // k e_j² (the 1/(kR|Ξ_j|) of Eq. 23 with R = 1)
-const COLUMNS: usize = 14;
+// Amplitudes times k e_j²/(2π) (FSD Eq. 23's 1/(kR|Ξ_j|) with R = 1, and α's 1/(2π)):
+const AMP_D: usize = 11; // (a − b)
+const AMP_S: usize = 12; // (a + b)/2
+const AMP_A: usize = 13; // a
+const AMP_B: usize = 14; // b
+const KE2: usize = 15; // k e_j² (gradient term: 1/(k|ξ_eff|²) = k e²/|ζ|²)
+const COLUMNS: usize = 16;
 
 /// Struct-of-arrays copy of the diffracting edges with the per-edge constants of FSD Eq. 23
 /// folded in, padded with inert edges to a multiple of [`LANES`].
 #[derive(Debug, Clone, Default)]
 pub struct EdgeBatch {
-    k: f64,
+    /// 1/k.
+    inv_k: f64,
     /// Padded edge count.
     n: usize,
     /// COLUMNS columns of n values each.
     data: Vec<f64>,
-    /// Bounds for the range check of the phases: max |v_j| + e_j/2, max |∇z|, max |z(v_j)|,
-    /// max k e_j.
-    reach: f64,
-    max_gradient: f64,
-    max_depth: f64,
-    max_k_length: f64,
+    /// Every phase at |ξ| < 1 is within [`SINCOS_MAX_ARG`] (see `in_poly_range`).
+    poly_range: bool,
 }
 
 impl EdgeBatch {
     pub fn new(k: f64, edges: &[DiffractingEdge]) -> Self {
         let n = edges.len().div_ceil(LANES) * LANES;
-        // Inert padding: ζ = 0 selects α = 0 and k e² = 0, so its contribution is exactly 0.
+        // Inert padding: all columns 0 make every term of the edge exactly 0.
         let mut data = vec![0.0; COLUMNS * n];
-        let mut b = EdgeBatch {
-            k,
-            n,
-            ..Default::default()
-        };
+        // Bounds for the range check of the phases: max |v_j| + e_j/2, max |∇z|, max |z(v_j)|,
+        // max k e_j.
+        let (mut reach, mut max_gradient, mut max_depth, mut max_k_length) =
+            (0f64, 0f64, 0f64, 0f64);
         for (j, e) in edges.iter().enumerate() {
             let len = e.length();
+            let ke2 = k * e.edge.length_squared();
+            let w = ke2 / (2.0 * PI);
             let row = [
                 k * e.edge.x,
                 k * e.edge.y,
@@ -448,20 +584,26 @@ impl EdgeBatch {
                 k * e.depth_mid,
                 e.depth_gradient.x,
                 e.depth_gradient.y,
-                e.amp_a,
-                e.amp_b,
-                k * e.edge.length_squared(),
+                (e.amp_a - e.amp_b) * w,
+                0.5 * (e.amp_a + e.amp_b) * w,
+                e.amp_a * w,
+                e.amp_b * w,
+                ke2,
             ];
             for (c, v) in row.into_iter().enumerate() {
                 data[c * n + j] = v;
             }
-            b.reach = b.reach.max(e.mid.length() + 0.5 * len);
-            b.max_gradient = b.max_gradient.max(e.depth_gradient.length());
-            b.max_depth = b.max_depth.max(e.depth_mid.abs());
-            b.max_k_length = b.max_k_length.max(k * len);
+            reach = reach.max(e.mid.length() + 0.5 * len);
+            max_gradient = max_gradient.max(e.depth_gradient.length());
+            max_depth = max_depth.max(e.depth_mid.abs());
+            max_k_length = max_k_length.max(k * len);
         }
-        b.data = data;
-        b
+        EdgeBatch {
+            inv_k: 1.0 / k,
+            n,
+            data,
+            poly_range: Self::in_poly_range(k, reach, max_gradient, max_depth, max_k_length),
+        }
     }
 
     #[inline(always)]
@@ -480,77 +622,120 @@ impl EdgeBatch {
 
     /// True if every phase argument at |ξ| < 1 stays within [`SINCOS_MAX_ARG`]:
     /// |k(ω z − ξ·v)| ≤ k(|z| + |v|) and |ζ_x/2| ≤ k e (1 + |∇z|)/2 with |ξ_eff| ≤ 1 + |∇z|.
-    fn in_poly_range(&self) -> bool {
-        let phase = self.k * (self.max_depth + self.reach);
-        let half_zeta = 0.5 * self.max_k_length * (1.0 + self.max_gradient);
+    fn in_poly_range(k: f64, reach: f64, max_gradient: f64, max_depth: f64, max_kl: f64) -> bool {
+        let phase = k * (max_depth + reach);
+        let half_zeta = 0.5 * max_kl * (1.0 + max_gradient);
         phase.max(half_zeta) <= SINCOS_MAX_ARG
     }
 
     /// ψ̄(ξ) = Σ_j ψ̄_j(ξ), the same quantity as summing [`DiffractingEdge::field`] (FSD Eq. 23
     /// with the depth phase and beam-gradient correction, docs/fsd.md §3–4).
+    #[inline]
     pub fn field(&self, xi: [f64; 2], one_minus_cos: f64, gradient_weight: f64) -> Complex {
+        if !self.poly_range || xi[0] * xi[0] + xi[1] * xi[1] < XI2_EXACT_MIN {
+            return self.field_libm(xi, one_minus_cos, gradient_weight);
+        }
         #[cfg(target_arch = "x86_64")]
         {
-            if avx2() {
-                // SAFETY: the CPU supports AVX2 (checked at run time).
-                return unsafe { self.field_avx2(xi, one_minus_cos, gradient_weight) };
+            match simd_level() {
+                // SAFETY: the CPU supports the feature (checked at run time).
+                Simd::Avx512 => {
+                    return unsafe { self.field_avx512(xi, one_minus_cos, gradient_weight) }
+                }
+                Simd::Avx2 => {
+                    return unsafe { self.field_avx2(xi, one_minus_cos, gradient_weight) }
+                }
+                Simd::Sse2 => {}
             }
         }
-        self.field_generic::<V>(xi, one_minus_cos, gradient_weight)
+        self.field_lanes::<V>(xi, one_minus_cos, gradient_weight)
     }
 
     #[cfg(target_arch = "x86_64")]
     #[target_feature(enable = "avx2")]
     unsafe fn field_avx2(&self, xi: [f64; 2], omc: f64, gw: f64) -> Complex {
-        self.field_generic::<W>(xi, omc, gw)
+        self.field_lanes::<W>(xi, omc, gw)
     }
 
+    /// The column values of lanes j.. as one `L`.
     #[inline(always)]
-    fn field_generic<V: Lane>(&self, xi: [f64; 2], omc: f64, gw: f64) -> Complex {
-        if !self.in_poly_range() {
-            return self.field_libm(xi, omc, gw);
+    fn load<L: Lane>(&self, j: usize) -> [L; COLUMNS] {
+        // Spelled out: through a closure (`array::from_fn`) the loads would not inline into the
+        // target-feature callers, leaving a call per load.
+        macro_rules! cols {
+            ($($c:expr),*) => { [$(L::load(self.col($c), j)),*] };
         }
-        let n = self.len();
-        let (kex, key, klnx, klny) = (self.col(KEX), self.col(KEY), self.col(KLNX), self.col(KLNY));
-        let (mx, my, kmx, kmy) = (self.col(MX), self.col(MY), self.col(KMX), self.col(KMY));
-        let (kdepth, gx, gy) = (self.col(KDEPTH), self.col(GX), self.col(GY));
-        let (amp_a, amp_b, ke2) = (self.col(AMP_A), self.col(AMP_B), self.col(KE2));
-        let inv_k = 1.0 / self.k;
-        let mut acc_re = V::splat(0.0);
-        let mut acc_im = V::splat(0.0);
-        for j in (0..n).step_by(LANES) {
-            let (re, im) = edge_term_v(
+        cols!(0, 1, 2, 3, 4, 5, 6, 7, 8, 9, 10, 11, 12, 13, 14, 15)
+    }
+
+    /// The fixed summation order every path follows: lane group g (edges 4g..4g+3) adds into
+    /// partial sum g mod 2, lane-wise, in increasing g; then the two partial sums lane-wise and
+    /// the lanes as (0 + 1) + (2 + 3).
+    #[inline(always)]
+    fn finish(even: [f64; 2 * LANES], odd: [f64; 2 * LANES]) -> Complex {
+        // even/odd: re lanes then im lanes.
+        let s: [f64; 2 * LANES] = std::array::from_fn(|l| even[l] + odd[l]);
+        Complex::new((s[0] + s[1]) + (s[2] + s[3]), (s[4] + s[5]) + (s[6] + s[7]))
+    }
+
+    /// The sum with a 4-lane type, two partial sums (also two independent chains per step).
+    #[inline(always)]
+    fn field_lanes<L: Lane>(&self, xi: [f64; 2], omc: f64, gw: f64) -> Complex {
+        let groups = self.n / LANES;
+        let zero = L::splat(0.0);
+        let (mut re, mut im) = ([zero; 2], [zero; 2]);
+        for g in 0..groups {
+            let (r, i) = edge_term_v(xi, omc, gw, self.inv_k, self.load::<L>(g * L::N));
+            re[g % 2] = re[g % 2] + r;
+            im[g % 2] = im[g % 2] + i;
+        }
+        let (mut even, mut odd) = ([0.0; 2 * LANES], [0.0; 2 * LANES]);
+        re[0].store(&mut even[..LANES]);
+        im[0].store(&mut even[LANES..]);
+        re[1].store(&mut odd[..LANES]);
+        im[1].store(&mut odd[LANES..]);
+        Self::finish(even, odd)
+    }
+
+    /// The same sum with AVX-512: a register holds groups 2m (low half) and 2m + 1 (high half),
+    /// so its lanes are the two partial sums; an odd last group goes through AVX2 into the even
+    /// sum, last, as in [`EdgeBatch::field_lanes`].
+    #[cfg(target_arch = "x86_64")]
+    #[target_feature(enable = "avx512f,avx2")]
+    unsafe fn field_avx512(&self, xi: [f64; 2], omc: f64, gw: f64) -> Complex {
+        let groups = self.n / LANES;
+        let (mut re, mut im) = (Z::splat(0.0), Z::splat(0.0));
+        for p in 0..groups / 2 {
+            let (r, i) = edge_term_v(xi, omc, gw, self.inv_k, self.load::<Z>(p * Z::N));
+            re = re + r;
+            im = im + i;
+        }
+        let (mut a, mut b) = ([0.0; 2 * LANES], [0.0; 2 * LANES]);
+        re.store(&mut a);
+        im.store(&mut b);
+        let mut even: [f64; 2 * LANES] =
+            std::array::from_fn(|l| if l < LANES { a[l] } else { b[l - LANES] });
+        let odd: [f64; 2 * LANES] =
+            std::array::from_fn(|l| if l < LANES { a[LANES + l] } else { b[l] });
+        if groups % 2 == 1 {
+            let (r, i) = edge_term_v(
                 xi,
                 omc,
                 gw,
-                inv_k,
-                [
-                    V::load(kex, j),
-                    V::load(key, j),
-                    V::load(klnx, j),
-                    V::load(klny, j),
-                    V::load(mx, j),
-                    V::load(my, j),
-                    V::load(kmx, j),
-                    V::load(kmy, j),
-                    V::load(kdepth, j),
-                    V::load(gx, j),
-                    V::load(gy, j),
-                    V::load(amp_a, j),
-                    V::load(amp_b, j),
-                    V::load(ke2, j),
-                ],
+                self.inv_k,
+                self.load::<W>((groups - 1) * LANES),
             );
-            acc_re = acc_re + re;
-            acc_im = acc_im + im;
+            let mut t = [0.0; 2 * LANES];
+            r.store(&mut t[..LANES]);
+            i.store(&mut t[LANES..]);
+            even.iter_mut().zip(t).for_each(|(x, y)| *x += y);
         }
-        let (r, i) = (acc_re.to_array(), acc_im.to_array());
-        Complex::new((r[0] + r[1]) + (r[2] + r[3]), (i[0] + i[1]) + (i[2] + i[3]))
+        Self::finish(even, odd)
     }
 
-    /// The same sum with libm's sin_cos (arguments beyond [`SINCOS_MAX_ARG`]).
+    /// The same sum with libm's sin_cos and plain divisions (arguments beyond
+    /// [`SINCOS_MAX_ARG`], and |ξ|² < [`XI2_EXACT_MIN`]).
     fn field_libm(&self, xi: [f64; 2], omc: f64, gw: f64) -> Complex {
-        let inv_k = 1.0 / self.k;
         let mut acc_re = [0.0; LANES];
         let mut acc_im = [0.0; LANES];
         for j in 0..self.len() {
@@ -559,21 +744,8 @@ impl EdgeBatch {
                 xi,
                 omc,
                 gw,
-                inv_k,
-                c(KEX),
-                c(KEY),
-                c(KLNX),
-                c(KLNY),
-                c(MX),
-                c(MY),
-                c(KMX),
-                c(KMY),
-                c(KDEPTH),
-                c(GX),
-                c(GY),
-                c(AMP_A),
-                c(AMP_B),
-                c(KE2),
+                self.inv_k,
+                std::array::from_fn(c),
                 f64::sin_cos,
             );
             acc_re[j % LANES] += re;
@@ -587,113 +759,125 @@ impl EdgeBatch {
 }
 
 #[cfg(target_arch = "x86_64")]
-fn avx2() -> bool {
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+enum Simd {
+    Sse2,
+    Avx2,
+    Avx512,
+}
+
+/// The widest supported instruction set, detected once.
+#[cfg(target_arch = "x86_64")]
+fn simd_level() -> Simd {
     use std::sync::atomic::{AtomicU8, Ordering};
-    static STATE: AtomicU8 = AtomicU8::new(0); // 0 unknown, 1 no, 2 yes
+    static STATE: AtomicU8 = AtomicU8::new(0); // 0 unknown, else 1 + level
+    let levels = [Simd::Sse2, Simd::Avx2, Simd::Avx512];
     match STATE.load(Ordering::Relaxed) {
         0 => {
-            let yes = std::arch::is_x86_feature_detected!("avx2");
-            STATE.store(if yes { 2 } else { 1 }, Ordering::Relaxed);
-            yes
+            let level = if std::arch::is_x86_feature_detected!("avx512f") {
+                Simd::Avx512
+            } else if std::arch::is_x86_feature_detected!("avx2") {
+                Simd::Avx2
+            } else {
+                Simd::Sse2
+            };
+            STATE.store(1 + level as u8, Ordering::Relaxed);
+            level
         }
-        s => s == 2,
+        s => levels[(s - 1) as usize],
     }
 }
 
-/// One edge's ψ̄_j (FSD Eq. 23), branch-free; `sc` is the sincos used.
-#[allow(clippy::too_many_arguments)]
+/// One edge's ψ̄_j (FSD Eq. 23) with plain divisions, the reference for [`edge_term_v`]; `sc` is
+/// the sincos used and `e` the row of columns.
 #[inline(always)]
 fn edge_term(
     xi: [f64; 2],
     omc: f64,
     gw: f64,
     inv_k: f64,
-    kex: f64,
-    key: f64,
-    klnx: f64,
-    klny: f64,
-    mx: f64,
-    my: f64,
-    kmx: f64,
-    kmy: f64,
-    kdepth: f64,
-    gx: f64,
-    gy: f64,
-    amp_a: f64,
-    amp_b: f64,
-    ke2: f64,
+    e: [f64; COLUMNS],
     sc: impl Fn(f64) -> (f64, f64),
 ) -> (f64, f64) {
     // ξ_eff = ξ − (1 − cos θ_o)∇z (docs/fsd.md §3); ζ = k(ξ_eff·e, e ξ_eff·m̂) (FSD Eq. 25).
-    let (xex, xey) = (xi[0] - omc * gx, xi[1] - omc * gy);
-    let zx = kex * xex + key * xey;
-    let zy = klnx * xex + klny * xey;
+    let (xex, xey) = (xi[0] - omc * e[GX], xi[1] - omc * e[GY]);
+    let zx = e[KEX] * xex + e[KEY] * xey;
+    let zy = e[KLNX] * xex + e[KLNY] * xey;
     let z2 = zx * zx + zy * zy;
-    // α₁, α₂ (FSD Eq. 26–27) from one sincos of y = ζ_x/2.
+    // α₁, α₂ (FSD Eq. 26–27) times 2π/(k e²), from one sincos of y = ζ_x/2.
     let y = 0.5 * zx;
     let (sy, cy) = sc(y);
     let sinc = if y == 0.0 { 1.0 } else { sy / y };
-    let y2 = y * y;
-    // Series of A(x) = (cos y − sinc y)/x for |y| < 0.25 (edge_field::linear_profile).
-    let series = y
-        * (-1.0 / 6.0
-            + y2 * (2.0 / 120.0
-                + y2 * (-3.0 / 5040.0 + y2 * (4.0 / 362_880.0 + y2 * (-5.0 / 39_916_800.0)))));
-    let direct = (cy - sinc) / zx;
-    let lin = if y.abs() < 0.25 { series } else { direct };
-    let pre = if z2 == 0.0 { 0.0 } else { zy / (2.0 * PI * z2) };
-    let (a1, a2) = (pre * lin, pre * sinc);
+    let lin = if y.abs() < SERIES_HALF_X {
+        linear_series(y)
+    } else {
+        (cy - sinc) / zx
+    };
+    let pre = if z2 == 0.0 { 0.0 } else { zy / z2 };
     // Beam-gradient correction (docs/fsd.md §4): a, b ← φ(1 + i w ξ_eff·q/(k|ξ_eff|²σ²)).
     let x2 = xex * xex + xey * xey;
-    let c = if x2 > 0.0 { gw * inv_k / x2 } else { 0.0 };
-    let xm = xex * mx + xey * my;
-    let xe_half = 0.5 * zx * inv_k; // ξ_eff·e/2
-    let (ai, bi) = (amp_a * c * (xm - xe_half), amp_b * c * (xm + xe_half));
+    let cc = if x2 > 0.0 { gw * inv_k / x2 } else { 0.0 };
+    let xm = xex * e[MX] + xey * e[MY];
+    let h = y * inv_k; // ξ_eff·e/2
+    let (ta, tb) = (e[AMP_A] * (xm - h), e[AMP_B] * (xm + h));
+    let (di, si) = ((ta - tb) * cc, (ta + tb) * (0.5 * cc));
     // FSD Eq. 23: e^{ik(ωz − ξ·v)}·k e²·[(a − b)α₁ + i(a + b)/2·α₂].
-    let (dr, di) = (amp_a - amp_b, ai - bi);
-    let (sr, si) = (0.5 * (amp_a + amp_b), 0.5 * (ai + bi));
-    let br = (dr * a1 - si * a2) * ke2;
-    let bi2 = (di * a1 + sr * a2) * ke2;
-    let phase = omc * kdepth - (xi[0] * kmx + xi[1] * kmy);
+    let br = e[AMP_D] * (pre * lin) - si * (pre * sinc);
+    let bi = di * (pre * lin) + e[AMP_S] * (pre * sinc);
+    let phase = omc * e[KDEPTH] - (xi[0] * e[KMX] + xi[1] * e[KMY]);
     let (sp, cp) = sc(phase);
-    (cp * br - sp * bi2, sp * br + cp * bi2)
+    (cp * br - sp * bi, sp * br + cp * bi)
 }
 
-/// [`edge_term`] on [`LANES`] edges at once (same operations per lane; `e` holds kex, key,
-/// klnx, klny, mx, my, kmx, kmy, kdepth, gx, gy, amp_a, amp_b, ke2).
+/// A(x) = (cos y − sinc y)/x, x = 2y, by its series for |y| < [`SERIES_HALF_X`]
+/// (edge_field::linear_profile).
 #[inline(always)]
-fn edge_term_v<V: Lane>(xi: [f64; 2], omc: f64, gw: f64, inv_k: f64, e: [V; 14]) -> (V, V) {
+fn linear_series(y: f64) -> f64 {
+    let y2 = y * y;
+    y * (-1.0 / 6.0
+        + y2 * (2.0 / 120.0
+            + y2 * (-3.0 / 5040.0 + y2 * (4.0 / 362_880.0 + y2 * (-5.0 / 39_916_800.0)))))
+}
+
+/// [`edge_term`] on a lane group, branch-free, with one division: r = 1/(|y|·|ζ|²) gives
+/// 1/|y| = r|ζ|² and 1/|ζ|² = r|y| (and 1/(k|ξ_eff|²) = k e²/|ζ|², since |ζ| = k e |ξ_eff|
+/// for the orthonormal (ê, m̂)). Equal to [`edge_term`] to rounding.
+#[inline(always)]
+fn edge_term_v<V: Lane>(xi: [f64; 2], omc: f64, gw: f64, inv_k: f64, e: [V; COLUMNS]) -> (V, V) {
     let c = V::splat;
-    let [kex, key, klnx, klny, mx, my, kmx, kmy, kdepth, gx, gy, amp_a, amp_b, ke2] = e;
-    let (xex, xey) = (c(xi[0]) - c(omc) * gx, c(xi[1]) - c(omc) * gy);
-    let zx = kex * xex + key * xey;
-    let zy = klnx * xex + klny * xey;
+    let (xex, xey) = (c(xi[0]) - c(omc) * e[GX], c(xi[1]) - c(omc) * e[GY]);
+    let zx = e[KEX] * xex + e[KEY] * xey;
+    let zy = e[KLNX] * xex + e[KLNY] * xey;
     let z2 = zx * zx + zy * zy;
     let y = c(0.5) * zx;
     let (sy, cy) = sincos_v(y);
-    let sinc = V::select(y.eq(c(0.0)), c(1.0), sy / y);
+    let ay = y.abs();
+    let tiny = ay.lt(c(Y_TINY));
+    let ay = V::select(tiny, c(1.0), ay);
+    let r = c(1.0) / (ay * z2).max(c(D_MIN));
+    let inv_y = (r * z2).xor(y.and(c(-0.0))); // 1/y, sign restored
+    let inv_z2 = r * ay;
+    let sinc = V::select(tiny, c(1.0), sy * inv_y);
     let y2 = y * y;
     let series = y
         * (c(-1.0 / 6.0)
             + y2 * (c(2.0 / 120.0)
                 + y2 * (c(-3.0 / 5040.0)
                     + y2 * (c(4.0 / 362_880.0) + y2 * c(-5.0 / 39_916_800.0)))));
-    let direct = (cy - sinc) / zx;
-    let lin = V::select(y.abs().lt(c(0.25)), series, direct);
-    let pre = V::select(z2.eq(c(0.0)), c(0.0), zy / (c(2.0 * PI) * z2));
-    let (a1, a2) = (pre * lin, pre * sinc);
-    let x2 = xex * xex + xey * xey;
-    let cc = V::select(x2.gt(c(0.0)), c(gw * inv_k) / x2, c(0.0));
-    let xm = xex * mx + xey * my;
-    let xe_half = c(0.5) * zx * c(inv_k);
-    let (ai, bi) = (amp_a * cc * (xm - xe_half), amp_b * cc * (xm + xe_half));
-    let (dr, di) = (amp_a - amp_b, ai - bi);
-    let (sr, si) = (c(0.5) * (amp_a + amp_b), c(0.5) * (ai + bi));
-    let br = (dr * a1 - si * a2) * ke2;
-    let bi2 = (di * a1 + sr * a2) * ke2;
-    let phase = c(omc) * kdepth - (c(xi[0]) * kmx + c(xi[1]) * kmy);
+    let direct = (cy - sinc) * (c(0.5) * inv_y);
+    let lin = V::select(y.abs().lt(c(SERIES_HALF_X)), series, direct);
+    let pre = zy * inv_z2;
+    let (pl, ps) = (pre * lin, pre * sinc);
+    let cc = c(gw) * e[KE2] * inv_z2;
+    let xm = xex * e[MX] + xey * e[MY];
+    let h = y * c(inv_k);
+    let (ta, tb) = (e[AMP_A] * (xm - h), e[AMP_B] * (xm + h));
+    let (di, si) = ((ta - tb) * cc, (ta + tb) * (c(0.5) * cc));
+    let br = e[AMP_D] * pl - si * ps;
+    let bi = di * pl + e[AMP_S] * ps;
+    let phase = c(omc) * e[KDEPTH] - (c(xi[0]) * e[KMX] + c(xi[1]) * e[KMY]);
     let (sp, cp) = sincos_v(phase);
-    (cp * br - sp * bi2, sp * br + cp * bi2)
+    (cp * br - sp * bi, sp * br + cp * bi)
 }
 
 #[cfg(test)]
@@ -731,8 +915,59 @@ mod tests {
         assert_eq!(sincos_poly(0.0), (0.0, 1.0));
     }
 
-    fn edges() -> Vec<DiffractingEdge> {
-        (0..23)
+    /// The lane sincos equals the scalar one bitwise, for every lane type this CPU runs.
+    #[test]
+    fn lane_sincos_matches_scalar_bitwise() {
+        let mut xs: Vec<f64> = (-400..=400)
+            .map(|i| i as f64 * std::f64::consts::FRAC_PI_4)
+            .collect();
+        let mut x = 1e-9;
+        while x < SINCOS_MAX_ARG {
+            xs.extend([x, -x, x * 1.000_000_1, -x * 0.999_999_9]);
+            x *= 1.37;
+        }
+        xs.extend([0.0, -0.0, 1e-300]);
+        xs.truncate(xs.len() / 8 * 8);
+        fn check<L: Lane>(xs: &[f64]) {
+            let (mut s, mut c) = (vec![0.0; L::N], vec![0.0; L::N]);
+            for chunk in xs.chunks(L::N) {
+                let (sv, cv) = sincos_v(L::load(chunk, 0));
+                sv.store(&mut s);
+                cv.store(&mut c);
+                for (l, &x) in chunk.iter().enumerate() {
+                    let (s0, c0) = sincos_poly(x);
+                    assert_eq!(
+                        (s[l].to_bits(), c[l].to_bits()),
+                        (s0.to_bits(), c0.to_bits()),
+                        "{x}"
+                    );
+                }
+            }
+        }
+        check::<V>(&xs);
+        #[cfg(target_arch = "x86_64")]
+        {
+            if std::arch::is_x86_feature_detected!("avx2") {
+                // SAFETY: AVX2 checked.
+                #[target_feature(enable = "avx2")]
+                unsafe fn avx2(xs: &[f64]) {
+                    check::<W>(xs)
+                }
+                unsafe { avx2(&xs) };
+            }
+            if std::arch::is_x86_feature_detected!("avx512f") {
+                // SAFETY: AVX-512F checked.
+                #[target_feature(enable = "avx512f,avx2")]
+                unsafe fn avx512(xs: &[f64]) {
+                    check::<Z>(xs)
+                }
+                unsafe { avx512(&xs) };
+            }
+        }
+    }
+
+    fn edges(count: usize) -> Vec<DiffractingEdge> {
+        (0..count)
             .map(|i| {
                 let t = i as f64;
                 DiffractingEdge {
@@ -749,36 +984,93 @@ mod tests {
             .collect()
     }
 
+    /// Every path this CPU runs (SSE2, AVX2, AVX-512) at ξ, checked bitwise against each other.
+    fn all_paths(batch: &EdgeBatch, xi: [f64; 2], omc: f64, gw: f64) -> Complex {
+        let generic = batch.field_lanes::<V>(xi, omc, gw);
+        let same = |c: Complex, what: &str| {
+            assert_eq!(
+                (c.re.to_bits(), c.im.to_bits()),
+                (generic.re.to_bits(), generic.im.to_bits()),
+                "{what} at {xi:?}"
+            );
+        };
+        #[cfg(target_arch = "x86_64")]
+        {
+            if std::arch::is_x86_feature_detected!("avx2") {
+                // SAFETY: AVX2 checked.
+                same(unsafe { batch.field_avx2(xi, omc, gw) }, "AVX2");
+            }
+            if std::arch::is_x86_feature_detected!("avx512f") {
+                // SAFETY: AVX-512F checked.
+                same(unsafe { batch.field_avx512(xi, omc, gw) }, "AVX-512");
+            }
+        }
+        same(batch.field(xi, omc, gw), "dispatched");
+        generic
+    }
+
     /// The batch equals the scalar edge sum to rounding, with and without the gradient term,
-    /// including ζ_x = 0 and |y| around the series switch.
+    /// including ζ_x = 0 and |y| around the series switch, for edge counts that leave one or
+    /// several lane groups, odd and even (the AVX-512 tail), and all paths agree bitwise.
     #[test]
     fn batch_matches_scalar_sum() {
         let k = 2.0 * PI / 0.9;
-        let es = edges();
+        let mut worst: f64 = 0.0;
+        for count in [1, 3, 4, 5, 8, 9, 12, 23] {
+            let es = edges(count);
+            let batch = EdgeBatch::new(k, &es);
+            assert_eq!(batch.len() % LANES, 0);
+            for i in 0..200 {
+                let xi = DVec2::new(0.004 * i as f64 - 0.4, 0.003 * (i % 37) as f64 - 0.05);
+                let omc = super::super::edge_field::one_minus_cos_from_sin2(xi.length_squared());
+                for gw in [0.0, 0.7 / 625.0] {
+                    let scalar = es
+                        .iter()
+                        .fold(Complex::ZERO, |a, e| a + e.field(k, xi, omc, gw));
+                    let got = all_paths(&batch, [xi.x, xi.y], omc, gw);
+                    let scale = es
+                        .iter()
+                        .map(|e| e.field(k, xi, omc, gw).abs())
+                        .sum::<f64>();
+                    worst = worst.max((got - scalar).abs() / scale);
+                    assert!(
+                        (got - scalar).abs() <= 1e-12 * scale,
+                        "{count} edges, i={i}: {got:?} vs {scalar:?}"
+                    );
+                    let libm = batch.field_libm([xi.x, xi.y], omc, gw);
+                    assert!((libm - got).abs() <= 1e-13 * scale, "i={i}: libm {libm:?}");
+                }
+            }
+        }
+        println!("batch vs scalar: max |Δψ|/Σ|ψ_j| = {worst:e}");
+    }
+
+    /// ζ = 0 for every edge (ξ = 0; padding) and the tiny directions that take the exact path:
+    /// finite and equal to the scalar sum.
+    #[test]
+    fn zero_and_tiny_directions() {
+        let k = 2.0 * PI;
+        let es = edges(9);
         let batch = EdgeBatch::new(k, &es);
-        assert_eq!(batch.len() % LANES, 0);
-        for i in 0..200 {
-            let xi = DVec2::new(0.004 * i as f64 - 0.4, 0.003 * (i % 37) as f64 - 0.05);
-            let omc = super::super::edge_field::one_minus_cos_from_sin2(xi.length_squared());
-            for gw in [0.0, 0.7 / 625.0] {
-                let scalar = es
+        for gw in [0.0, 1.0 / 625.0] {
+            let z = all_paths(&batch, [0.0, 0.0], 0.0, gw);
+            assert_eq!((z.re, z.im), (0.0, 0.0));
+            for s in [1e-150, 1e-99, 1e-60, 1e-20, 1e-8] {
+                let xi = DVec2::new(0.6 * s, -0.8 * s);
+                let omc = super::super::edge_field::one_minus_cos_from_sin2(xi.length_squared());
+                let got = batch.field([xi.x, xi.y], omc, gw);
+                let want = es
                     .iter()
                     .fold(Complex::ZERO, |a, e| a + e.field(k, xi, omc, gw));
-                let got = batch.field([xi.x, xi.y], omc, gw);
                 let scale = es
                     .iter()
                     .map(|e| e.field(k, xi, omc, gw).abs())
                     .sum::<f64>();
+                assert!(got.re.is_finite() && got.im.is_finite(), "{s}");
                 assert!(
-                    (got - scalar).abs() <= 1e-12 * scale,
-                    "i={i}: {got:?} vs {scalar:?}"
+                    (got - want).abs() <= 1e-12 * scale,
+                    "{s}: {got:?} vs {want:?}"
                 );
-                let libm = batch.field_libm([xi.x, xi.y], omc, gw);
-                assert!((libm - got).abs() <= 1e-13 * scale, "i={i}: libm {libm:?}");
-                // The generic (SSE2) build and the dispatched one agree bitwise.
-                let generic = batch.field_generic::<V>([xi.x, xi.y], omc, gw);
-                assert_eq!(generic.re.to_bits(), got.re.to_bits());
-                assert_eq!(generic.im.to_bits(), got.im.to_bits());
             }
         }
     }

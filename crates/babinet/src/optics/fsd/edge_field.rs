@@ -15,7 +15,7 @@ pub const SIGMA_ZETA: f64 = 1.732_050_807_568_877_2; // √3
 
 /// Below this |x/2| the along-edge profiles use their Taylor series (the direct formula loses
 /// ~ε/y² relative accuracy; the series truncated after y⁹ errs by < y¹¹/10⁹ ≈ 2·10⁻¹⁶ here).
-const SERIES_HALF_X: f64 = 0.25;
+pub(super) const SERIES_HALF_X: f64 = 0.25;
 
 /// sinc(y) = sin(y)/y, sinc(0) = 1.
 #[inline]
