@@ -858,8 +858,6 @@ impl BidirIntegrator {
         if es.value.is_nan() || es.value <= 0.0 {
             return 0.0;
         }
-        // Visibility first: a shadow ray is far cheaper than the FSD event at z, whose early
-        // exit alone costs several (and most connections across a screen are blocked).
         let virtual_sensor =
             is_sensor && matches!(sensor, Sensor::Plane(ps) if ps.shape().is_none());
         let origin = if virtual_sensor {
@@ -872,8 +870,15 @@ impl BidirIntegrator {
         } else {
             f64::INFINITY
         };
-        scratch.rays += 1;
-        if dist.is_nan() || dist <= 0.0 || scene.occluded(origin, es.wi, dist) {
+        let blocked = |rays: &mut u64| {
+            *rays += 1;
+            dist.is_nan() || dist <= 0.0 || scene.occluded(origin, es.wi, dist)
+        };
+        // With FSD, visibility first: a shadow ray is far cheaper than the FSD event at z,
+        // whose early exit alone costs several (and most connections across a screen are
+        // blocked). Without FSD the kernel is cheap and often zero: it goes first.
+        let eager = self.fsd().enabled;
+        if eager && blocked(&mut scratch.rays) {
             return 0.0;
         }
         // Kernel at z for light arriving along −es.wi, toward the camera side: (material, FSD).
@@ -913,7 +918,7 @@ impl BidirIntegrator {
                 event,
             )
         };
-        if f == 0.0 && f_fsd == 0.0 {
+        if (f == 0.0 && f_fsd == 0.0) || (!eager && blocked(&mut scratch.rays)) {
             return 0.0;
         }
 
@@ -1139,18 +1144,30 @@ impl BidirIntegrator {
             return 0.0;
         }
         let w_yz = d / r2.sqrt();
-        // Visibility per label of y first (the FSD label leaves from y's exit point in the
-        // opening): shadow rays are far cheaper than the FSD event at z, and connections across
-        // a screen are mostly blocked.
-        let visible = [true, false].map(|label| {
-            if label && y.fsd.is_none() {
-                return false;
-            }
-            let origin = Self::light_origin(scene, y, z.p, label);
-            scratch.rays += 1;
-            Self::visible(scene, origin, z.p, z.ng, false)
-        });
-        if !visible[0] && !visible[1] {
+        // Visibility per label of y (the FSD label leaves from y's exit point in the opening),
+        // cached. With FSD, both first: shadow rays are far cheaper than the FSD event at z,
+        // and connections across a screen are mostly blocked. Without FSD, on demand after the
+        // (cheap, often zero) kernels.
+        let mut visible: [Option<bool>; 2] = [None; 2];
+        let mut visible_for = |label: bool, rays: &mut u64| {
+            *visible[usize::from(!label)].get_or_insert_with(|| {
+                if label && y.fsd.is_none() {
+                    return false;
+                }
+                *rays += 1;
+                Self::visible(
+                    scene,
+                    Self::light_origin(scene, y, z.p, label),
+                    z.p,
+                    z.ng,
+                    false,
+                )
+            })
+        };
+        if self.fsd().enabled
+            && !visible_for(true, &mut scratch.rays)
+            && !visible_for(false, &mut scratch.rays)
+        {
             return 0.0;
         }
         // Material at z for light arriving along w_yz.
@@ -1173,11 +1190,11 @@ impl BidirIntegrator {
         let mut total = 0.0;
         for (label, label_z) in [(true, false), (false, false), (true, true), (false, true)] {
             let f_z = if label_z { f_z_fsd } else { f_z_material };
-            if f_z == 0.0 || !visible[usize::from(!label)] {
+            if f_z == 0.0 || (label && y.fsd.is_none()) {
                 continue;
             }
             let k_y = Self::light_end_kernel(scene, sp, y, y_prev, w_yz, label);
-            if k_y == 0.0 {
+            if k_y == 0.0 || !visible_for(label, &mut scratch.rays) {
                 continue;
             }
             let c = y.beta * k_y * f_z / r2 * z.beta;
