@@ -37,6 +37,12 @@ def _vec3(name: str, v: Vec3) -> List[float]:
     return [float(x) for x in a]
 
 
+def _check_counts(**counts: Any) -> None:
+    for name, v in counts.items():
+        if int(v) != v or v < 0:
+            raise ValueError(f"{name} must be a non-negative integer, got {v!r}")
+
+
 def _float_rows(name: str, a: Any, n: int) -> np.ndarray:
     arr = np.ascontiguousarray(a, dtype=np.float32)
     if arr.ndim != 2 or arr.shape[1] != n:
@@ -211,9 +217,7 @@ class Scene:
         self._check_open()
         if measure not in ("radiance", "irradiance"):
             raise ValueError(f"measure must be 'radiance' or 'irradiance', got {measure!r}")
-        for name, v in (("width", width), ("height", height), ("spp", spp), ("seed", seed)):
-            if int(v) != v or v < 0:
-                raise ValueError(f"{name} must be a non-negative integer, got {v!r}")
+        _check_counts(width=width, height=height, spp=spp, seed=seed)
         self._builder.add_perspective(  # type: ignore[union-attr]
             _vec3("origin", origin), _vec3("target", target), _vec3("up", up), float(fov_deg),
             int(width), int(height), None if wavelength_nm is None else float(wavelength_nm),
@@ -242,9 +246,7 @@ class Scene:
         rows extent) rectangle in metres centred at ``center``. Rows run along ``up`` (top row
         at +up), columns along up × normal. RGB film, or monochrome at ``wavelength_nm``."""
         self._check_open()
-        for name, v in (("width", width), ("height", height), ("spp", spp), ("seed", seed)):
-            if int(v) != v or v < 0:
-                raise ValueError(f"{name} must be a non-negative integer, got {v!r}")
+        _check_counts(width=width, height=height, spp=spp, seed=seed)
         self._builder.add_irradiance_plane(  # type: ignore[union-attr]
             _vec3("center", center), _vec3("normal", normal), _vec3("up", up),
             (float(size[0]), float(size[1])), int(width), int(height),
@@ -268,9 +270,7 @@ class Scene:
         """Irradiance on a planar rectangular mesh (XML ``irradiancemeter``): ``shape`` is the
         index :meth:`add_mesh` returned; it measures on the side of the triangles' normal."""
         self._check_open()
-        for name, v in (("width", width), ("height", height), ("spp", spp), ("seed", seed)):
-            if int(v) != v or v < 0:
-                raise ValueError(f"{name} must be a non-negative integer, got {v!r}")
+        _check_counts(width=width, height=height, spp=spp, seed=seed)
         self._builder.add_irradiance_meter(  # type: ignore[union-attr]
             int(shape), int(width), int(height),
             None if wavelength_nm is None else float(wavelength_nm), int(spp), int(seed),

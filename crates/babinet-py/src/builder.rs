@@ -290,25 +290,10 @@ impl SceneBuilder {
                 "perspective: fov_deg {fov_deg} must be in (0, 180)"
             )));
         }
-        if width == 0 || height == 0 {
-            return Err(value_error(format!(
-                "perspective: film size {width}×{height} must be at least 1×1"
-            )));
-        }
+        let response = film("perspective", width, height, wavelength_nm)?.response;
         if spp == 0 {
             return Err(value_error("perspective: spp must be at least 1"));
         }
-        let response = match wavelength_nm {
-            None => SensorResponse::Rgb,
-            Some(w) if w.is_finite() && w > 0.0 => SensorResponse::Monochrome {
-                wavelength: w * 1e-9,
-            },
-            Some(w) => {
-                return Err(value_error(format!(
-                    "perspective: wavelength_nm {w} must be positive and finite"
-                )))
-            }
-        };
         self.ops.push(Op::Perspective(Perspective {
             origin,
             target,

@@ -446,6 +446,15 @@ fn seam_between_two_sheets_is_a_flat_edge_not_a_border() {
     assert!(scene.fsd_edges_within_reach(&grazing, &params, r));
 }
 
+/// A 2-triangle quad mesh over corners c₀ c₁ c₂ c₃ (winding c₀ → c₁ → c₂).
+fn quad(c: [DVec3; 4]) -> TriangleMesh {
+    TriangleMesh {
+        positions: c.iter().map(|p| p.as_vec3()).collect(),
+        indices: vec![[0, 1, 2], [0, 2, 3]],
+        ..Default::default()
+    }
+}
+
 /// Two 2-triangle walls of a box (separate meshes) meeting at a right-angle corner, like the
 /// `rectangle`s of a Cornell box: a hit on one wall 4σ from the corner (beyond the 3σ search
 /// radius, so the other wall is not in the region, but within the 5.26σ reach on the screen).
@@ -453,11 +462,6 @@ fn seam_between_two_sheets_is_a_flat_edge_not_a_border() {
 fn box_corner_of_separate_walls_is_not_an_edge() {
     let params = ApertureParams::new(LAMBDA);
     let r = params.search_radius();
-    let quad = |c: [DVec3; 4]| TriangleMesh {
-        positions: c.iter().map(|p| p.as_vec3()).collect(),
-        indices: vec![[0, 1, 2], [0, 2, 3]],
-        ..Default::default()
-    };
     let h = 40.0;
     // Floor y = 0 (x, z ∈ [0, 2h]) and wall x = 0 (y, z ∈ [0, 2h]), sharing the line x = y = 0.
     let floor = quad([
@@ -503,11 +507,6 @@ fn box_corner_of_separate_walls_is_not_an_edge() {
 fn screen_foot_on_a_split_floor_is_not_an_edge() {
     let params = ApertureParams::new(LAMBDA);
     let r = params.search_radius();
-    let quad = |c: [DVec3; 4]| TriangleMesh {
-        positions: c.iter().map(|p| p.as_vec3()).collect(),
-        indices: vec![[0, 1, 2], [0, 2, 3]],
-        ..Default::default()
-    };
     let h = 40.0;
     let v = DVec3::new;
     let screen = quad([v(0., 0., -h), v(0., h, -h), v(0., h, h), v(0., 0., h)]);
