@@ -489,7 +489,8 @@ impl BidirIntegrator {
             };
             if let Some(ev) = &event {
                 let fallback = scene.spawn_origin(s.p, s.ng, dir);
-                v.fsd_exit = ev.exit_point(scene, rng, fallback, &mut scratch.rays);
+                v.fsd_exit =
+                    ev.exit_point(scene, &mut scratch.fsd, rng, fallback, &mut scratch.rays);
             }
             if path.len() + 1 >= max_vertices {
                 v.fsd = event;

@@ -14,7 +14,7 @@
 
 use crate::optics::fsd::{ApertureParams, FsdLobe, ScreenFrame};
 use crate::rng::SampleStream;
-use crate::scene::{FsdRegionScratch, Scene};
+use crate::scene::{fsd_opening_box as opening_box, fsd_opening_covered, FsdRegionScratch, Scene};
 use glam::{DVec2, DVec3};
 
 /// How an integrator applies free-space diffraction.
@@ -32,10 +32,17 @@ pub struct FsdSettings {
 
 /// The paper's choice of FSD probability (FSD §6).
 pub const DEFAULT_FSD_PROBABILITY: f64 = 0.9;
-/// Trials of the exit-point rejection sampler before falling back to the hit point itself
-/// (offset through the surface): a thin sheet then still lets the ray through; only thick
-/// screens with a tiny opening inside the beam reach this.
-pub const EXIT_POINT_TRIALS: u32 = 32;
+/// Proposals of the exit-point rejection sampler before falling back to the hit point itself
+/// (offset through the surface: a thin sheet then still lets the ray through; a thick screen
+/// does not, so a fallback loses the diffracted light there). Most proposals are rejected by a
+/// 2-D test without a ray. Where 2 % of the beam falls in the opening (the Fig. 8 slits hold
+/// 2–3 % of a 25λ beam) all 256 miss it with probability 0.6 %; measured at the Fig. 8 hits:
+/// 0.7 %, where the sampler that cast a ray per proposal (32 of them) fell back 50 % of the time
+/// (tests/fsd_exit_point.rs).
+pub const EXIT_POINT_TRIALS: u32 = 256;
+/// Shadow rays of the exit-point sampler before the fallback: proposals that pass the 2-D test
+/// but are blocked by geometry outside the region (a second screen behind the first).
+pub const EXIT_POINT_RAYS: u32 = 32;
 
 impl Default for FsdSettings {
     fn default() -> Self {
@@ -116,14 +123,21 @@ impl FsdEvent {
     }
 
     /// Moves the exit point into the opening (FSD §6 "Practical considerations"): draws offsets
-    /// q on the virtual screen from the beam intensity exp(−|q|²/σ²) until the line through
-    /// O + q along ẑ crosses no geometry within the search radius, so the diffracted ray leaves
-    /// through the aperture and cannot re-hit the diffracting mesh. Falls back to `fallback`
-    /// after [`EXIT_POINT_TRIALS`].
-    /// `rays` counts the test rays cast.
+    /// q on the virtual screen from the beam intensity exp(−|q|²/σ²) within the search radius
+    /// until q is in the opening the region's triangles leave on the screen (𝒜⊥) and the line
+    /// through O + q along ẑ crosses no geometry within the search radius, so the diffracted
+    /// ray leaves through the aperture and cannot re-hit the diffracting mesh. Proposals come
+    /// from the opening's box where one is proven and cheaper (`scene::fsd_opening`), else
+    /// from the whole beam; the 2-D test rejects most without a ray. Falls back to `fallback`
+    /// after [`EXIT_POINT_TRIALS`] proposals or [`EXIT_POINT_RAYS`] rays, and at once where the
+    /// region covers the whole disc.
+    ///
+    /// `scratch` must be the one this event was built with, unused since; `rays` counts the
+    /// test rays cast.
     pub fn exit_point(
         &self,
         scene: &Scene,
+        scratch: &mut FsdRegionScratch,
         rng: &mut SampleStream,
         fallback: DVec3,
         rays: &mut u64,
@@ -131,18 +145,63 @@ impl FsdEvent {
         let frame = &self.lobe.aperture().frame;
         let sigma = self.lobe.aperture().params.beam_sigma;
         let reach = self.radius;
+        let (obstacle, edges) = scene.fsd_region_obstacle(frame, scratch);
+        let inv_s2 = 1.0 / (sigma * sigma);
+        // Polar method (Marsaglia 1964) for the 2-D normal law of std σ/√2 per axis: a point
+        // (u, v) uniform in the unit disc gives a uniform direction (u, v)/√s and an independent
+        // s = u² + v² uniform on [0, 1), so r = σ·√(−ln(1 − s)) has the radial density
+        // ∝ r·exp(−r²/σ²) by inversion — no sine or cosine. r ≤ reach ⇔ s ≤ 1 − e^{−reach²/σ²}.
+        let s_max = -(-reach * reach * inv_s2).exp_m1();
+        // Expected proposals per accepted point ∝ the proposal's mass: the whole beam's
+        // πσ²·s_max against the box's area times its largest intensity (uniform proposals
+        // thinned to exp(−|q|²/σ²) relative to that).
+        let boxed = match opening_box(obstacle, reach, edges) {
+            Some((lo, hi)) if lo.x > hi.x || lo.y > hi.y => return fallback,
+            Some((lo, hi)) => {
+                let d2 = DVec2::ZERO.clamp(lo, hi).length_squared();
+                let g_max = (-d2 * inv_s2).exp();
+                let area = (hi - lo).x * (hi - lo).y;
+                (g_max * area < std::f64::consts::PI * sigma * sigma * s_max)
+                    .then_some((lo, hi, d2))
+            }
+            None => None,
+        };
+        let mut cast = 0;
+        let mut last = 0; // the triangle that covered the previous proposal: usually again
         for _ in 0..EXIT_POINT_TRIALS {
-            // Box–Muller: intensity exp(−|q|²/σ²) is a normal law of std σ/√2 per axis.
-            let u = rng.next_2d();
-            let r = sigma * (-(1.0 - u.x).ln()).sqrt();
-            let q = r * DVec2::from_angle(std::f64::consts::TAU * u.y);
-            if r > reach {
+            let q = if let Some((lo, hi, d2)) = boxed {
+                let q = lo + (hi - lo) * rng.next_2d();
+                let r2 = q.length_squared();
+                if r2 > reach * reach || rng.next_f64() >= (-(r2 - d2) * inv_s2).exp() {
+                    continue;
+                }
+                q
+            } else {
+                // A point of the unit disc (π/4 of the square; 16 misses in a row: 2·10⁻¹¹).
+                let Some((u, s)) = (0..16).find_map(|_| {
+                    let u = rng.next_2d() * 2.0 - DVec2::ONE;
+                    let s = u.length_squared();
+                    (s > 0.0 && s < 1.0).then_some((u, s))
+                }) else {
+                    continue;
+                };
+                if s > s_max {
+                    continue;
+                }
+                u * (sigma * (-(-s).ln_1p() / s).sqrt())
+            };
+            if let Some(i) = fsd_opening_covered(obstacle, last, q) {
+                last = i;
                 continue;
             }
             let c = frame.origin + frame.x * q.x + frame.y * q.y;
             *rays += 1;
             if !scene.occluded(c - frame.z * reach, frame.z, 2.0 * reach) {
                 return c;
+            }
+            cast += 1;
+            if cast == EXIT_POINT_RAYS {
+                break;
             }
         }
         fallback

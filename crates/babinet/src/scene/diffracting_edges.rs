@@ -177,6 +177,9 @@ type TriangleInfo = ((Vec3, Vec3), Option<(DVec3, f64)>);
 struct PendingEdge {
     lo: Vec3,
     hi: Vec3,
+    /// Creases: which of the edge's two triangles `lo`/`hi` bound (each side is indexed on its
+    /// own, so the box of an L-shaped pair of walls does not fill the whole room); 0 otherwise.
+    side: u8,
     ends: [Vec3; 2],
     normals: [DVec3; 2],
     margins: [f64; 2],
@@ -240,6 +243,11 @@ impl DiffractingEdges {
                         &[a, b] => tri[a as usize].1.zip(tri[b as usize].1),
                         _ => None,
                     };
+                    // Each side's box, for creases (`PendingEdge::side`).
+                    let mut sides = match tris {
+                        &[a, b] => [tri[a as usize].0, tri[b as usize].0],
+                        _ => [(lo, hi); 2],
+                    };
                     // A seam: the partner mesh's triangle stands in for the missing neighbour.
                     if let (&[a], Some(p)) = (tris, seams.partner(shape, e)) {
                         let (other, _, other_two_sided) = shapes[p.shape as usize];
@@ -249,13 +257,12 @@ impl DiffractingEdges {
                         if other_two_sided == two_sided {
                             let v = other.vertices(p.triangle as usize);
                             let corners = v.map(|x| x.as_vec3());
-                            (lo, hi) = union(
-                                (lo, hi),
-                                (
-                                    corners[0].min(corners[1]).min(corners[2]),
-                                    corners[0].max(corners[1]).max(corners[2]),
-                                ),
+                            let partner = (
+                                corners[0].min(corners[1]).min(corners[2]),
+                                corners[0].max(corners[1]).max(corners[2]),
                             );
+                            sides = [tri[a as usize].0, partner];
+                            (lo, hi) = union((lo, hi), partner);
                             pair = tri[a as usize].1.zip(normal_and_margin(v));
                         }
                     }
@@ -291,6 +298,7 @@ impl DiffractingEdges {
                     let pending = PendingEdge {
                         lo,
                         hi,
+                        side: 0,
                         ends: [
                             mesh.positions[idx[k] as usize],
                             mesh.positions[idx[(k + 1) % 3] as usize],
@@ -303,13 +311,20 @@ impl DiffractingEdges {
                     if pending.band <= FLAT_BAND {
                         flat.push(pending);
                     } else {
-                        creases.push(pending);
+                        stats.crease_edges += 1;
+                        for (side, (lo, hi)) in sides.into_iter().enumerate() {
+                            creases.push(PendingEdge {
+                                lo,
+                                hi,
+                                side: side as u8,
+                                ..pending
+                            });
+                        }
                     }
                 }
             }
         }
         stats.flat_edges = flat.len();
-        stats.crease_edges = creases.len();
         stats.patches = pool(&mut flat, false, &mut entries, &mut edges)
             + pool(&mut creases, true, &mut entries, &mut edges);
         let mut nodes = Vec::with_capacity(2 * entries.len().div_ceil(LEAF_ENTRIES));
@@ -516,6 +531,7 @@ fn pool(
             let e = &list[j];
             let g = [gap(r[0], e.normals[0]), gap(r[1], e.normals[1])];
             if e.kind != kind
+                || e.side != first.side
                 || g[0] > FLAT_BAND
                 || (crease && g[1] > FLAT_BAND)
                 || (crease && e.ends.iter().any(|&p| off_line(p) > line_tolerance))
@@ -573,31 +589,60 @@ fn build_node(entries: &mut [Entry], offset: usize, nodes: &mut Vec<Node>) {
     if entries.len() <= LEAF_ENTRIES {
         return;
     }
-    let (clo, chi) = entries.iter().fold(
-        (Vec3::splat(f32::INFINITY), Vec3::splat(f32::NEG_INFINITY)),
-        |acc, e| {
-            let c = (e.lo + e.hi) * 0.5;
-            (acc.0.min(c), acc.1.max(c))
-        },
-    );
-    let ext = chi - clo;
-    let dim = if ext.x >= ext.y && ext.x >= ext.z {
-        0
-    } else if ext.y >= ext.z {
-        1
-    } else {
-        2
-    };
-    let mid = entries.len() / 2;
-    entries.select_nth_unstable_by(mid, |a, b| {
-        (a.lo[dim] + a.hi[dim]).total_cmp(&(b.lo[dim] + b.hi[dim]))
-    });
+    let (dim, mid) = sah_split(entries);
+    entries.sort_unstable_by(|a, b| centre2(a, dim).total_cmp(&centre2(b, dim)));
     let (left, right) = entries.split_at_mut(mid);
     build_node(left, offset, nodes);
     let right_index = nodes.len() as u32;
     build_node(right, offset + mid, nodes);
     nodes[me].first = right_index;
     nodes[me].count = 0;
+}
+
+/// Twice the centre of an entry's box along `dim`.
+fn centre2(e: &Entry, dim: usize) -> f32 {
+    e.lo[dim] + e.hi[dim]
+}
+
+/// Surface area of a box (0 for an empty one).
+fn area(b: (Vec3, Vec3)) -> f64 {
+    let d = (b.1 - b.0).max(Vec3::ZERO).as_dvec3();
+    2.0 * (d.x * d.y + d.y * d.z + d.z * d.x)
+}
+
+/// The split of `entries` (sorted by box centre along `dim`, the first `mid` to the left) with
+/// the least surface-area cost A_left·n_left + A_right·n_right, ties to the most balanced.
+/// Entry boxes are the boxes of the triangles next to an edge: a 2-triangle wall's edges all
+/// have the wall's box, so a median split would pair perpendicular walls into nodes as large as
+/// the room, which no ball query culls; the area cost keeps each wall's entries together.
+fn sah_split(entries: &[Entry]) -> (usize, usize) {
+    let n = entries.len();
+    let empty = (Vec3::splat(f32::INFINITY), Vec3::splat(f32::NEG_INFINITY));
+    let mut best = (f64::INFINITY, usize::MAX, 0usize, n / 2);
+    let mut order: Vec<usize> = (0..n).collect();
+    let mut suffix = vec![0.0; n + 1];
+    for dim in 0..3 {
+        order.sort_unstable_by(|&a, &b| {
+            centre2(&entries[a], dim).total_cmp(&centre2(&entries[b], dim))
+        });
+        let mut acc = empty;
+        for i in (0..n).rev() {
+            let e = &entries[order[i]];
+            acc = union(acc, (e.lo, e.hi));
+            suffix[i] = area(acc);
+        }
+        let mut acc = empty;
+        for i in 1..n {
+            let e = &entries[order[i - 1]];
+            acc = union(acc, (e.lo, e.hi));
+            let cost = area(acc) * i as f64 + suffix[i] * (n - i) as f64;
+            let balance = i.abs_diff(n / 2);
+            if (cost, balance) < (best.0, best.1) {
+                best = (cost, balance, dim, i);
+            }
+        }
+    }
+    (best.2, best.3)
 }
 
 /// Pushes the node over `entries` (a leaf until children are attached); returns its index.

@@ -21,11 +21,25 @@ use crate::optics::fsd::{
 pub struct FsdRegionScratch {
     region: Vec<u32>,
     fsd: FsdScratch,
+    /// The region projected for the exit-point sampler (`scene::fsd_opening`), and its edges.
+    obstacle: Vec<super::ScreenObstacle>,
+    obstacle_edges: Vec<(u32, u32, u32, u32)>,
 }
 
 impl FsdRegionScratch {
     pub fn new() -> Self {
         Self::default()
+    }
+
+    #[allow(clippy::type_complexity)]
+    pub(super) fn region_and_obstacle(
+        &mut self,
+    ) -> (
+        &[u32],
+        &mut Vec<super::ScreenObstacle>,
+        &mut Vec<(u32, u32, u32, u32)>,
+    ) {
+        (&self.region, &mut self.obstacle, &mut self.obstacle_edges)
     }
 }
 
@@ -80,7 +94,7 @@ impl Scene {
         {
             return None;
         }
-        let FsdRegionScratch { region, fsd } = scratch;
+        let FsdRegionScratch { region, fsd, .. } = scratch;
         region.clear();
         self.bvh().ball_query(
             frame.origin.as_vec3(),

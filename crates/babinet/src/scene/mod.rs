@@ -88,6 +88,10 @@ pub use builder::SceneBuilder;
 pub mod border_partners;
 pub mod diffracting_edges;
 pub use diffracting_edges::DiffractingEdges;
+mod fsd_opening;
+pub use fsd_opening::{
+    covered as fsd_opening_covered, opening_box as fsd_opening_box, ScreenObstacle,
+};
 mod fsd_region;
 pub use fsd_region::{FsdEarlyExit, FsdRegionScratch};
 mod fsd_probe;

@@ -1,0 +1,170 @@
+//! The FSD exit point (FSD §6 "Practical considerations": the diffracted ray leaves from a point
+//! inside the aperture, found by rejection sampling; `FsdEvent::exit_point`):
+//!
+//! - its distribution over a slit is the beam intensity exp(−|q|²/σ²) restricted to the opening
+//!   within the search radius, by a χ² test against a brute-force quadrature of that density;
+//! - at the real hits of the Fig. 8 double slit (2–3 % of the beam in the slits) it rarely falls
+//!   back to the hit point (the sampler that cast a ray per proposal fell back half the time).
+
+use babinet::geometry::TriangleMesh;
+use babinet::integrators::{FsdEvent, FsdSettings};
+use babinet::math::chi2::{chi2_survival, pearson_pooled};
+use babinet::optics::bsdf::Bsdf;
+use babinet::rng::SampleStream;
+use babinet::scene::{mitsuba, FsdRegionScratch, Scene, SceneBuilder};
+use glam::{DVec3, Vec3};
+use std::path::Path;
+
+/// Scene units of λ: σ = 25, search radius 75.
+const LAMBDA: f64 = 1.0;
+/// The slit: x ∈ [SLIT_A, SLIT_B] on the sheet z = 0, which spans ±HALF (beyond the radius).
+const SLIT_A: f64 = 2.0;
+const SLIT_B: f64 = 6.0;
+const HALF: f64 = 400.0;
+
+fn rect(x0: f64, x1: f64) -> TriangleMesh {
+    let p = |x: f64, y: f64| Vec3::new(x as f32, y as f32, 0.0);
+    TriangleMesh {
+        positions: vec![p(x0, -HALF), p(x1, -HALF), p(x1, HALF), p(x0, HALF)],
+        indices: vec![[0, 1, 2], [0, 2, 3]],
+        ..Default::default()
+    }
+}
+
+fn slit_scene() -> Scene {
+    let mut b = SceneBuilder::new();
+    b.add_mesh("left", rect(-HALF, SLIT_A), Bsdf::default(), None);
+    b.add_mesh("right", rect(SLIT_B, HALF), Bsdf::default(), None);
+    Scene::new(b.build()).unwrap()
+}
+
+/// Never an exit point: marks the fallback.
+const FALLBACK: DVec3 = DVec3::new(1e9, 1e9, 1e9);
+
+#[test]
+fn exit_points_follow_the_beam_over_the_opening() {
+    let scene = slit_scene();
+    let settings = FsdSettings::default();
+    let sigma = settings.beam_sigma_wavelengths * LAMBDA;
+    let radius = settings.search_radius_sigmas * sigma;
+    let mut scratch = FsdRegionScratch::new();
+    let mut rng = SampleStream::new(7, 0, 0);
+    // Light along −z onto the left sheet at the origin, 2λ from the slit.
+    let event = FsdEvent::at(
+        &scene,
+        &settings,
+        LAMBDA,
+        DVec3::ZERO,
+        DVec3::NEG_Z,
+        &mut scratch,
+        &mut rng,
+    )
+    .expect("the slit is within reach");
+    // Cells: 8 across the slit × 12 along it (|y| ≤ radius), and one for everything else.
+    let (nx, ny) = (8usize, 12usize);
+    let cell = |p: DVec3| -> usize {
+        let (u, v) = (
+            (p.x - SLIT_A) / (SLIT_B - SLIT_A),
+            (p.y + radius) / (2.0 * radius),
+        );
+        if p.z.abs() > 1e-9 || !(0.0..1.0).contains(&u) || !(0.0..1.0).contains(&v) {
+            return nx * ny;
+        }
+        (v * ny as f64) as usize * nx + (u * nx as f64) as usize
+    };
+    let n = 40_000u64;
+    let mut observed = vec![0.0; nx * ny + 1];
+    let mut rays = 0;
+    for i in 0..n {
+        let mut r = SampleStream::new(11, 1, i);
+        let c = event.exit_point(&scene, &mut scratch, &mut r, FALLBACK, &mut rays);
+        observed[cell(c)] += 1.0;
+    }
+    // Reference: exp(−(x² + y²)/σ²) over the slit ∩ {x² + y² ≤ radius²}, midpoint rule on a
+    // 40 × 40 grid per cell (the density is smooth: error ≪ the χ² resolution).
+    let sub = 40;
+    let mut expected = vec![0.0; nx * ny + 1];
+    for j in 0..ny {
+        for i in 0..nx {
+            let mut acc = 0.0;
+            for b in 0..sub {
+                for a in 0..sub {
+                    let x = SLIT_A
+                        + (SLIT_B - SLIT_A) * (i as f64 + (a as f64 + 0.5) / sub as f64)
+                            / nx as f64;
+                    let y = -radius
+                        + 2.0 * radius * (j as f64 + (b as f64 + 0.5) / sub as f64) / ny as f64;
+                    if x * x + y * y <= radius * radius {
+                        acc += (-(x * x + y * y) / (sigma * sigma)).exp();
+                    }
+                }
+            }
+            expected[j * nx + i] = acc;
+        }
+    }
+    let total: f64 = expected.iter().sum();
+    for e in expected.iter_mut() {
+        *e *= n as f64 / total;
+    }
+    // Nothing expected off the slit: the sampler proposes from the slit's box here, so a
+    // fallback (all 256 proposals rejected) has probability ≈ 10⁻³⁸.
+    expected[nx * ny] = 0.0;
+    let (stat, dof, zero_hits) = pearson_pooled(&observed, &expected, 5.0);
+    let p = chi2_survival(dof as f64, stat);
+    assert_eq!(zero_hits, 0.0, "exit points off the slit (fallbacks)");
+    assert!(p > 1e-3, "χ² = {stat:.1} on {dof} dof (p = {p:.2e})");
+    // Each accepted point costs one ray: rejections on the sheet are decided without one.
+    assert_eq!(rays, n);
+}
+
+#[test]
+fn fig8_double_slit_exit_points_rarely_fall_back() {
+    let root = Path::new(env!("CARGO_MANIFEST_DIR")).join("../../scenes/fsd/fig8-double-slit.xml");
+    let scene = Scene::new(mitsuba::load_scene(&root, &[]).unwrap()).unwrap();
+    let settings = FsdSettings::default();
+    let lambda = 550e-9;
+    // The 0.1° spot's footprint on the screen plane (scenes/fsd/make_scenes.py): 14 µm around
+    // the slits, light along +x.
+    let (screen_x, footprint) = (0.00275, 14e-6);
+    let mut scratch = FsdRegionScratch::new();
+    let (mut events, mut fallbacks) = (0, 0);
+    for i in 0..2000u64 {
+        let mut rng = SampleStream::new(3, 2, i);
+        let (r, a) = (
+            footprint * rng.next_f64().sqrt(),
+            std::f64::consts::TAU * rng.next_f64(),
+        );
+        let p = DVec3::new(screen_x, r * a.cos(), r * a.sin());
+        let Some(event) = FsdEvent::at(
+            &scene,
+            &settings,
+            lambda,
+            p,
+            DVec3::X,
+            &mut scratch,
+            &mut rng,
+        ) else {
+            continue;
+        };
+        events += 1;
+        let c = event.exit_point(&scene, &mut scratch, &mut rng, FALLBACK, &mut 0);
+        if c == FALLBACK {
+            fallbacks += 1;
+        } else {
+            assert!(
+                (c.x - screen_x).abs() < 1e-12,
+                "exit point off the screen plane: {c}"
+            );
+        }
+    }
+    // Hits on the screen's bar or beside the slits all build a lobe (hits in a slit are not
+    // hits: those rays pass).
+    assert!(events > 1500, "{events} events");
+    let rate = fallbacks as f64 / events as f64;
+    eprintln!("{events} events, {fallbacks} fallbacks");
+    assert!(
+        rate < 0.1,
+        "{:.1} % of the exit points fell back",
+        100.0 * rate
+    );
+}
