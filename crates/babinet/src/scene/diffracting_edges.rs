@@ -589,8 +589,19 @@ fn build_node(entries: &mut [Entry], offset: usize, nodes: &mut Vec<Node>) {
     if entries.len() <= LEAF_ENTRIES {
         return;
     }
-    let (dim, mid) = sah_split(entries);
-    entries.sort_unstable_by(|a, b| centre2(a, dim).total_cmp(&centre2(b, dim)));
+    let mid = match sah_split(entries) {
+        Some((dim, plane)) => partition(entries, |e| centre2(e, dim) < plane),
+        None => 0,
+    };
+    // No useful plane (all centres equal, or one side empty): halve by count.
+    let mid = if mid == 0 || mid == entries.len() {
+        let dim = widest_centre_axis(entries);
+        let mid = entries.len() / 2;
+        entries.select_nth_unstable_by(mid, |a, b| centre2(a, dim).total_cmp(&centre2(b, dim)));
+        mid
+    } else {
+        mid
+    };
     let (left, right) = entries.split_at_mut(mid);
     build_node(left, offset, nodes);
     let right_index = nodes.len() as u32;
@@ -604,45 +615,99 @@ fn centre2(e: &Entry, dim: usize) -> f32 {
     e.lo[dim] + e.hi[dim]
 }
 
+/// Bounds of the entries' (doubled) centres.
+fn centre_bounds(entries: &[Entry]) -> (Vec3, Vec3) {
+    entries.iter().fold(
+        (Vec3::splat(f32::INFINITY), Vec3::splat(f32::NEG_INFINITY)),
+        |acc, e| {
+            let c = e.lo + e.hi;
+            (acc.0.min(c), acc.1.max(c))
+        },
+    )
+}
+
+fn widest_centre_axis(entries: &[Entry]) -> usize {
+    let (lo, hi) = centre_bounds(entries);
+    let ext = hi - lo;
+    if ext.x >= ext.y && ext.x >= ext.z {
+        0
+    } else if ext.y >= ext.z {
+        1
+    } else {
+        2
+    }
+}
+
+/// Moves the entries with `left` true to the front (order otherwise arbitrary but
+/// deterministic); returns how many.
+fn partition(entries: &mut [Entry], left: impl Fn(&Entry) -> bool) -> usize {
+    let mut i = 0;
+    for j in 0..entries.len() {
+        if left(&entries[j]) {
+            entries.swap(i, j);
+            i += 1;
+        }
+    }
+    i
+}
+
 /// Surface area of a box (0 for an empty one).
 fn area(b: (Vec3, Vec3)) -> f64 {
     let d = (b.1 - b.0).max(Vec3::ZERO).as_dvec3();
     2.0 * (d.x * d.y + d.y * d.z + d.z * d.x)
 }
 
-/// The split of `entries` (sorted by box centre along `dim`, the first `mid` to the left) with
-/// the least surface-area cost A_left·n_left + A_right·n_right, ties to the most balanced.
-/// Entry boxes are the boxes of the triangles next to an edge: a 2-triangle wall's edges all
-/// have the wall's box, so a median split would pair perpendicular walls into nodes as large as
-/// the room, which no ball query culls; the area cost keeps each wall's entries together.
-fn sah_split(entries: &[Entry]) -> (usize, usize) {
-    let n = entries.len();
+/// Bins per axis of the split search.
+const SAH_BINS: usize = 16;
+
+/// The plane (axis, doubled centre coordinate) with the least surface-area cost
+/// A_left·n_left + A_right·n_right over [`SAH_BINS`] bins of box centres per axis (binned SAH,
+/// Wald 2007), `None` if the centres do not spread. Entry boxes are the boxes of the triangles
+/// next to an edge: a 2-triangle wall's edges all have the wall's box, so a median split would
+/// pair perpendicular walls into nodes as large as the room, which no ball query culls; the
+/// area cost keeps each wall's entries together.
+fn sah_split(entries: &[Entry]) -> Option<(usize, f32)> {
+    let (clo, chi) = centre_bounds(entries);
     let empty = (Vec3::splat(f32::INFINITY), Vec3::splat(f32::NEG_INFINITY));
-    let mut best = (f64::INFINITY, usize::MAX, 0usize, n / 2);
-    let mut order: Vec<usize> = (0..n).collect();
-    let mut suffix = vec![0.0; n + 1];
+    let mut best: Option<(f64, usize, f32)> = None;
     for dim in 0..3 {
-        order.sort_unstable_by(|&a, &b| {
-            centre2(&entries[a], dim).total_cmp(&centre2(&entries[b], dim))
-        });
-        let mut acc = empty;
-        for i in (0..n).rev() {
-            let e = &entries[order[i]];
-            acc = union(acc, (e.lo, e.hi));
-            suffix[i] = area(acc);
+        let (lo, ext) = (clo[dim], chi[dim] - clo[dim]);
+        if ext.is_nan() || ext <= 0.0 {
+            continue;
         }
-        let mut acc = empty;
-        for i in 1..n {
-            let e = &entries[order[i - 1]];
-            acc = union(acc, (e.lo, e.hi));
-            let cost = area(acc) * i as f64 + suffix[i] * (n - i) as f64;
-            let balance = i.abs_diff(n / 2);
-            if (cost, balance) < (best.0, best.1) {
-                best = (cost, balance, dim, i);
+        let bin_of = |e: &Entry| {
+            (((centre2(e, dim) - lo) / ext * SAH_BINS as f32) as usize).min(SAH_BINS - 1)
+        };
+        let mut boxes = [empty; SAH_BINS];
+        let mut counts = [0usize; SAH_BINS];
+        for e in entries {
+            let b = bin_of(e);
+            boxes[b] = union(boxes[b], (e.lo, e.hi));
+            counts[b] += 1;
+        }
+        let mut suffix = [(0.0f64, 0usize); SAH_BINS];
+        let (mut acc, mut n) = (empty, 0);
+        for b in (1..SAH_BINS).rev() {
+            acc = union(acc, boxes[b]);
+            n += counts[b];
+            suffix[b] = (area(acc), n);
+        }
+        let (mut acc, mut n) = (empty, 0);
+        for b in 0..SAH_BINS - 1 {
+            acc = union(acc, boxes[b]);
+            n += counts[b];
+            let (ar, nr) = suffix[b + 1];
+            if n == 0 || nr == 0 {
+                continue;
+            }
+            let cost = area(acc) * n as f64 + ar * nr as f64;
+            if best.is_none_or(|(c, _, _)| cost < c) {
+                let plane = lo + ext * (b + 1) as f32 / SAH_BINS as f32;
+                best = Some((cost, dim, plane));
             }
         }
     }
-    (best.2, best.3)
+    best.map(|(_, dim, plane)| (dim, plane))
 }
 
 /// Pushes the node over `entries` (a leaf until children are attached); returns its index.
