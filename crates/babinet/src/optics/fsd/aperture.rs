@@ -154,6 +154,10 @@ pub(super) struct ScreenTriangle {
     z: [f64; 3],
 }
 
+/// Inlined into the loop of [`Aperture::build_with`]: as a call, its 72-byte result went
+/// through the stack in 8-byte stores read back as 16-byte loads (store-forwarding stalls,
+/// ~15 % of the construction's own time on the Fig. 8 hit).
+#[inline(always)]
 pub(super) fn project_front_facing(
     frame: &ScreenFrame,
     t: &CandidateTriangle,
