@@ -31,6 +31,9 @@ pub const DEFAULT_WELD_TOLERANCE_WAVELENGTHS: f64 = 1e-3;
 pub const DEFAULT_PL_TOLERANCE: f64 = 5e-3;
 /// Bisection depth cap of the adaptive tessellation (2¹⁰ pieces per uniform piece).
 const MAX_BISECTIONS: u32 = 10;
+/// Relative margin of the analytic bound on |∂²φ/∂t²| along an edge over the rounding of the
+/// sampled curvatures (a few ulps, ~10⁻¹⁵) in `push_boundary_edge`'s bisection.
+const CURVATURE_BOUND_MARGIN: f64 = 1e-9;
 /// Sub-edges whose beam amplitude is below this at both ends are dropped (intensity < 10⁻¹²
 /// of the beam's peak: invisible next to any edge within the beam).
 pub const AMPLITUDE_CUTOFF: f64 = 1e-6;
@@ -280,6 +283,14 @@ fn push_boundary_edge(
     // curvature at both ends of every interval).
     // |∂²φ/∂t²| along the edge: φ(q)·|(ê·q)² − σ²|/σ⁴.
     let inv_sigma4 = 1.0 / (sigma2 * sigma2); // no division per point (only compared)
+                                              // Along the line at distance d from O, |∂²φ/∂t²| = φ(d)·e^{−s²/2σ²}|s² − σ²|/σ⁴ ≤ φ(d)/σ²
+                                              // (s = ê·q; the maximum is at the foot s = 0). A piece whose PL error bound h²/8 stays
+                                              // below `pl_tolerance` with this bound is split by no sampled curvature either, so its
+                                              // midpoint beam is not evaluated: the same decisions (rounding is monotonic and the bound
+                                              // carries a margin far above the few ulps of the sampled values), one exp per edge instead
+                                              // of one per final piece.
+    let d = qa.perp_dot(dir);
+    let curvature_bound = (-d * d / (2.0 * sigma2)).exp() * (1.0 + CURVATURE_BOUND_MARGIN) / sigma2;
     let point = |t: f64| {
         let q = qa + e * t;
         let phi = params.beam(q);
@@ -327,7 +338,10 @@ fn push_boundary_edge(
     while let Some(v) = stack.pop() {
         let ([t0, t1], [pa, pb]) = (v.t, v.phi);
         let h = (t1 - t0) * len;
-        if params.pl_tolerance > 0.0 && v.depth < MAX_BISECTIONS {
+        if params.pl_tolerance > 0.0
+            && v.depth < MAX_BISECTIONS
+            && h * h / 8.0 * curvature_bound > params.pl_tolerance
+        {
             let tm = 0.5 * (t0 + t1);
             let (pm, cm) = point(tm);
             let c = v.curvature[0].max(v.curvature[1]).max(cm);
