@@ -252,13 +252,17 @@ const H_SERIES_MAX: f64 = 0.5;
 
 /// (h(2x), h(x)) for x ≥ 0, from one exp (e^{−2x} = (e^{−x})²) or, below [`H_SERIES_MAX`], the
 /// series and h(2x) = h(x)·(1 − x·h(x)/2) (from e^{−2x} − 1 = m(m + 2), m = e^{−x} − 1 = −x·h(x)).
+/// The series by Estrin's scheme: depth 4 instead of Horner's 15 dependent steps (Horner was
+/// ~40 % of `window_pair` on the Fig. 8 hit).
 #[inline]
 fn h_pair(x: f64) -> (f64, f64) {
     if x < H_SERIES_MAX {
-        let mut h = H_SERIES[15];
-        for &c in H_SERIES[..15].iter().rev() {
-            h = c + x * h;
-        }
+        let c = &H_SERIES;
+        let (x2, x4) = (x * x, (x * x) * (x * x));
+        let p = |i: usize| c[i] + c[i + 1] * x;
+        let q = |i: usize| p(i) + p(i + 2) * x2;
+        let o = |i: usize| q(i) + q(i + 4) * x4;
+        let h = o(0) + o(8) * (x4 * x4);
         (h * (1.0 - 0.5 * x * h), h)
     } else {
         let (e, r) = ((-x).exp(), 1.0 / x); // one division for both
