@@ -565,39 +565,63 @@ impl EdgeBatch {
         // Inert padding: all columns 0 make every term of the edge exactly 0.
         let mut data = vec![0.0; COLUMNS * n];
         // Bounds for the range check of the phases: max |v_j| + e_j/2, max |∇z|, max |z(v_j)|,
-        // max k e_j.
-        let (mut reach, mut max_gradient, mut max_depth, mut max_k_length) =
+        // max k e_j. Maxima of lengths from their squares and k·max e_j (sqrt and the rounding
+        // of k·e are monotonic: the same values, one sqrt per edge fewer); plain comparisons,
+        // equal to f64::max here (the maxima start at 0; a NaN compares false, as f64::max
+        // ignores it) without its NaN handling.
+        let (mut reach, mut max_gradient2, mut max_depth, mut max_length) =
             (0f64, 0f64, 0f64, 0f64);
-        for (j, e) in edges.iter().enumerate() {
-            let len = e.length();
-            let ke2 = k * e.edge.length_squared();
-            let w = ke2 / (2.0 * PI);
-            let row = [
-                k * e.edge.x,
-                k * e.edge.y,
-                k * len * e.normal.x,
-                k * len * e.normal.y,
-                e.mid.x,
-                e.mid.y,
-                k * e.mid.x,
-                k * e.mid.y,
-                k * e.depth_mid,
-                e.depth_gradient.x,
-                e.depth_gradient.y,
-                (e.amp_a - e.amp_b) * w,
-                0.5 * (e.amp_a + e.amp_b) * w,
-                e.amp_a * w,
-                e.amp_b * w,
-                ke2,
-            ];
-            for (c, v) in row.into_iter().enumerate() {
-                data[c * n + j] = v;
+        {
+            // One slice per column: no index arithmetic or bounds check per value.
+            let mut cols: [&mut [f64]; COLUMNS] = Default::default();
+            let mut rest = data.as_mut_slice();
+            for c in cols.iter_mut() {
+                let (col, tail) = rest.split_at_mut(n);
+                *c = col;
+                rest = tail;
             }
-            reach = reach.max(e.mid.length() + 0.5 * len);
-            max_gradient = max_gradient.max(e.depth_gradient.length());
-            max_depth = max_depth.max(e.depth_mid.abs());
-            max_k_length = max_k_length.max(k * len);
+            for (j, e) in edges.iter().enumerate() {
+                let len = e.length();
+                let ke2 = k * e.edge.length_squared();
+                let w = ke2 / (2.0 * PI);
+                let row = [
+                    k * e.edge.x,
+                    k * e.edge.y,
+                    k * len * e.normal.x,
+                    k * len * e.normal.y,
+                    e.mid.x,
+                    e.mid.y,
+                    k * e.mid.x,
+                    k * e.mid.y,
+                    k * e.depth_mid,
+                    e.depth_gradient.x,
+                    e.depth_gradient.y,
+                    (e.amp_a - e.amp_b) * w,
+                    0.5 * (e.amp_a + e.amp_b) * w,
+                    e.amp_a * w,
+                    e.amp_b * w,
+                    ke2,
+                ];
+                for (col, v) in cols.iter_mut().zip(row) {
+                    col[j] = v;
+                }
+                let r = e.mid.length() + 0.5 * len;
+                if r > reach {
+                    reach = r;
+                }
+                let g2 = e.depth_gradient.length_squared();
+                if g2 > max_gradient2 {
+                    max_gradient2 = g2;
+                }
+                if e.depth_mid.abs() > max_depth {
+                    max_depth = e.depth_mid.abs();
+                }
+                if len > max_length {
+                    max_length = len;
+                }
+            }
         }
+        let (max_gradient, max_k_length) = (max_gradient2.sqrt(), k * max_length);
         EdgeBatch {
             inv_k: 1.0 / k,
             n,
