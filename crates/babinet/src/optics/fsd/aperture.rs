@@ -283,14 +283,21 @@ fn push_boundary_edge(
     // curvature at both ends of every interval).
     // |∂²φ/∂t²| along the edge: φ(q)·|(ê·q)² − σ²|/σ⁴.
     let inv_sigma4 = 1.0 / (sigma2 * sigma2); // no division per point (only compared)
-                                              // Along the line at distance d from O, |∂²φ/∂t²| = φ(d)·e^{−s²/2σ²}|s² − σ²|/σ⁴ ≤ φ(d)/σ²
-                                              // (s = ê·q; the maximum is at the foot s = 0). A piece whose PL error bound h²/8 stays
-                                              // below `pl_tolerance` with this bound is split by no sampled curvature either, so its
-                                              // midpoint beam is not evaluated: the same decisions (rounding is monotonic and the bound
-                                              // carries a margin far above the few ulps of the sampled values), one exp per edge instead
-                                              // of one per final piece.
-    let d = qa.perp_dot(dir);
-    let curvature_bound = (-d * d / (2.0 * sigma2)).exp() * (1.0 + CURVATURE_BOUND_MARGIN) / sigma2;
+
+    // Along the line at distance d from O, |∂²φ/∂t²| = φ(d)·e^{−s²/2σ²}|s² − σ²|/σ⁴ ≤ φ(d)/σ²
+    // (s = ê·q; the maximum is at the foot s = 0). A piece whose PL error bound h²/8 stays
+    // below `pl_tolerance` with this bound is split by no sampled curvature either, so its
+    // midpoint beam is not evaluated: the same decisions (rounding is monotonic and the bound
+    // carries a margin far above the few ulps of the sampled values), one exp per edge instead
+    // of one per final piece — none where φ(d) ≤ 1 already rules out every split (short edges).
+    let unit_bound = (1.0 + CURVATURE_BOUND_MARGIN) / sigma2;
+    let h0 = len / n as f64;
+    let curvature_bound = if h0 * h0 / 8.0 * unit_bound <= params.pl_tolerance {
+        unit_bound
+    } else {
+        let d = qa.perp_dot(dir);
+        (-d * d / (2.0 * sigma2)).exp() * unit_bound
+    };
     let point = |t: f64| {
         let q = qa + e * t;
         let phi = params.beam(q);
