@@ -151,8 +151,16 @@ impl FsdLobe {
                 }
             }
         }
-        let transfer = |c: &Component| {
-            short_edge_transfer(aperture.proposal_edges[c.edge as usize].length(), sigma)
+        // An edge's components are consecutive: its transfer share (a sqrt and a division) is
+        // computed once per edge and pass, not per component.
+        let (mut last, mut share) = (u32::MAX, 0.0);
+        let mut transfer = |c: &Component| {
+            if c.edge != last {
+                last = c.edge;
+                share =
+                    short_edge_transfer(aperture.proposal_edges[c.edge as usize].length(), sigma);
+            }
+            share
         };
         let lobe_total: f64 = weights[2..].iter().sum();
         let scale = (1.0 - DEFENSIVE_UNIFORM - DEFENSIVE_LOG_RADIAL) / lobe_total;

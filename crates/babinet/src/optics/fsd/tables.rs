@@ -213,8 +213,19 @@ impl LobeTable {
 
     /// `mass_fraction_within(r)` for 0 < r < TABLE_RHO_MAX in row i = `row_of(r)`.
     fn mass_fraction_in_row(&self, i: usize, r: f64) -> f64 {
+        self.mass_fraction_at(i, self.area_fraction_in_row(i, r))
+    }
+
+    /// The fraction f of row i's area with |ζ| < r (the mass is uniform in area within a row).
+    #[inline]
+    fn area_fraction_in_row(&self, i: usize, r: f64) -> f64 {
         let (r0, r1) = (self.rho[i], self.rho[i + 1]);
-        let f = (r * r - r0 * r0) / (r1 * r1 - r0 * r0);
+        (r * r - r0 * r0) / (r1 * r1 - r0 * r0)
+    }
+
+    /// [`Self::mass_fraction_in_row`] from row i's area fraction f.
+    #[inline]
+    fn mass_fraction_at(&self, i: usize, f: f64) -> f64 {
         let row = self.radial_cdf[i + 1] - self.radial_cdf[i];
         (self.radial_cdf[i] + f * row) / self.radial_cdf[N_RHO]
     }
@@ -332,9 +343,11 @@ impl LobeTables {
             return [0.0; 2];
         }
         let i = self.linear.row_of(r);
+        // The same grid (bitwise): the position within the row, one division, serves both.
+        let f = self.linear.area_fraction_in_row(i, r);
         [
-            self.linear.mass_fraction_in_row(i, r),
-            self.mean.mass_fraction_in_row(i, r),
+            self.linear.mass_fraction_at(i, f),
+            self.mean.mass_fraction_at(i, f),
         ]
     }
 }
