@@ -34,6 +34,8 @@ const MAX_BISECTIONS: u32 = 10;
 /// Relative margin of the analytic bound on |∂²φ/∂t²| along an edge over the rounding of the
 /// sampled curvatures (a few ulps, ~10⁻¹⁵) in `push_boundary_edge`'s bisection.
 const CURVATURE_BOUND_MARGIN: f64 = 1e-9;
+/// Relative margin of the line-distance pre-test of `push_boundary_edge` over its rounding.
+const LINE_REACH_MARGIN: f64 = 1e-6;
 /// Sub-edges whose beam amplitude is below this at both ends are dropped (intensity < 10⁻¹²
 /// of the beam's peak: invisible next to any edge within the beam).
 pub const AMPLITUDE_CUTOFF: f64 = 1e-6;
@@ -264,7 +266,15 @@ fn push_boundary_edge(
     let (qa, qb) = (t.q[ia], t.q[ib]);
     let e = qb - qa;
     let len = e.length();
-    if len == 0.0 || segment_distance_to_origin(qa, qb) > EDGE_REACH_SIGMAS * params.beam_sigma {
+    let reach = EDGE_REACH_SIGMAS * params.beam_sigma;
+    // The segment is at least as far as its line (|qa × e|/|e|): most far edges leave here
+    // without the segment distance's division and square root. The margin keeps the test
+    // conservative (the cross product's rounding is ≲ 10⁻¹⁰ relative even 10⁶σ from O), so
+    // the edges kept are exactly those within reach.
+    if len == 0.0
+        || qa.perp_dot(e).abs() > reach * len * (1.0 + LINE_REACH_MARGIN)
+        || segment_distance_to_origin(qa, qb) > reach
+    {
         return;
     }
     let mut normal = e.perp() / len;
@@ -337,39 +347,50 @@ fn push_boundary_edge(
     }
     if !fold {
         for v in stack.iter().rev() {
-            if v.phi[0].max(v.phi[1]) >= AMPLITUDE_CUTOFF {
+            if v.phi[0] >= AMPLITUDE_CUTOFF || v.phi[1] >= AMPLITUDE_CUTOFF {
                 proposal.push(piece(v.t[0], v.t[1], v.phi[0], v.phi[1]));
             }
         }
     }
-    while let Some(v) = stack.pop() {
-        let ([t0, t1], [pa, pb]) = (v.t, v.phi);
-        let h = (t1 - t0) * len;
-        if params.pl_tolerance > 0.0
-            && v.depth < MAX_BISECTIONS
-            && h * h / 8.0 * curvature_bound > params.pl_tolerance
-        {
-            let tm = 0.5 * (t0 + t1);
-            let (pm, cm) = point(tm);
-            let c = v.curvature[0].max(v.curvature[1]).max(cm);
-            if h * h / 8.0 * c > params.pl_tolerance {
-                stack.push(Interval {
-                    t: [tm, t1],
-                    phi: [pm, pb],
-                    curvature: [cm, v.curvature[1]],
-                    depth: v.depth + 1,
-                });
-                stack.push(Interval {
-                    t: [t0, tm],
-                    phi: [pa, pm],
-                    curvature: [v.curvature[0], cm],
-                    depth: v.depth + 1,
-                });
-                continue;
+    // Depth first, left to right (the former stack order): a split goes on with its left half
+    // in registers and stacks only the right one (pushing both and popping the left at once
+    // read it back through a store-forwarding stall). Maxima by comparisons: the same decisions
+    // as f64::max (rounding is monotonic; a NaN compares false as max ignores it), without its
+    // NaN handling.
+    let split_test = params.pl_tolerance > 0.0;
+    while let Some(mut v) = stack.pop() {
+        loop {
+            let ([t0, t1], [pa, pb]) = (v.t, v.phi);
+            let h = (t1 - t0) * len;
+            let h2_8 = h * h / 8.0;
+            if split_test
+                && v.depth < MAX_BISECTIONS
+                && h2_8 * curvature_bound > params.pl_tolerance
+            {
+                let tm = 0.5 * (t0 + t1);
+                let (pm, cm) = point(tm);
+                let [ca, cb] = v.curvature;
+                let tol = params.pl_tolerance;
+                if h2_8 * ca > tol || h2_8 * cb > tol || h2_8 * cm > tol {
+                    stack.push(Interval {
+                        t: [tm, t1],
+                        phi: [pm, pb],
+                        curvature: [cm, cb],
+                        depth: v.depth + 1,
+                    });
+                    v = Interval {
+                        t: [t0, tm],
+                        phi: [pa, pm],
+                        curvature: [ca, cm],
+                        depth: v.depth + 1,
+                    };
+                    continue;
+                }
             }
-        }
-        if pa.max(pb) >= AMPLITUDE_CUTOFF {
-            edges.push(piece(t0, t1, pa, pb));
+            if pa >= AMPLITUDE_CUTOFF || pb >= AMPLITUDE_CUTOFF {
+                edges.push(piece(t0, t1, pa, pb));
+            }
+            break;
         }
     }
 }
