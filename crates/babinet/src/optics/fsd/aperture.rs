@@ -439,8 +439,13 @@ impl Aperture {
             edges,
             proposal_edges,
         } = scratch;
+        // Exact bounds up front: a fresh scratch ([`Aperture::build`]) allocates each buffer
+        // once instead of growing it by doubling (reallocation and copies); a warm one has
+        // the capacity already.
         projected.clear();
+        projected.reserve(triangles.len());
         points.clear();
+        points.reserve(3 * triangles.len());
         for t in triangles {
             if let Some(st) = project_front_facing(&frame, t) {
                 projected.push((st, t.rim));
@@ -449,6 +454,7 @@ impl Aperture {
         }
         weld_into(points, params.weld_tolerance, weld, welded);
         front.clear();
+        front.reserve(projected.len());
         for (ti, &(st, rim)) in projected.iter().enumerate() {
             let ids = [welded[3 * ti], welded[3 * ti + 1], welded[3 * ti + 2]];
             if ids[0] == ids[1] || ids[1] == ids[2] || ids[2] == ids[0] {
@@ -479,6 +485,7 @@ impl Aperture {
         edge_table.clear();
         edge_table.resize(1 << bits, u32::MAX);
         uses.clear();
+        uses.reserve(3 * front.len());
         for (ti, f) in front.iter().enumerate() {
             let q = &f.st.q;
             // Counter-clockwise on the screen (edge-on triangles were dropped).

@@ -80,6 +80,8 @@ pub fn weld_into(points: &[DVec3], tolerance: f64, s: &mut WeldScratch, out: &mu
     assert!(points.len() < u32::MAX as usize);
     let n = points.len();
     out.clear();
+    out.reserve(n); // exact: one allocation for a fresh buffer
+
     // Bitwise duplicates share a group, led by their lowest index (groups in input order, so
     // group order is lead-index order). Load factor ≤ 1/2.
     let bits = (2 * n).next_power_of_two().max(16).trailing_zeros();
@@ -87,6 +89,7 @@ pub fn weld_into(points: &[DVec3], tolerance: f64, s: &mut WeldScratch, out: &mu
     s.table.clear();
     s.table.resize(1 << bits, u32::MAX);
     s.lead.clear();
+    s.lead.reserve(n); // at most one group per point
     for (i, &p) in points.iter().enumerate() {
         let mut h = (position_hash(p) >> (64 - bits)) as usize;
         let group = loop {
@@ -110,6 +113,7 @@ pub fn weld_into(points: &[DVec3], tolerance: f64, s: &mut WeldScratch, out: &mu
     // axis would for a screen in a plane x = const or a grid of quads). Its rounding, ≤ 3ε·|p|₁
     // per point, widens the window so that no pair within the tolerance is missed.
     s.proj.clear();
+    s.proj.reserve(g);
     let mut l1 = 0.0f64;
     for &l in &s.lead {
         let p = points[l as usize];
