@@ -31,6 +31,11 @@ pub const DEFAULT_WELD_TOLERANCE_WAVELENGTHS: f64 = 1e-3;
 pub const DEFAULT_PL_TOLERANCE: f64 = 5e-3;
 /// Bisection depth cap of the adaptive tessellation (2¹⁰ pieces per uniform piece).
 const MAX_BISECTIONS: u32 = 10;
+/// Relative margin of the analytic bound on |∂²φ/∂t²| along an edge over the rounding of the
+/// sampled curvatures (a few ulps, ~10⁻¹⁵) in `push_boundary_edge`'s bisection.
+const CURVATURE_BOUND_MARGIN: f64 = 1e-9;
+/// Relative margin of the line-distance pre-test of `push_boundary_edge` over its rounding.
+const LINE_REACH_MARGIN: f64 = 1e-6;
 /// Sub-edges whose beam amplitude is below this at both ends are dropped (intensity < 10⁻¹²
 /// of the beam's peak: invisible next to any edge within the beam).
 pub const AMPLITUDE_CUTOFF: f64 = 1e-6;
@@ -154,6 +159,10 @@ pub(super) struct ScreenTriangle {
     z: [f64; 3],
 }
 
+/// Inlined into the loop of [`Aperture::build_with`]: as a call, its 72-byte result went
+/// through the stack in 8-byte stores read back as 16-byte loads (store-forwarding stalls,
+/// ~15 % of the construction's own time on the Fig. 8 hit).
+#[inline(always)]
 pub(super) fn project_front_facing(
     frame: &ScreenFrame,
     t: &CandidateTriangle,
@@ -257,7 +266,15 @@ fn push_boundary_edge(
     let (qa, qb) = (t.q[ia], t.q[ib]);
     let e = qb - qa;
     let len = e.length();
-    if len == 0.0 || segment_distance_to_origin(qa, qb) > EDGE_REACH_SIGMAS * params.beam_sigma {
+    let reach = EDGE_REACH_SIGMAS * params.beam_sigma;
+    // The segment is at least as far as its line (|qa × e|/|e|): most far edges leave here
+    // without the segment distance's division and square root. The margin keeps the test
+    // conservative (the cross product's rounding is ≲ 10⁻¹⁰ relative even 10⁶σ from O), so
+    // the edges kept are exactly those within reach.
+    if len == 0.0
+        || qa.perp_dot(e).abs() > reach * len * (1.0 + LINE_REACH_MARGIN)
+        || segment_distance_to_origin(qa, qb) > reach
+    {
         return;
     }
     let mut normal = e.perp() / len;
@@ -276,6 +293,21 @@ fn push_boundary_edge(
     // curvature at both ends of every interval).
     // |∂²φ/∂t²| along the edge: φ(q)·|(ê·q)² − σ²|/σ⁴.
     let inv_sigma4 = 1.0 / (sigma2 * sigma2); // no division per point (only compared)
+
+    // Along the line at distance d from O, |∂²φ/∂t²| = φ(d)·e^{−s²/2σ²}|s² − σ²|/σ⁴ ≤ φ(d)/σ²
+    // (s = ê·q; the maximum is at the foot s = 0). A piece whose PL error bound h²/8 stays
+    // below `pl_tolerance` with this bound is split by no sampled curvature either, so its
+    // midpoint beam is not evaluated: the same decisions (rounding is monotonic and the bound
+    // carries a margin far above the few ulps of the sampled values), one exp per edge instead
+    // of one per final piece — none where φ(d) ≤ 1 already rules out every split (short edges).
+    let unit_bound = (1.0 + CURVATURE_BOUND_MARGIN) / sigma2;
+    let h0 = len / n as f64;
+    let curvature_bound = if h0 * h0 / 8.0 * unit_bound <= params.pl_tolerance {
+        unit_bound
+    } else {
+        let d = qa.perp_dot(dir);
+        (-d * d / (2.0 * sigma2)).exp() * unit_bound
+    };
     let point = |t: f64| {
         let q = qa + e * t;
         let phi = params.beam(q);
@@ -315,36 +347,50 @@ fn push_boundary_edge(
     }
     if !fold {
         for v in stack.iter().rev() {
-            if v.phi[0].max(v.phi[1]) >= AMPLITUDE_CUTOFF {
+            if v.phi[0] >= AMPLITUDE_CUTOFF || v.phi[1] >= AMPLITUDE_CUTOFF {
                 proposal.push(piece(v.t[0], v.t[1], v.phi[0], v.phi[1]));
             }
         }
     }
-    while let Some(v) = stack.pop() {
-        let ([t0, t1], [pa, pb]) = (v.t, v.phi);
-        let h = (t1 - t0) * len;
-        if params.pl_tolerance > 0.0 && v.depth < MAX_BISECTIONS {
-            let tm = 0.5 * (t0 + t1);
-            let (pm, cm) = point(tm);
-            let c = v.curvature[0].max(v.curvature[1]).max(cm);
-            if h * h / 8.0 * c > params.pl_tolerance {
-                stack.push(Interval {
-                    t: [tm, t1],
-                    phi: [pm, pb],
-                    curvature: [cm, v.curvature[1]],
-                    depth: v.depth + 1,
-                });
-                stack.push(Interval {
-                    t: [t0, tm],
-                    phi: [pa, pm],
-                    curvature: [v.curvature[0], cm],
-                    depth: v.depth + 1,
-                });
-                continue;
+    // Depth first, left to right (the former stack order): a split goes on with its left half
+    // in registers and stacks only the right one (pushing both and popping the left at once
+    // read it back through a store-forwarding stall). Maxima by comparisons: the same decisions
+    // as f64::max (rounding is monotonic; a NaN compares false as max ignores it), without its
+    // NaN handling.
+    let split_test = params.pl_tolerance > 0.0;
+    while let Some(mut v) = stack.pop() {
+        loop {
+            let ([t0, t1], [pa, pb]) = (v.t, v.phi);
+            let h = (t1 - t0) * len;
+            let h2_8 = h * h / 8.0;
+            if split_test
+                && v.depth < MAX_BISECTIONS
+                && h2_8 * curvature_bound > params.pl_tolerance
+            {
+                let tm = 0.5 * (t0 + t1);
+                let (pm, cm) = point(tm);
+                let [ca, cb] = v.curvature;
+                let tol = params.pl_tolerance;
+                if h2_8 * ca > tol || h2_8 * cb > tol || h2_8 * cm > tol {
+                    stack.push(Interval {
+                        t: [tm, t1],
+                        phi: [pm, pb],
+                        curvature: [cm, cb],
+                        depth: v.depth + 1,
+                    });
+                    v = Interval {
+                        t: [t0, tm],
+                        phi: [pa, pm],
+                        curvature: [ca, cm],
+                        depth: v.depth + 1,
+                    };
+                    continue;
+                }
             }
-        }
-        if pa.max(pb) >= AMPLITUDE_CUTOFF {
-            edges.push(piece(t0, t1, pa, pb));
+            if pa >= AMPLITUDE_CUTOFF || pb >= AMPLITUDE_CUTOFF {
+                edges.push(piece(t0, t1, pa, pb));
+            }
+            break;
         }
     }
 }
@@ -393,8 +439,13 @@ impl Aperture {
             edges,
             proposal_edges,
         } = scratch;
+        // Exact bounds up front: a fresh scratch ([`Aperture::build`]) allocates each buffer
+        // once instead of growing it by doubling (reallocation and copies); a warm one has
+        // the capacity already.
         projected.clear();
+        projected.reserve(triangles.len());
         points.clear();
+        points.reserve(3 * triangles.len());
         for t in triangles {
             if let Some(st) = project_front_facing(&frame, t) {
                 projected.push((st, t.rim));
@@ -403,6 +454,7 @@ impl Aperture {
         }
         weld_into(points, params.weld_tolerance, weld, welded);
         front.clear();
+        front.reserve(projected.len());
         for (ti, &(st, rim)) in projected.iter().enumerate() {
             let ids = [welded[3 * ti], welded[3 * ti + 1], welded[3 * ti + 2]];
             if ids[0] == ids[1] || ids[1] == ids[2] || ids[2] == ids[0] {
@@ -433,6 +485,7 @@ impl Aperture {
         edge_table.clear();
         edge_table.resize(1 << bits, u32::MAX);
         uses.clear();
+        uses.reserve(3 * front.len());
         for (ti, f) in front.iter().enumerate() {
             let q = &f.st.q;
             // Counter-clockwise on the screen (edge-on triangles were dropped).
