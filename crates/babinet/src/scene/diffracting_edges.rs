@@ -177,9 +177,6 @@ type TriangleInfo = ((Vec3, Vec3), Option<(DVec3, f64)>);
 struct PendingEdge {
     lo: Vec3,
     hi: Vec3,
-    /// Creases: which of the edge's two triangles `lo`/`hi` bound (each side is indexed on its
-    /// own, so the box of an L-shaped pair of walls does not fill the whole room); 0 otherwise.
-    side: u8,
     ends: [Vec3; 2],
     normals: [DVec3; 2],
     margins: [f64; 2],
@@ -243,11 +240,6 @@ impl DiffractingEdges {
                         &[a, b] => tri[a as usize].1.zip(tri[b as usize].1),
                         _ => None,
                     };
-                    // Each side's box, for creases (`PendingEdge::side`).
-                    let mut sides = match tris {
-                        &[a, b] => [tri[a as usize].0, tri[b as usize].0],
-                        _ => [(lo, hi); 2],
-                    };
                     // A seam: the partner mesh's triangle stands in for the missing neighbour.
                     if let (&[a], Some(p)) = (tris, seams.partner(shape, e)) {
                         let (other, _, other_two_sided) = shapes[p.shape as usize];
@@ -257,12 +249,13 @@ impl DiffractingEdges {
                         if other_two_sided == two_sided {
                             let v = other.vertices(p.triangle as usize);
                             let corners = v.map(|x| x.as_vec3());
-                            let partner = (
-                                corners[0].min(corners[1]).min(corners[2]),
-                                corners[0].max(corners[1]).max(corners[2]),
+                            (lo, hi) = union(
+                                (lo, hi),
+                                (
+                                    corners[0].min(corners[1]).min(corners[2]),
+                                    corners[0].max(corners[1]).max(corners[2]),
+                                ),
                             );
-                            sides = [tri[a as usize].0, partner];
-                            (lo, hi) = union((lo, hi), partner);
                             pair = tri[a as usize].1.zip(normal_and_margin(v));
                         }
                     }
@@ -298,7 +291,6 @@ impl DiffractingEdges {
                     let pending = PendingEdge {
                         lo,
                         hi,
-                        side: 0,
                         ends: [
                             mesh.positions[idx[k] as usize],
                             mesh.positions[idx[(k + 1) % 3] as usize],
@@ -311,20 +303,13 @@ impl DiffractingEdges {
                     if pending.band <= FLAT_BAND {
                         flat.push(pending);
                     } else {
-                        stats.crease_edges += 1;
-                        for (side, (lo, hi)) in sides.into_iter().enumerate() {
-                            creases.push(PendingEdge {
-                                lo,
-                                hi,
-                                side: side as u8,
-                                ..pending
-                            });
-                        }
+                        creases.push(pending);
                     }
                 }
             }
         }
         stats.flat_edges = flat.len();
+        stats.crease_edges = creases.len();
         stats.patches = pool(&mut flat, false, &mut entries, &mut edges)
             + pool(&mut creases, true, &mut entries, &mut edges);
         let mut nodes = Vec::with_capacity(2 * entries.len().div_ceil(LEAF_ENTRIES));
@@ -531,7 +516,6 @@ fn pool(
             let e = &list[j];
             let g = [gap(r[0], e.normals[0]), gap(r[1], e.normals[1])];
             if e.kind != kind
-                || e.side != first.side
                 || g[0] > FLAT_BAND
                 || (crease && g[1] > FLAT_BAND)
                 || (crease && e.ends.iter().any(|&p| off_line(p) > line_tolerance))
