@@ -544,3 +544,65 @@ fn screen_foot_on_a_split_floor_is_not_an_edge() {
         assert!(whole.fsd_lobe(hit, params, r, &mut scratch).is_some());
     }
 }
+
+/// The box corner of `box_corner_of_separate_walls_is_not_an_edge` with the wall tessellated
+/// into 16 × 16 quads against the 2-triangle floor (like fig8-double-slit-dense.xml): the
+/// borders share the corner line but not their vertices, so Alg. 1 cannot weld them
+/// (`scene::border_partners` overlaps). Hits on either side 4σ from the corner.
+#[test]
+fn corner_of_differently_tessellated_walls_is_not_an_edge() {
+    let params = ApertureParams::new(LAMBDA);
+    let r = params.search_radius();
+    let h = 40.0;
+    let floor = quad([
+        DVec3::new(0.0, 0.0, 0.0),
+        DVec3::new(0.0, 0.0, 2.0 * h),
+        DVec3::new(2.0 * h, 0.0, 2.0 * h),
+        DVec3::new(2.0 * h, 0.0, 0.0),
+    ]);
+    let n = 16;
+    let step = 2.0 * h / n as f64;
+    let wall = sheet(
+        n,
+        n,
+        |i, j| DVec3::new(0.0, step * i as f64, step * j as f64),
+        |_, _| true,
+    );
+    let scene = scene_of(vec![floor, wall]);
+    let mut scratch = FsdRegionScratch::new();
+    let hits = [
+        // On the floor, light from inside the box toward the (concave) corner.
+        ScreenFrame::new(
+            DVec3::new(4.0, 0.0, h + 0.3),
+            DVec3::new(-1.0, -1.0, 0.2).normalize(),
+            DVec3::Z,
+        ),
+        // On the wall, likewise.
+        ScreenFrame::new(
+            DVec3::new(0.0, 4.0, h + 0.3),
+            DVec3::new(-1.0, -1.0, 0.2).normalize(),
+            DVec3::Z,
+        ),
+    ];
+    for hit in hits {
+        for mode in [
+            FsdEarlyExit::Off,
+            FsdEarlyExit::Adjacency,
+            FsdEarlyExit::EdgeIndex,
+        ] {
+            assert!(
+                scene
+                    .fsd_lobe_with(hit, params, r, &mut scratch, mode)
+                    .is_none(),
+                "{mode:?} {hit:?}"
+            );
+        }
+    }
+    // Light grazing the wall x = 0 (edge-on): the floor's border is a real silhouette.
+    let grazing = ScreenFrame::new(
+        DVec3::new(4.0, 0.0, h),
+        DVec3::new(0.0, -1.0, 0.3).normalize(),
+        DVec3::X,
+    );
+    assert!(scene.fsd_lobe(grazing, params, r, &mut scratch).is_some());
+}

@@ -13,6 +13,15 @@
 //! Pairing uses exact position equality (±0 alike), like the per-mesh adjacency, so every pair
 //! found here is also welded by FSD Alg. 1 (whose tolerance is > 0). A seam used by three or
 //! more border edges (a T-junction of sheets) has no partner: it stays a border everywhere.
+//!
+//! **Overlaps.** Walls tessellated differently (a subdivided wall against a 2-triangle
+//! `rectangle`) meet along borders that share a line but not their vertices: Alg. 1 cannot weld
+//! them, and each side looked like a boundary — false diffraction along such a corner. Border
+//! edges on one axis-parallel line (the other two coordinates bitwise equal, so collinearity is
+//! exact, no tolerance) whose overlapping edges from other meshes cover them completely are
+//! recorded as *overlaps* ([`BorderPartners::overlapping`]); the search region drops such an
+//! edge when every overlapping partner faces the beam (`Scene::overlap_is_interior`), since the
+//! obstacle then continues across it. Lines of any other direction keep exact matching only.
 
 use super::render_scene::Scene;
 use crate::geometry::adjacency::EdgeAdjacency;
@@ -36,6 +45,10 @@ pub struct BorderPartners {
     /// (shape, edge) → range of its group in `members`.
     seams: Vec<((u32, u32), (u32, u32))>,
     members: Vec<SeamPartner>,
+    /// (shape, edge) → range of its overlapping partners in `overlap_members` (edges with no
+    /// exact seam whose overlaps cover them completely; see the module docs).
+    overlaps: Vec<((u32, u32), (u32, u32))>,
+    overlap_members: Vec<SeamPartner>,
 }
 
 /// Bits of a coordinate with −0 mapped to +0 (the adjacency welds them alike).
@@ -98,7 +111,28 @@ impl BorderPartners {
         seams.sort_unstable_by_key(|s| s.0);
         seams.shrink_to_fit();
         members.shrink_to_fit();
-        BorderPartners { seams, members }
+        let (overlaps, overlap_members) = collinear_overlaps(&borders, &seams, shapes);
+        BorderPartners {
+            seams,
+            members,
+            overlaps,
+            overlap_members,
+        }
+    }
+
+    /// The border edges of other meshes that overlap border edge `edge` of `shape` on its line
+    /// and together cover it (empty if none do, or if the edge has an exact seam).
+    pub fn overlapping(&self, shape: usize, edge: u32) -> &[SeamPartner] {
+        match self
+            .overlaps
+            .binary_search_by_key(&(shape as u32, edge), |s| s.0)
+        {
+            Ok(i) => {
+                let (start, len) = self.overlaps[i].1;
+                &self.overlap_members[start as usize..(start + len) as usize]
+            }
+            Err(_) => &[],
+        }
     }
 
     /// The other border edges at the position of border edge `edge` of shape `shape` (empty if
@@ -136,6 +170,100 @@ impl BorderPartners {
     pub fn is_empty(&self) -> bool {
         self.seams.is_empty()
     }
+}
+
+/// An axis-parallel border edge: (axis, the other two coordinates' keys), its interval along
+/// the axis, and the edge.
+type LineEdge = ((u8, [u32; 2]), (f32, f32), SeamPartner);
+
+/// The overlaps of axis-parallel border edges (module docs): for each edge without an exact
+/// seam, the edges of other meshes on its line that overlap it by a positive length, kept when
+/// their union covers it.
+#[allow(clippy::type_complexity)]
+fn collinear_overlaps(
+    borders: &[([[u32; 3]; 2], SeamPartner)],
+    seams: &[((u32, u32), (u32, u32))],
+    shapes: &[(&TriangleMesh, &EdgeAdjacency)],
+) -> (Vec<((u32, u32), (u32, u32))>, Vec<SeamPartner>) {
+    let mut lines: Vec<LineEdge> = Vec::new();
+    for &(key, m) in borders {
+        let [a, b] = key;
+        let differ: Vec<usize> = (0..3).filter(|&i| a[i] != b[i]).collect();
+        let &[axis] = differ.as_slice() else {
+            continue;
+        };
+        let (j, k) = ((axis + 1) % 3, (axis + 2) % 3);
+        let (mesh, adjacency) = shapes[m.shape as usize];
+        let idx = mesh.indices[m.triangle as usize];
+        let e = adjacency
+            .edges_of_triangle(m.triangle)
+            .iter()
+            .position(|&x| x == m.edge)
+            .expect("a boundary edge is an edge of its triangle");
+        let (p, q) = (
+            mesh.positions[idx[e] as usize][axis],
+            mesh.positions[idx[(e + 1) % 3] as usize][axis],
+        );
+        lines.push(((axis as u8, [a[j], a[k]]), (p.min(q), p.max(q)), m));
+    }
+    lines.sort_unstable_by(|x, y| {
+        (x.0, x.1 .0.to_bits(), x.2.shape, x.2.edge).cmp(&(
+            y.0,
+            y.1 .0.to_bits(),
+            y.2.shape,
+            y.2.edge,
+        ))
+    });
+    let has_seam = |m: &SeamPartner| {
+        seams
+            .binary_search_by_key(&(m.shape, m.edge), |s| s.0)
+            .is_ok()
+    };
+    let (mut overlaps, mut members) = (Vec::new(), Vec::new());
+    let mut i = 0;
+    while i < lines.len() {
+        let mut j = i + 1;
+        while j < lines.len() && lines[j].0 == lines[i].0 {
+            j += 1;
+        }
+        let line = &lines[i..j];
+        for (n, &(_, (lo, hi), m)) in line.iter().enumerate() {
+            if has_seam(&m) || lo >= hi || lo.is_nan() {
+                continue;
+            }
+            // Partners: other meshes' edges overlapping (lo, hi) by a positive length.
+            let start = members.len();
+            let mut others: Vec<(f32, f32)> = Vec::new();
+            for (o, &(_, (olo, ohi), om)) in line.iter().enumerate() {
+                if o != n && om.shape != m.shape && olo < hi && ohi > lo {
+                    members.push(om);
+                    others.push((olo, ohi));
+                }
+            }
+            // Covered: the partners' intervals, sorted by start, leave no gap in [lo, hi].
+            others.sort_unstable_by(|a, b| a.0.total_cmp(&b.0));
+            let mut reached = lo;
+            for &(olo, ohi) in &others {
+                if olo > reached {
+                    break;
+                }
+                reached = reached.max(ohi);
+            }
+            if others.is_empty() || reached < hi {
+                members.truncate(start);
+                continue;
+            }
+            overlaps.push((
+                (m.shape, m.edge),
+                (start as u32, (members.len() - start) as u32),
+            ));
+        }
+        i = j;
+    }
+    overlaps.sort_unstable_by_key(|s| s.0);
+    overlaps.shrink_to_fit();
+    members.shrink_to_fit();
+    (overlaps, members)
 }
 
 impl Scene {
@@ -184,6 +312,23 @@ impl Scene {
     /// counts it at least twice)? `false` if no seam.
     pub(super) fn seam_is_interior(&self, shape: usize, edge: u32, frame: &ScreenFrame) -> bool {
         self.seam_facing(shape, edge, frame, None).0 >= 1
+    }
+
+    /// Is border edge `edge` of `shape` covered by overlapping border edges of other meshes
+    /// ([`BorderPartners::overlapping`]) that all face the beam? Then the obstacle continues
+    /// across it and it is no boundary: the search region drops it as a cut wherever the
+    /// partners lie (Alg. 1 cannot weld them: their vertices differ).
+    pub(super) fn overlap_is_interior(&self, shape: usize, edge: u32, frame: &ScreenFrame) -> bool {
+        let partners = self.border_partners().overlapping(shape, edge);
+        !partners.is_empty()
+            && partners.iter().all(|p| {
+                let s = p.shape as usize;
+                CandidateTriangle::new(
+                    self.shapes[s].mesh.vertices(p.triangle as usize),
+                    self.is_open(s),
+                )
+                .faces_beam(frame)
+            })
     }
 
     /// Region cut across a seam: should this use of border edge `edge` of `shape` be dropped
@@ -279,5 +424,82 @@ mod tests {
             [0, 1]
         );
         assert_eq!(t.len(), 3 + 2 * 3);
+    }
+
+    /// Border edges of the mesh's triangle on the line y = z = 0, as (edge, x interval).
+    fn on_x_axis(m: &TriangleMesh, adj: &EdgeAdjacency) -> Vec<(u32, (f32, f32))> {
+        let mut out: Vec<(u32, (f32, f32))> = adj
+            .boundary_edges()
+            .filter_map(|e| {
+                let t = adj.triangles_of_edge(e)[0];
+                let k = adj.edges_of_triangle(t).iter().position(|&x| x == e)?;
+                let idx = m.indices[t as usize];
+                let (a, b) = (
+                    m.positions[idx[k] as usize],
+                    m.positions[idx[(k + 1) % 3] as usize],
+                );
+                (a.y == 0.0 && b.y == 0.0 && a.z == 0.0 && b.z == 0.0)
+                    .then_some((e, (a.x.min(b.x), a.x.max(b.x))))
+            })
+            .collect();
+        out.sort_by(|a, b| a.1 .0.total_cmp(&b.1 .0));
+        out
+    }
+
+    #[test]
+    fn overlaps_need_an_axis_line_and_a_complete_cover() {
+        // A: one long edge x ∈ [0, 4] on y = z = 0 (a square in z = 0 below it, y < 0).
+        // B: a strip above the line (y > 0) split into quads at x = 0, 1, 2, 3 (covers [0, 3]).
+        // C: a strip on the other half-line, x ∈ [3, 4] (with B, A's edge is covered).
+        let a = quad([
+            Vec3::new(0.0, -4.0, 0.0),
+            Vec3::new(4.0, -4.0, 0.0),
+            Vec3::new(4.0, 0.0, 0.0),
+            Vec3::new(0.0, 0.0, 0.0),
+        ]);
+        let strip = |x0: u32, x1: u32| {
+            let mut positions = Vec::new();
+            let mut indices = Vec::new();
+            for x in x0..=x1 {
+                positions.push(Vec3::new(x as f32, 0.0, 0.0));
+                positions.push(Vec3::new(x as f32, 1.0, 0.0));
+            }
+            for q in 0..(x1 - x0) {
+                let v = 2 * q;
+                indices.push([v, v + 2, v + 3]);
+                indices.push([v, v + 3, v + 1]);
+            }
+            TriangleMesh {
+                positions,
+                indices,
+                ..Default::default()
+            }
+        };
+        let (b, c) = (strip(0, 3), strip(3, 4));
+        let (ja, jb, jc) = (
+            EdgeAdjacency::new(&a),
+            EdgeAdjacency::new(&b),
+            EdgeAdjacency::new(&c),
+        );
+        let long = on_x_axis(&a, &ja);
+        let short = on_x_axis(&b, &jb);
+        assert_eq!((long.len(), short.len()), (1, 3));
+        // B alone covers [0, 3] of A's [0, 4]: A's edge keeps its border; B's edges lie on A's.
+        let p = BorderPartners::build(&[(&a, &ja), (&b, &jb)]);
+        assert!(p.overlapping(0, long[0].0).is_empty());
+        for &(e, _) in &short {
+            let o = p.overlapping(1, e);
+            assert_eq!((o.len(), o[0].shape, o[0].edge), (1, 0, long[0].0));
+        }
+        // With C, A's edge is covered by all four short edges.
+        let p = BorderPartners::build(&[(&a, &ja), (&b, &jb), (&c, &jc)]);
+        let o = p.overlapping(0, long[0].0);
+        assert_eq!(o.len(), 4);
+        assert!(o.iter().all(|m| m.shape != 0));
+        // C's edge [3, 4] lies on A's; B and C meet exactly along x = 3 (a seam, not an
+        // overlap: that line is no border of A).
+        let c_edge = on_x_axis(&c, &jc)[0].0;
+        assert_eq!(p.overlapping(2, c_edge).len(), 1);
+        assert_eq!(p.len(), 2, "the B–C seam at x = 3");
     }
 }

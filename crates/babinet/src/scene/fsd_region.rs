@@ -170,7 +170,9 @@ impl Scene {
                 let &[a, b] = adjacency.triangles_of_edge(edge) else {
                     // A seam with another mesh whose side faces the beam is interior (or a cut);
                     // any other border or non-manifold edge may diffract.
-                    if self.seam_is_interior(shape, edge, frame) {
+                    if self.seam_is_interior(shape, edge, frame)
+                        || self.overlap_is_interior(shape, edge, frame)
+                    {
                         continue;
                     }
                     return true;
@@ -202,6 +204,7 @@ impl Scene {
             let across = adjacency.triangles_of_edge(edge);
             c.rim[k] = if across.len() == 1 {
                 self.seam_is_cut(shape, edge, frame, region)
+                    || self.overlap_is_interior(shape, edge, frame)
             } else {
                 across.iter().any(|&n| {
                     n as usize != tri
