@@ -36,9 +36,10 @@ pub const DEFAULT_FSD_PROBABILITY: f64 = 0.9;
 /// (offset through the surface: a thin sheet then still lets the ray through; a thick screen
 /// does not, so a fallback loses the diffracted light there). Most proposals are rejected by a
 /// 2-D test without a ray. Where 2 % of the beam falls in the opening (the Fig. 8 slits hold
-/// 2–3 % of a 25λ beam) all 256 miss it with probability 0.6 %; measured at the Fig. 8 hits:
-/// 0.7 %, where the sampler that cast a ray per proposal (32 of them) fell back 50 % of the time
-/// (tests/fsd_exit_point.rs).
+/// 2–3 % of a 25λ beam), 256 proposals from the whole beam all miss it with probability 0.6 %
+/// (0.7 % measured at the Fig. 8 hits); from the opening's box, which the sampler uses there,
+/// none of 2000 events fell back, where the sampler that cast a ray per proposal (32 of them)
+/// fell back 50 % of the time (tests/fsd_exit_point.rs).
 pub const EXIT_POINT_TRIALS: u32 = 256;
 /// Shadow rays of the exit-point sampler before the fallback: proposals that pass the 2-D test
 /// but are blocked by geometry outside the region (a second screen behind the first).
