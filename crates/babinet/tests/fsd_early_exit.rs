@@ -446,6 +446,27 @@ fn seam_between_two_sheets_is_a_flat_edge_not_a_border() {
     assert!(scene.fsd_edges_within_reach(&grazing, &params, r));
 }
 
+/// No FSD lobe at `hit`, whichever early exit runs first (all three must agree).
+fn assert_no_lobe_with_any_early_exit(
+    scene: &Scene,
+    hit: ScreenFrame,
+    params: ApertureParams,
+    scratch: &mut FsdRegionScratch,
+) {
+    for mode in [
+        FsdEarlyExit::Off,
+        FsdEarlyExit::Adjacency,
+        FsdEarlyExit::EdgeIndex,
+    ] {
+        assert!(
+            scene
+                .fsd_lobe_with(hit, params, params.search_radius(), scratch, mode)
+                .is_none(),
+            "{mode:?} {hit:?}"
+        );
+    }
+}
+
 /// A 2-triangle quad mesh over corners c₀ c₁ c₂ c₃ (winding c₀ → c₁ → c₂).
 fn quad(c: [DVec3; 4]) -> TriangleMesh {
     TriangleMesh {
@@ -481,18 +502,7 @@ fn box_corner_of_separate_walls_is_not_an_edge() {
     let p = DVec3::new(4.0, 0.0, h);
     // Light from inside the box toward the corner: both walls face it, the corner is concave.
     let inward = ScreenFrame::new(p, DVec3::new(-1.0, -1.0, 0.2).normalize(), DVec3::Z);
-    for mode in [
-        FsdEarlyExit::Off,
-        FsdEarlyExit::Adjacency,
-        FsdEarlyExit::EdgeIndex,
-    ] {
-        assert!(
-            scene
-                .fsd_lobe_with(inward, params, r, &mut scratch, mode)
-                .is_none(),
-            "{mode:?}"
-        );
-    }
+    assert_no_lobe_with_any_early_exit(&scene, inward, params, &mut scratch);
     // Light grazing the wall x = 0 (edge-on): the floor's border is a real silhouette.
     let grazing = ScreenFrame::new(p, DVec3::new(0.0, -1.0, 0.3).normalize(), DVec3::X);
     assert!(scene.fsd_lobe(grazing, params, r, &mut scratch).is_some());
@@ -529,18 +539,7 @@ fn screen_foot_on_a_split_floor_is_not_an_edge() {
     let split = scene_of(split);
     let whole = scene_of(whole);
     for hit in hits {
-        for mode in [
-            FsdEarlyExit::Off,
-            FsdEarlyExit::Adjacency,
-            FsdEarlyExit::EdgeIndex,
-        ] {
-            assert!(
-                split
-                    .fsd_lobe_with(hit, params, r, &mut scratch, mode)
-                    .is_none(),
-                "{mode:?} {hit:?}"
-            );
-        }
+        assert_no_lobe_with_any_early_exit(&split, hit, params, &mut scratch);
         assert!(whole.fsd_lobe(hit, params, r, &mut scratch).is_some());
     }
 }
@@ -585,18 +584,7 @@ fn corner_of_differently_tessellated_walls_is_not_an_edge() {
         ),
     ];
     for hit in hits {
-        for mode in [
-            FsdEarlyExit::Off,
-            FsdEarlyExit::Adjacency,
-            FsdEarlyExit::EdgeIndex,
-        ] {
-            assert!(
-                scene
-                    .fsd_lobe_with(hit, params, r, &mut scratch, mode)
-                    .is_none(),
-                "{mode:?} {hit:?}"
-            );
-        }
+        assert_no_lobe_with_any_early_exit(&scene, hit, params, &mut scratch);
     }
     // Light grazing the wall x = 0 (edge-on): the floor's border is a real silhouette.
     let grazing = ScreenFrame::new(
