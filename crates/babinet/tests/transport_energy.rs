@@ -138,7 +138,12 @@ fn flux_through_a_closed_surface_equals_the_emitted_power_with_fsd_on() {
                 cz = c[2],
             );
             let scene = load(&xml, &format!("flux-{integrator}-{fsd}-{i}"), &[]);
-            let spp = if c[2] > 0.0 { 4 } else { 16 };
+            // The light tracer splats one sensor point per light subpath: its flux is about 2×
+            // noisier per sample than BDPT's (σ ≈ 0.35 % of Φ per run at BDPT's counts over six
+            // seeds, against the 0.5 % tolerance). 4× the samples halve that, so the assertion
+            // holds with ≈ 3σ margin for any seed, not just the one a change happens to draw.
+            let boost = if *integrator == "ptracer" { 4 } else { 1 };
+            let spp = boost * if c[2] > 0.0 { 4 } else { 16 };
             flux[k] += mean(&scene, spp) * (2.0 * half) * (2.0 * half);
         }
     }
