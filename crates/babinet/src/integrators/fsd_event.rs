@@ -14,7 +14,7 @@
 
 use crate::optics::fsd::{ApertureParams, FsdLobe, ScreenFrame};
 use crate::rng::SampleStream;
-use crate::scene::{fsd_opening_box as opening_box, fsd_opening_covered, FsdRegionScratch, Scene};
+use crate::scene::{fsd_last_opening, fsd_opening_covered, FsdRegionScratch, Scene};
 use glam::{DVec2, DVec3};
 
 /// How an integrator applies free-space diffraction.
@@ -125,7 +125,7 @@ impl FsdEvent {
 
     /// Moves the exit point into the opening (FSD §6 "Practical considerations"): draws offsets
     /// q on the virtual screen from the beam intensity exp(−|q|²/σ²) within the search radius
-    /// until q is in the opening the region's triangles leave on the screen (𝒜⊥) and the line
+    /// until q is in the opening the construction's obstacle leaves on the screen (𝒜⊥) and the line
     /// through O + q along ẑ crosses no geometry within the search radius, so the diffracted
     /// ray leaves through the aperture and cannot re-hit the diffracting mesh. Proposals come
     /// from the opening's box where one is proven and cheaper (`scene::fsd_opening`), else
@@ -146,7 +146,7 @@ impl FsdEvent {
         let frame = &self.lobe.aperture().frame;
         let sigma = self.lobe.aperture().params.beam_sigma;
         let reach = self.radius;
-        let (obstacle, edges) = scene.fsd_region_obstacle(frame, scratch);
+        let (obstacle, opening) = fsd_last_opening(scratch, reach);
         let inv_s2 = 1.0 / (sigma * sigma);
         // Polar method (Marsaglia 1964) for the 2-D normal law of std σ/√2 per axis: a point
         // (u, v) uniform in the unit disc gives a uniform direction (u, v)/√s and an independent
@@ -156,7 +156,7 @@ impl FsdEvent {
         // Expected proposals per accepted point ∝ the proposal's mass: the whole beam's
         // πσ²·s_max against the box's area times its largest intensity (uniform proposals
         // thinned to exp(−|q|²/σ²) relative to that).
-        let boxed = match opening_box(obstacle, reach, edges) {
+        let boxed = match opening {
             Some((lo, hi)) if lo.x > hi.x || lo.y > hi.y => return fallback,
             Some((lo, hi)) => {
                 let d2 = DVec2::ZERO.clamp(lo, hi).length_squared();

@@ -2,31 +2,27 @@
 //! considerations": the diffracted ray leaves from "a point inside the aperture 𝒜⊥", found by
 //! rejection sampling).
 //!
-//! 𝒜⊥ is what the region's triangles, projected on the screen, leave uncovered (the aperture
-//! construction's obstacle is the same projection). A proposal on it is then confirmed by a ray
-//! along ẑ through the search radius's depth, so the diffracted ray cannot re-hit nearby
-//! geometry. Most proposals land on the obstacle (a slit holds a few % of the beam): the 2-D
-//! test rejects them without a ray.
+//! 𝒜⊥ is what the obstacle Ā — the region's front-facing triangles projected on the screen,
+//! exactly as the aperture construction projected and welded them (taken from its scratch: no
+//! second projection) — leaves uncovered. A proposal on it is then confirmed by a ray along ẑ
+//! through the search radius's depth, so the diffracted ray cannot re-hit nearby geometry.
+//! Most proposals land on the obstacle (a slit holds a few % of the beam): the 2-D test rejects
+//! them without a ray.
 //!
 //! **The opening's box.** Even a cheap test would be paid ~50 times per exit point.
 //! [`opening_box`] finds an axis-aligned box B that provably holds every uncovered point of the
-//! disc |q| ≤ R: coverage can change only across the triangles' edges, minus the edges two of
-//! them share from opposite sides (interior edges); B bounds the others where they enter the
-//! square |qₓ|, |q_y| ≤ R, so each of the (at most four, convex) parts of the disc outside B is
-//! crossed by none of them and is covered throughout or not at all — one test each decides.
-//! Proposals then come from B alone.
+//! disc |q| ≤ R: the coverage count changes only across edges whose net orientation count is
+//! nonzero (the construction's own bookkeeping for P_Ā; across the others the triangles on both
+//! sides cancel); B bounds those where they enter the square |qₓ|, |q_y| ≤ R, so each of the (at
+//! most four, convex) parts of the disc outside B is crossed by none of them and is covered
+//! throughout or not at all — one test each decides. Proposals then come from B alone.
 
 use super::fsd_region::FsdRegionScratch;
-use super::Scene;
-use crate::optics::fsd::ScreenFrame;
 use glam::DVec2;
 
-/// One region triangle on the screen: corners and box (for a cheap miss).
+/// One obstacle triangle on the screen: corners and box (for a cheap miss).
 #[derive(Debug, Clone, Copy)]
 pub struct ScreenObstacle {
-    /// Shape and mesh vertex indices (shared edges of one mesh share both).
-    shape: u32,
-    ids: [u32; 3],
     q: [DVec2; 3],
     /// Twice the signed area (q₁ − q₀) × (q₂ − q₀), never 0.
     area2: f64,
@@ -35,6 +31,17 @@ pub struct ScreenObstacle {
 }
 
 impl ScreenObstacle {
+    /// `None` for a triangle that covers nothing (zero or non-finite area).
+    pub fn new(q: [DVec2; 3]) -> Option<Self> {
+        let area2 = (q[1] - q[0]).perp_dot(q[2] - q[0]);
+        (area2 != 0.0 && area2.is_finite()).then(|| ScreenObstacle {
+            q,
+            area2,
+            lo: q[0].min(q[1]).min(q[2]),
+            hi: q[0].max(q[1]).max(q[2]),
+        })
+    }
+
     /// Does the triangle cover screen point `q`? Its closed interior: a point on an edge counts
     /// as covered (the ray test hits edges too, watertight).
     #[inline]
@@ -55,38 +62,23 @@ impl ScreenObstacle {
     }
 }
 
-impl Scene {
-    /// Projects the triangles of the region the last [`Scene::fsd_lobe`] call gathered with
-    /// `scratch` onto `frame`'s screen (edge-on ones, which cover nothing, are left out), for
-    /// [`covered`] and [`opening_box`] (with the second, scratch, slice). Valid until the next
-    /// `fsd_lobe` call with the same scratch.
-    #[allow(clippy::type_complexity)]
-    pub fn fsd_region_obstacle<'s>(
-        &self,
-        frame: &ScreenFrame,
-        scratch: &'s mut FsdRegionScratch,
-    ) -> (&'s [ScreenObstacle], &'s mut Vec<(u32, u32, u32, u32)>) {
-        let (region, out, edges) = scratch.region_and_obstacle();
-        out.clear();
-        for &prim in region.iter() {
-            let (shape, tri) = self.locate_primitive(prim);
-            let mesh = &self.shapes[shape].mesh;
-            let q = mesh.vertices(tri).map(|v| frame.project(v).0);
-            let area2 = (q[1] - q[0]).perp_dot(q[2] - q[0]);
-            if area2 == 0.0 || !area2.is_finite() {
-                continue;
-            }
-            out.push(ScreenObstacle {
-                shape: shape as u32,
-                ids: mesh.indices[tri],
-                q,
-                area2,
-                lo: q[0].min(q[1]).min(q[2]),
-                hi: q[0].max(q[1]).max(q[2]),
-            });
-        }
-        (out, edges)
-    }
+/// The obstacle of the construction the last [`super::Scene::fsd_lobe`] call with `scratch`
+/// built (on that lobe's screen), and the box of its opening within `radius` ([`opening_box`]).
+/// Valid until the next `fsd_lobe` call with the same scratch.
+#[allow(clippy::type_complexity)]
+pub fn last_opening(
+    scratch: &mut FsdRegionScratch,
+    radius: f64,
+) -> (&[ScreenObstacle], Option<(DVec2, DVec2)>) {
+    let (aperture, out) = scratch.aperture_and_obstacle();
+    out.clear();
+    out.extend(
+        aperture
+            .obstacle_triangles()
+            .filter_map(ScreenObstacle::new),
+    );
+    let boxed = opening_box(out, radius, aperture.obstacle_transitions());
+    (out, boxed)
 }
 
 /// The index of a triangle of `obstacle` that covers screen point `q`, trying triangle `first`
@@ -103,43 +95,19 @@ pub fn covered(obstacle: &[ScreenObstacle], first: usize, q: DVec2) -> Option<us
 const BOX_SLACK: f64 = 1e-9;
 
 /// A box (lo, hi) on the screen, inside the square |qₓ|, |q_y| ≤ `radius`, that holds every
-/// point of the disc |q| ≤ `radius` that no triangle of `obstacle` covers (module docs), or `None` when no such box is smaller than the square. `Some` with
-/// lo > hi: the whole disc is covered. `edges` is scratch.
+/// point of the disc |q| ≤ `radius` that no triangle of `obstacle` covers, given every segment
+/// across which the coverage changes (`transitions`, module docs); `None` when no such box is
+/// smaller than the square. `Some` with lo > hi: the whole disc is covered.
 pub fn opening_box(
     obstacle: &[ScreenObstacle],
     radius: f64,
-    edges: &mut Vec<(u32, u32, u32, u32)>,
+    transitions: impl Iterator<Item = (DVec2, DVec2)>,
 ) -> Option<(DVec2, DVec2)> {
-    // Every edge as (shape, lower id, higher id, triangle << 2 | local edge).
-    edges.clear();
-    for (i, t) in obstacle.iter().enumerate() {
-        for k in 0..3 {
-            let (a, b) = (t.ids[k], t.ids[(k + 1) % 3]);
-            edges.push((t.shape, a.min(b), a.max(b), (i as u32) << 2 | k as u32));
-        }
-    }
-    edges.sort_unstable();
     let (mut lo, mut hi) = (DVec2::splat(f64::INFINITY), DVec2::splat(f64::NEG_INFINITY));
-    let mut i = 0;
-    while i < edges.len() {
-        let mut j = i + 1;
-        while j < edges.len()
-            && edges[j].0 == edges[i].0
-            && edges[j].1 == edges[i].1
-            && edges[j].2 == edges[i].2
-        {
-            j += 1;
+    for (a, b) in transitions {
+        if let Some((p, q)) = clip_to_square(a, b, radius) {
+            (lo, hi) = (lo.min(p).min(q), hi.max(p).max(q));
         }
-        if j - i != 2 || !opposite_sides(obstacle, edges[i].3, edges[i + 1].3) {
-            for e in &edges[i..j] {
-                let t = &obstacle[(e.3 >> 2) as usize];
-                let k = (e.3 & 3) as usize;
-                if let Some((p, q)) = clip_to_square(t.q[k], t.q[(k + 1) % 3], radius) {
-                    (lo, hi) = (lo.min(p).min(q), hi.max(p).max(q));
-                }
-            }
-        }
-        i = j;
     }
     let slack = BOX_SLACK * radius;
     let (lo, hi) = (
@@ -164,26 +132,6 @@ pub fn opening_box(
         hint = covered(obstacle, hint, p)?;
     }
     Some((lo, hi))
-}
-
-/// Do the two uses `a`, `b` (triangle << 2 | local edge) of one shared edge lie on opposite
-/// sides of it on the screen (an interior edge: coverage continues across it)?
-fn opposite_sides(obstacle: &[ScreenObstacle], a: u32, b: u32) -> bool {
-    let side = |tl: u32| {
-        let t = &obstacle[(tl >> 2) as usize];
-        let k = (tl & 3) as usize;
-        let (p, q, r) = (t.q[k], t.q[(k + 1) % 3], t.q[(k + 2) % 3]);
-        // Measured along the edge's own key order, so both uses see one orientation.
-        let flip = t.ids[k] > t.ids[(k + 1) % 3];
-        let s = (q - p).perp_dot(r - p);
-        if flip {
-            -s
-        } else {
-            s
-        }
-    };
-    let (sa, sb) = (side(a), side(b));
-    (sa > 0.0 && sb < 0.0) || (sa < 0.0 && sb > 0.0)
 }
 
 /// The part of segment [a, b] inside the square |x|, |y| ≤ r (Liang–Barsky).
@@ -216,21 +164,57 @@ fn clip_to_square(a: DVec2, b: DVec2, r: f64) -> Option<(DVec2, DVec2)> {
 mod tests {
     use super::*;
 
-    fn tri(shape: u32, ids: [u32; 3], q: [DVec2; 3]) -> ScreenObstacle {
-        ScreenObstacle {
-            shape,
-            ids,
-            q,
-            area2: (q[1] - q[0]).perp_dot(q[2] - q[0]),
-            lo: q[0].min(q[1]).min(q[2]),
-            hi: q[0].max(q[1]).max(q[2]),
+    /// A test triangle: its screen corners and (shape, vertex ids), the welded identity the
+    /// aperture construction gives shared edges.
+    #[derive(Clone, Copy)]
+    struct Tri {
+        shape: u32,
+        ids: [u32; 3],
+        q: [DVec2; 3],
+    }
+
+    fn tri(shape: u32, ids: [u32; 3], q: [DVec2; 3]) -> Tri {
+        Tri { shape, ids, q }
+    }
+
+    /// The obstacle and the segments with a nonzero net orientation count, as the aperture
+    /// construction's bookkeeping gives them (+1 where the triangle lies left of low → high id).
+    fn obstacle_of(tris: &[Tri]) -> (Vec<ScreenObstacle>, Vec<(DVec2, DVec2)>) {
+        let mut net = std::collections::BTreeMap::<(u32, u32, u32), (i32, DVec2, DVec2)>::new();
+        for t in tris {
+            let ccw = (t.q[1] - t.q[0]).perp_dot(t.q[2] - t.q[0]) > 0.0;
+            for k in 0..3 {
+                let (a, b) = (t.ids[k], t.ids[(k + 1) % 3]);
+                let e = net.entry((t.shape, a.min(b), a.max(b))).or_insert((
+                    0,
+                    t.q[k],
+                    t.q[(k + 1) % 3],
+                ));
+                e.0 += if ccw == (a < b) { 1 } else { -1 };
+            }
         }
+        let obstacle = tris
+            .iter()
+            .filter_map(|t| ScreenObstacle::new(t.q))
+            .collect();
+        let transitions = net
+            .values()
+            .filter(|e| e.0 != 0)
+            .map(|e| (e.1, e.2))
+            .collect();
+        (obstacle, transitions)
+    }
+
+    fn boxed(tris: &[Tri], radius: f64) -> (Vec<ScreenObstacle>, Option<(DVec2, DVec2)>) {
+        let (obstacle, transitions) = obstacle_of(tris);
+        let b = opening_box(&obstacle, radius, transitions.into_iter());
+        (obstacle, b)
     }
 
     #[test]
     fn covers_interior_of_either_winding() {
         let q = [DVec2::ZERO, DVec2::new(2.0, 0.0), DVec2::new(0.0, 2.0)];
-        for t in [tri(0, [0, 1, 2], q), tri(0, [0, 2, 1], [q[0], q[2], q[1]])] {
+        for t in [q, [q[0], q[2], q[1]]].map(|q| ScreenObstacle::new(q).unwrap()) {
             assert!(t.covers(DVec2::new(0.5, 0.5)));
             assert!(t.covers(DVec2::new(1.0, 0.0)), "edge points count");
             assert!(!t.covers(DVec2::new(1.2, 1.2)));
@@ -240,7 +224,7 @@ mod tests {
 
     /// Two quads (4 triangles, shared diagonals) with a slit x ∈ [1, 2] between them, square
     /// far larger than the disc of radius 10.
-    fn slit(gap: (f64, f64)) -> Vec<ScreenObstacle> {
+    fn slit(gap: (f64, f64)) -> Vec<Tri> {
         let h = 100.0;
         let quad = |shape: u32, x0: f64, x1: f64| {
             let c = [
@@ -261,9 +245,8 @@ mod tests {
 
     #[test]
     fn box_holds_the_slit_and_only_it() {
-        let obstacle = slit((1.0, 2.0));
-        let mut edges = Vec::new();
-        let (lo, hi) = opening_box(&obstacle, 10.0, &mut edges).expect("a box");
+        let (obstacle, b) = boxed(&slit((1.0, 2.0)), 10.0);
+        let (lo, hi) = b.expect("a box");
         // The slit's sides (x = 1, 2) bound it across; along the slit, the square.
         assert!(
             (lo.x - 1.0).abs() < 1e-6 && (hi.x - 2.0).abs() < 1e-6,
@@ -303,13 +286,52 @@ mod tests {
             obstacle.push(tri(shape, [0, 1, 2], [c[0], c[1], c[2]]));
             obstacle.push(tri(shape, [0, 2, 3], [c[0], c[2], c[3]]));
         }
-        let mut edges = Vec::new();
-        let (lo, hi) = opening_box(&obstacle, 10.0, &mut edges).expect("a box");
+        let (lo, hi) = boxed(&obstacle, 10.0).1.expect("a box");
         assert!(lo.x <= 1.0 + 1e-6 && hi.x >= 7.0 - 1e-6, "{lo} {hi}");
         // A fully covered disc: an empty box.
-        let full = slit((50.0, 50.0));
-        let (lo, hi) = opening_box(&full, 10.0, &mut edges).expect("covered");
+        let (lo, hi) = boxed(&slit((50.0, 50.0)), 10.0).1.expect("covered");
         assert!(lo.x > hi.x);
+    }
+
+    /// The construction's own bookkeeping gives the transitions: for a slit between two quads
+    /// (two triangles each, shared diagonals), the eight quad sides and not the diagonals, and
+    /// the box they bound holds the slit.
+    #[test]
+    fn a_real_construction_gives_the_quads_sides_as_transitions() {
+        use crate::optics::fsd::aperture::{Aperture, ApertureParams, ApertureScratch};
+        use crate::optics::fsd::{CandidateTriangle, ScreenFrame};
+        use glam::DVec3;
+        let quad = |x0: f64, x1: f64| {
+            let c = [(x0, -100.0), (x1, -100.0), (x1, 100.0), (x0, 100.0)]
+                .map(|(x, y)| DVec3::new(x, y, 0.0));
+            [[c[0], c[1], c[2]], [c[0], c[2], c[3]]].map(|v| CandidateTriangle::new(v, true))
+        };
+        let mut tris = quad(-100.0, 1.0).to_vec();
+        tris.extend(quad(2.0, 100.0));
+        let frame = ScreenFrame::new(DVec3::ZERO, DVec3::NEG_Z, DVec3::Y);
+        let mut scratch = ApertureScratch::default();
+        Aperture::build_with(frame, ApertureParams::new(1.0), &tris, &mut scratch)
+            .expect("the slit diffracts");
+        let transitions: Vec<_> = scratch.obstacle_transitions().collect();
+        assert_eq!(transitions.len(), 8);
+        for (a, b) in &transitions {
+            assert!(a.x == b.x || a.y == b.y, "a diagonal: {a} {b}");
+        }
+        let obstacle: Vec<_> = scratch
+            .obstacle_triangles()
+            .filter_map(ScreenObstacle::new)
+            .collect();
+        assert_eq!(obstacle.len(), 4);
+        let (lo, hi) = opening_box(&obstacle, 10.0, transitions.into_iter()).expect("a box");
+        // Screen x̂ = ŷ × ẑ = −world x: the slit x ∈ [1, 2] is screen x ∈ [−2, −1].
+        assert!(
+            (lo.x + 2.0).abs() < 1e-6 && (hi.x + 1.0).abs() < 1e-6,
+            "{lo} {hi}"
+        );
+        assert!(
+            covered(&obstacle, 0, (lo + hi) * 0.5).is_none(),
+            "the box's centre is in the slit"
+        );
     }
 
     #[test]

@@ -11,6 +11,7 @@
 
 use super::Scene;
 use crate::geometry::adjacency::NO_EDGE;
+use crate::optics::fsd::aperture::ApertureScratch;
 use crate::optics::fsd::{
     construct_at_hit, segment_distance_to_origin, ApertureParams, CandidateTriangle, FsdLobe,
     FsdScratch, ScreenFrame, EDGE_REACH_SIGMAS,
@@ -21,9 +22,9 @@ use crate::optics::fsd::{
 pub struct FsdRegionScratch {
     region: Vec<u32>,
     fsd: FsdScratch,
-    /// The region projected for the exit-point sampler (`scene::fsd_opening`), and its edges.
+    /// The obstacle of the last construction on its screen, for the exit-point sampler
+    /// (`scene::fsd_opening`).
     obstacle: Vec<super::ScreenObstacle>,
-    obstacle_edges: Vec<(u32, u32, u32, u32)>,
 }
 
 impl FsdRegionScratch {
@@ -31,15 +32,10 @@ impl FsdRegionScratch {
         Self::default()
     }
 
-    #[allow(clippy::type_complexity)]
-    pub(super) fn region_and_obstacle(
+    pub(super) fn aperture_and_obstacle(
         &mut self,
-    ) -> (
-        &[u32],
-        &mut Vec<super::ScreenObstacle>,
-        &mut Vec<(u32, u32, u32, u32)>,
-    ) {
-        (&self.region, &mut self.obstacle, &mut self.obstacle_edges)
+    ) -> (&ApertureScratch, &mut Vec<super::ScreenObstacle>) {
+        (self.fsd.aperture(), &mut self.obstacle)
     }
 }
 

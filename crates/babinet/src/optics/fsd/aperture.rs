@@ -241,6 +241,27 @@ pub struct ApertureScratch {
     proposal_edges: Vec<DiffractingEdge>,
 }
 
+impl ApertureScratch {
+    /// The obstacle Ā of the last [`Aperture::build_with`] on its screen: the corners of every
+    /// front-facing triangle (welded, non-degenerate). Valid until the next build with this
+    /// scratch, whatever that build returned (it is complete before any early return).
+    pub fn obstacle_triangles(&self) -> impl ExactSizeIterator<Item = [DVec2; 3]> + '_ {
+        self.front.iter().map(|f| f.st.q)
+    }
+
+    /// The edges of the last build's obstacle across which its coverage changes: those with a
+    /// nonzero net orientation count (region cuts included). Across every other edge the
+    /// triangles on both sides cancel, so the coverage count is the same on both sides and
+    /// the uncovered set (the opening 𝒜⊥) is bounded by these segments alone.
+    pub fn obstacle_transitions(&self) -> impl Iterator<Item = (DVec2, DVec2)> + '_ {
+        self.net_edges.iter().map(|&(tl, _)| {
+            let q = &self.front[(tl >> 2) as usize].st.q;
+            let l = (tl & 3) as usize;
+            (q[l], q[(l + 1) % 3])
+        })
+    }
+}
+
 /// A piece of an edge being tessellated: parameters, beam amplitude and |∂²φ/∂t²| at its ends.
 #[derive(Debug, Clone, Copy)]
 pub(super) struct Interval {

@@ -23,6 +23,12 @@ impl FsdScratch {
     pub fn new() -> Self {
         Self::default()
     }
+
+    /// The intermediates of the last construction (its projected obstacle, for the exit
+    /// point): valid until the next [`construct_at_hit`] with this scratch.
+    pub fn aperture(&self) -> &ApertureScratch {
+        &self.aperture
+    }
 }
 
 /// Builds the FSD BSDF at hit point `frame.origin` for propagation direction `frame.z`:
