@@ -29,7 +29,7 @@ mod ball;
 mod build;
 mod bvh;
 mod packet;
-mod simd;
+pub(crate) mod simd;
 mod stack;
 mod traverse;
 pub mod triangle;
