@@ -1,7 +1,9 @@
 //! Criterion benchmarks of the FSD BSDF (issue 3, deliverable 8; results in docs/performance.md):
 //!
-//! - `construct/hole_tris/N`: `Aperture::build` + `FsdLobe::new` (Alg. 1, tessellation, P_Ā,
-//!   sampling mixture) for a screen with a regular n-gon hole made of N = 2n triangles;
+//! - `construct/hole_tris/N`: `Aperture::build_with` + `FsdLobe::new` (Alg. 1, tessellation,
+//!   P_Ā, sampling mixture) for a screen with a regular n-gon hole made of N = 2n triangles, with
+//!   the per-thread scratch warm as in a render (`construct_cold/*`: `Aperture::build`, which
+//!   allocates its intermediates afresh, as a one-off probe does);
 //! - `construct/slit_tris/N`: the same for one slit whose two half-planes are tessellated into
 //!   N triangles in total (the slit's geometry stays fixed, only the triangle count grows);
 //! - `eval/hole_edges/n`: `FsdLobe::clamped_intensity` over 64 directions for the n-gon holes
@@ -21,6 +23,7 @@
 
 use babinet::geometry::TriangleMesh;
 use babinet::optics::bsdf::Bsdf;
+use babinet::optics::fsd::aperture::ApertureScratch;
 use babinet::optics::fsd::{
     tables, Aperture, ApertureParams, CandidateTriangle, FsdLobe, ScreenFrame,
 };
@@ -108,20 +111,36 @@ fn directions() -> Vec<DVec2> {
         .collect()
 }
 
+/// The construction as a render runs it: one scratch per thread, warm after the first hit.
+fn warm_lobe(tris: &[CandidateTriangle], scratch: &mut ApertureScratch) -> FsdLobe {
+    FsdLobe::new(
+        Aperture::build_with(frame(), params(), tris, scratch).expect("aperture has edges"),
+    )
+}
+
 fn bench_construct(c: &mut Criterion) {
     let _ = tables::tables(); // built once per process on first use: keep it out of the timings
     let mut g = c.benchmark_group("construct");
+    let mut scratch = ApertureScratch::default();
     for n in [4usize, 8, 16, 32, 64, 128, 256] {
         let tris = polygon_hole(n);
         g.throughput(Throughput::Elements(tris.len() as u64));
         g.bench_with_input(BenchmarkId::new("hole_tris", tris.len()), &tris, |b, t| {
-            b.iter(|| lobe_of(black_box(t)))
+            b.iter(|| warm_lobe(black_box(t), &mut scratch))
         });
     }
     for rows in [2usize, 4, 8, 16, 32, 64, 128] {
         let tris = slit(rows);
         g.throughput(Throughput::Elements(tris.len() as u64));
         g.bench_with_input(BenchmarkId::new("slit_tris", tris.len()), &tris, |b, t| {
+            b.iter(|| warm_lobe(black_box(t), &mut scratch))
+        });
+    }
+    g.finish();
+    // The same from a fresh scratch (every intermediate allocated): a one-off probe.
+    let mut g = c.benchmark_group("construct_cold");
+    for (name, tris) in [("hole_tris", polygon_hole(32)), ("slit_tris", slit(16))] {
+        g.bench_with_input(BenchmarkId::new(name, tris.len()), &tris, |b, t| {
             b.iter(|| lobe_of(black_box(t)))
         });
     }

@@ -167,10 +167,11 @@ pub(super) fn project_front_facing(
     frame: &ScreenFrame,
     t: &CandidateTriangle,
 ) -> Option<ScreenTriangle> {
-    let n = (t.vertices[1] - t.vertices[0]).cross(t.vertices[2] - t.vertices[0]);
-    let facing = n.dot(frame.z);
-    let scale = (t.vertices[1] - t.vertices[0]).length() * (t.vertices[2] - t.vertices[0]).length();
-    if facing.abs() <= EDGE_ON_SINE * scale || !facing.is_finite() {
+    let (e1, e2) = (t.vertices[1] - t.vertices[0], t.vertices[2] - t.vertices[0]);
+    let facing = e1.cross(e2).dot(frame.z);
+    // |n·ẑ| ≤ sin θ_edge-on·|e₁||e₂|, squared: no square roots (both sides are ≥ 0).
+    let scale2 = e1.length_squared() * e2.length_squared();
+    if facing * facing <= EDGE_ON_SINE * EDGE_ON_SINE * scale2 || !facing.is_finite() {
         return None;
     }
     // Front-facing: the geometric normal faces the incoming ray (n·ẑ < 0).
@@ -554,8 +555,8 @@ impl Aperture {
                 1 => boundary.push(u.real[0]),
                 2 if front[(u.real[0] >> 2) as usize]
                     .gradient
-                    .distance(front[(u.real[1] >> 2) as usize].gradient)
-                    > FOLD_SLOPE_TOLERANCE =>
+                    .distance_squared(front[(u.real[1] >> 2) as usize].gradient)
+                    > FOLD_SLOPE_TOLERANCE * FOLD_SLOPE_TOLERANCE =>
                 {
                     folds.push(u.real[0]);
                     folds.push(u.real[1]);

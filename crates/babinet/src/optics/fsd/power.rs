@@ -23,10 +23,13 @@
 //! dφ = d dw/(d² + w²), written without the 1/ρ² singularity of the angle form: h is entire,
 //! 0 < h ≤ 1, and d → 0 gives I → 0 smoothly.)
 //!
-//! - Where d² + w² ≥ [`TAIL_X`] = 40, e^{−x} < 4.3·10⁻¹⁸ is below half an ulp of 1, so h = 1/x
-//!   to rounding and that part is the closed form ∫ dw/(d² + w²) (an arctangent). This is not a
-//!   cut-off: no area is dropped, the far part of every edge is integrated exactly.
-//! - The window |w| < √(40 − d²) (at most 2√40 ≈ 12.6 units of s) is integrated by
+//! - Where d² + w² ≥ [`TAIL_X`] = 30, h = (1 − e^{−x})/x is 1/x within a relative
+//!   e^{−x}/(1 − e^{−x}) ≤ 9.4·10⁻¹⁴, so that part is the closed form ∫ dw/(d² + w²) (an
+//!   arctangent) with that relative error — far below the window's bound below. This is not a
+//!   cut-off: no area is dropped, the far part of every edge is integrated in closed form. (It was
+//!   40, where 1/x is exact to rounding; 30 shortens every window by ≥ 13 % and puts an edge
+//!   8σ from O, such as a screen's outer rim in the benchmarks, entirely in the tails.)
+//! - The window |w| < √(30 − d²) (at most 2√30 ≈ 11 units of s) is integrated by
 //!   Gauss–Legendre panels with a proven bound: for w = a + ib, |h(d² + w²)| =
 //!   |∫₀¹ e^{−(d²+w²)t} dt| ≤ max(1, e^{b²}), so on a panel of half-width H mapped to [−1, 1]
 //!   the integrand is analytic in every Bernstein ellipse E_ρ with |f| ≤ exp(H²(ρ − 1/ρ)²/4),
@@ -36,22 +39,22 @@
 //!   [`RULES`] lists, per n, the largest H for which the best ρ gives ≤ 10⁻¹³·H (checked by
 //!   `rule_half_widths_meet_bound`, and against a fine reference by `rules_meet_bound_on_h`);
 //!   a window is one panel of the smallest rule that covers it, or panels of the 32-point rule.
-//!   Since h ≥ h(40) = 0.025 on the window, each I(A, B) has relative error ≤ 4·10⁻¹² plus
+//!   Since h ≥ h(30) = 1/30 on the window, each I(A, B) has relative error ≤ 4·10⁻¹² plus
 //!   rounding; over a boundary the absolute error is ≤ 4·10⁻¹²·Σ|I_e|.
 //!
 //! **Both integrals of one edge at once** ([`origin_triangle_beam_pair`], what
 //! [`super::Aperture::build`] uses): s = σ and s = √2σ share the nodes of one set of panels,
 //! sized for s = σ (the stricter, in scene units) over the window of s = √2σ (the wider,
-//! r² < 2·40σ²). With x = r²/2σ², e^{−r²/σ²} = (e^{−x})², so one exp serves both; below
-//! x = 1/2 the series of h replaces expm1. On that window h(r²/σ²) ≥ h(80) = 1/80 and its panels
+//! r² < 2·30σ²). With x = r²/2σ², e^{−r²/σ²} = (e^{−x})², so one exp serves both; below
+//! x = 1/2 the series of h replaces expm1. On that window h(r²/σ²) ≥ h(60) = 1/60 and its panels
 //! meet the bound (smaller panels only lower it, since M grows with H), so the relative error
 //! stays ≤ 4·10⁻¹²; the two tails subtend the same angle, so one arctangent serves both.
 
 use glam::DVec2;
 
-/// d² + w² above which h(x) = (1 − e^{−x})/x equals 1/x to double rounding (e^{−40} = 4.2·10⁻¹⁸
-/// < 2⁻⁵⁴): the exact closed form takes over there.
-pub const TAIL_X: f64 = 40.0;
+/// d² + w² above which h(x) = (1 − e^{−x})/x is taken as 1/x (relative error ≤ e^{−30} = 9.4·10⁻¹⁴,
+/// below the windows' 4·10⁻¹² bound): the closed form takes over there.
+pub const TAIL_X: f64 = 30.0;
 
 /// A Gauss–Legendre rule on [−1, 1] and the largest panel half-width (in units of s) for which
 /// its error bound (module docs) is ≤ 10⁻¹³ per unit half-width.
@@ -476,7 +479,7 @@ mod tests {
         };
         for r in &RULES {
             let hw = r.half_width;
-            for d2 in [0.0, 1e-4, 0.01, 0.3, 1.0, 4.0, 12.0, 39.0] {
+            for d2 in [0.0, 1e-4, 0.01, 0.3, 1.0, 4.0, 12.0, 29.0, 39.0] {
                 for c in [0.0, 0.5 * hw, hw, 0.5, 1.0, 2.0, 4.0] {
                     let got = gl(r.nodes, d2, c, hw);
                     let sub = hw / 64.0;
