@@ -528,8 +528,8 @@ impl BidirIntegrator {
                             break;
                         };
                         next_dir = v.frame.to_world(bs.wi);
-                        let share = event.as_ref().map_or(1.0, |e| e.material_share);
-                        weight = share * bs.weight / (1.0 - p_fsd);
+                        let w = bs.weight;
+                        weight = event.as_ref().map_or(w, |e| e.material_term(w)) / (1.0 - p_fsd);
                         v.delta = bs.delta;
                         pdf_solid = if bs.delta {
                             0.0
@@ -554,14 +554,15 @@ impl BidirIntegrator {
                     // light-side selection probability of the material.
                     let event =
                         Self::fsd_event(scene, &fsd, sp.lambda, s.p, -next_dir, scratch, rng);
-                    let share = event.as_ref().map_or(1.0, |e| e.material_share);
                     v.camera_lobe = event.is_some();
                     let sel = if v.camera_lobe {
                         1.0 - fsd.probability
                     } else {
                         1.0
                     };
-                    weight = share * bs.weight;
+                    weight = event
+                        .as_ref()
+                        .map_or(bs.weight, |e| e.material_term(bs.weight));
                     v.delta = bs.delta;
                     pdf_solid = if bs.delta { 0.0 } else { bs.pdf };
                     pdf_rev_solid = if bs.delta {
@@ -625,10 +626,10 @@ impl BidirIntegrator {
         if fsd_label {
             return y.fsd.as_ref().map_or(0.0, |e| e.eval_projected(out));
         }
-        let share = y.fsd.as_ref().map_or(1.0, |e| e.material_share);
         let bsdf = &scene.bsdfs[scene.shapes[shape].bsdf];
         let wi = y.frame.to_local((from - y.p).normalize());
-        share * bsdf.eval(sp.lambda, wi, y.frame.to_local(out))
+        let f = bsdf.eval(sp.lambda, wi, y.frame.to_local(out));
+        y.fsd.as_ref().map_or(f, |e| e.material_term(f))
     }
 
     /// Light-side solid-angle density at surface vertex `y` (arrived from `from`) toward
@@ -898,7 +899,6 @@ impl BidirIntegrator {
                 return 0.0;
             }
             let event = Self::fsd_event(scene, self.fsd(), sp.lambda, z.p, -es.wi, scratch, rng);
-            let share = event.as_ref().map_or(1.0, |e| e.material_share);
             let prev = &camera[t - 2];
             let to_prev = (prev.p - z.p).normalize();
             let wo = z.frame.to_local(to_prev);
@@ -912,8 +912,9 @@ impl BidirIntegrator {
                     0.0
                 }
             });
+            let f = bsdf.eval(sp.lambda, wo, wi);
             (
-                share * bsdf.eval(sp.lambda, wo, wi),
+                event.as_ref().map_or(f, |e| e.material_term(f)),
                 f_fsd,
                 bsdf.pdf(sp.lambda, wo, wi),
                 event,
@@ -1173,13 +1174,13 @@ impl BidirIntegrator {
         }
         // Material at z for light arriving along w_yz.
         let event_z = Self::fsd_event(scene, self.fsd(), sp.lambda, z.p, w_yz, scratch, rng);
-        let share_z = event_z.as_ref().map_or(1.0, |e| e.material_share);
         let to_prev = (z_prev - z.p).normalize();
         let wo_z = z.frame.to_local(to_prev);
         let wi_z = z.frame.to_local(-w_yz);
         // f·|cos θ toward y| at z for either label: material ŝ·f_mat, or the FSD lobe toward
         // z_prev (f cos θ_z per unit projected area toward z_prev, FSD §5).
-        let f_z_material = share_z * z_bsdf.eval(sp.lambda, wo_z, wi_z);
+        let f_z = z_bsdf.eval(sp.lambda, wo_z, wi_z);
+        let f_z_material = event_z.as_ref().map_or(f_z, |e| e.material_term(f_z));
         let f_z_fsd = event_z.as_ref().map_or(0.0, |e| {
             let c_out = z.ng.dot(to_prev).abs();
             if c_out > 0.0 {

@@ -16,6 +16,7 @@ use crate::optics::fsd::{ApertureParams, FsdLobe, ScreenFrame};
 use crate::rng::SampleStream;
 use crate::scene::{fsd_last_opening, fsd_opening_covered, FsdRegionScratch, Scene};
 use glam::{DVec2, DVec3};
+use std::cell::OnceCell;
 
 /// How an integrator applies free-space diffraction.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -77,8 +78,10 @@ impl FsdSettings {
 #[derive(Debug, Clone)]
 pub struct FsdEvent {
     pub lobe: FsdLobe,
-    /// Unbiased estimate ŝ of the material share 1 − P_diffracted/P_Ā (see the module docs).
-    pub material_share: f64,
+    /// The random numbers of the independent FSD sample behind ŝ, drawn with the event (so the
+    /// stream does not depend on whether ŝ is needed), and ŝ once computed.
+    share_u: [f64; 3],
+    share: OnceCell<f64>,
     /// The search radius the lobe was built with (the exit-point sampler stays inside it).
     radius: f64,
 }
@@ -103,13 +106,33 @@ impl FsdEvent {
         let radius = settings.search_radius_sigmas * params.beam_sigma;
         let frame = ScreenFrame::new(p, z, any_orthogonal(z));
         let lobe = scene.fsd_lobe(frame, params, radius, scratch)?;
-        let u = [rng.next_f64(), rng.next_f64(), rng.next_f64()];
-        let albedo = lobe.sample(u).map_or(0.0, |s| s.weight);
+        let share_u = [rng.next_f64(), rng.next_f64(), rng.next_f64()];
         Some(FsdEvent {
             lobe,
-            material_share: 1.0 - albedo,
+            share_u,
+            share: OnceCell::new(),
             radius,
         })
+    }
+
+    /// Unbiased estimate ŝ = 1 − â of the material share 1 − P_diffracted/P_Ā (module docs),
+    /// â the weight of one FSD sample independent of everything else at this vertex. Computed
+    /// on first use: most light-side events continue by FSD and connect only to points the
+    /// material cannot reach (behind a screen), so their ŝ, a full lobe sample, is never
+    /// needed. Its random numbers were drawn with the event, so results do not depend on it.
+    pub fn material_share(&self) -> f64 {
+        *self
+            .share
+            .get_or_init(|| 1.0 - self.lobe.sample(self.share_u).map_or(0.0, |s| s.weight))
+    }
+
+    /// ŝ·`f` for a material term `f`, without computing ŝ where `f` is 0.
+    pub fn material_term(&self, f: f64) -> f64 {
+        if f == 0.0 {
+            0.0
+        } else {
+            self.material_share() * f
+        }
     }
 
     /// f·cos θ_z toward unit `w` (the FSD lobe's projected value: f = ŵ/P_Ā, FSD Eq. 37 with
