@@ -202,6 +202,8 @@ struct FrontTriangle {
     ids: [u32; 3],
     rim: [bool; 3],
     gradient: DVec2,
+    /// Counter-clockwise on the screen (the orientation the edge-use counts were made with).
+    ccw: bool,
 }
 
 /// The uses of one welded edge by front-facing triangles (Alg. 1 line 10); uses are
@@ -236,6 +238,18 @@ pub struct ApertureScratch {
     folds: Vec<u64>,
     /// (first use as triangle << 2 | local edge, net orientation count) of edges with net ≠ 0.
     net_edges: Vec<(u64, i32)>,
+    /// The two uses of every welded edge used exactly twice (fold candidates: whether they fold
+    /// depends on the direction).
+    pairs: Vec<(u64, u64)>,
+    /// The candidates the topology above (weld, front set, uses) was built from, the weld
+    /// tolerance it used, and per candidate its front index (`NOT_FRONT`: culled,
+    /// `COLLAPSED`: front-facing but degenerate after welding); `topology` is false until a
+    /// build completes it. [`Aperture::build_reusing`] keeps it while they are unchanged.
+    last: Vec<CandidateTriangle>,
+    last_weld_tolerance: f64,
+    front_of: Vec<u32>,
+    front_index: Vec<u32>,
+    topology: bool,
     stack: Vec<Interval>,
     /// The aperture's edge lists, built here and copied out at their exact length.
     edges: Vec<DiffractingEdge>,
@@ -243,6 +257,12 @@ pub struct ApertureScratch {
 }
 
 impl ApertureScratch {
+    /// Is this scratch's topology the one of exactly these candidates (so that
+    /// [`Aperture::build_reusing`] can keep it, facing permitting)?
+    pub fn holds(&self, triangles: &[CandidateTriangle]) -> bool {
+        self.topology && same_candidates(&self.last, triangles)
+    }
+
     /// The obstacle Ā of the last [`Aperture::build_with`] on its screen: the corners of every
     /// front-facing triangle (welded, non-degenerate). Valid until the next build with this
     /// scratch, whatever that build returned (it is complete before any early return).
@@ -438,210 +458,34 @@ impl Aperture {
         triangles: &[CandidateTriangle],
         scratch: &mut ApertureScratch,
     ) -> Option<Aperture> {
-        assert!(
-            params.wavelength > 0.0
-                && params.beam_sigma > 0.0
-                && params.max_edge_length > 0.0
-                && params.weld_tolerance > 0.0
-                && params.pl_tolerance >= 0.0,
-            "invalid FSD aperture parameters {params:?}"
-        );
-        let ApertureScratch {
-            projected,
-            points,
-            welded,
-            weld,
-            front,
-            uses,
-            edge_table,
-            boundary,
-            folds,
-            net_edges,
-            stack,
-            edges,
-            proposal_edges,
-        } = scratch;
-        // Exact bounds up front: a fresh scratch ([`Aperture::build`]) allocates each buffer
-        // once instead of growing it by doubling (reallocation and copies); a warm one has
-        // the capacity already.
-        projected.clear();
-        projected.reserve(triangles.len());
-        points.clear();
-        points.reserve(3 * triangles.len());
-        for t in triangles {
-            if let Some(st) = project_front_facing(&frame, t) {
-                projected.push((st, t.rim));
-                points.extend_from_slice(&t.vertices);
-            }
-        }
-        weld_into(points, params.weld_tolerance, weld, welded);
-        front.clear();
-        front.reserve(projected.len());
-        for (ti, &(st, rim)) in projected.iter().enumerate() {
-            let ids = [welded[3 * ti], welded[3 * ti + 1], welded[3 * ti + 2]];
-            if ids[0] == ids[1] || ids[1] == ids[2] || ids[2] == ids[0] {
-                continue; // collapsed by welding: degenerate
-            }
-            front.push(FrontTriangle {
-                st,
-                ids,
-                rim,
-                gradient: depth_gradient(&st),
-            });
-        }
-        assert!(
-            front.len() < 1 << 28,
-            "FSD region of {} triangles",
-            front.len()
-        );
-        // Every edge use (Alg. 1 line 10), gathered per welded edge (key.0 < key.1) by a small
-        // open-addressing table, edges in order of first use — deterministic, and no sort of the
-        // uses (a sort of packed keys cost ~5 % of a construction). Per edge: the net
-        // orientation count (+1: the triangle lies to the left of key.0 → key.1 on the screen),
-        // the uses that are not region cuts, and the first use (lowest triangle).
-        let bits = (2 * 3 * front.len())
-            .next_power_of_two()
-            .max(16)
-            .trailing_zeros();
-        let mask = (1usize << bits) - 1;
-        edge_table.clear();
-        edge_table.resize(1 << bits, u32::MAX);
-        uses.clear();
-        uses.reserve(3 * front.len());
-        for (ti, f) in front.iter().enumerate() {
-            let q = &f.st.q;
-            // Counter-clockwise on the screen (edge-on triangles were dropped).
-            let ccw = (q[1] - q[0]).perp_dot(q[2] - q[0]) > 0.0;
-            for i in 0..3 {
-                let (a, b) = (f.ids[i], f.ids[(i + 1) % 3]);
-                let key = (a.min(b) as u64) << 32 | a.max(b) as u64;
-                let tl = (ti as u64) << 2 | i as u64;
-                // Multiplicative hash (Knuth's 2⁶⁴/φ), top bits.
-                let mut h = (key.wrapping_mul(0x9E37_79B9_7F4A_7C15) >> (64 - bits)) as usize;
-                let u = loop {
-                    let k = edge_table[h];
-                    if k == u32::MAX {
-                        edge_table[h] = uses.len() as u32;
-                        uses.push(EdgeUses {
-                            key,
-                            first: tl,
-                            real: [0; 2],
-                            net: 0,
-                            count: 0,
-                        });
-                        break uses.last_mut().unwrap();
-                    }
-                    if uses[k as usize].key == key {
-                        break &mut uses[k as usize];
-                    }
-                    h = (h + 1) & mask;
-                };
-                u.net += if ccw == (a < b) { 1 } else { -1 };
-                if !f.rim[i] {
-                    // Not a cut by the search region: a use of an obstacle edge (Alg. 1).
-                    u.real[(u.count as usize).min(1)] = tl;
-                    u.count += 1;
-                }
-            }
-        }
-        boundary.clear();
-        folds.clear();
-        net_edges.clear();
-        for u in uses.iter() {
-            if u.net != 0 {
-                net_edges.push((u.first, u.net));
-            }
-            match u.count {
-                1 => boundary.push(u.real[0]),
-                2 if front[(u.real[0] >> 2) as usize]
-                    .gradient
-                    .distance_squared(front[(u.real[1] >> 2) as usize].gradient)
-                    > FOLD_SLOPE_TOLERANCE * FOLD_SLOPE_TOLERANCE =>
-                {
-                    folds.push(u.real[0]);
-                    folds.push(u.real[1]);
-                }
-                _ => {}
-            }
-        }
-        // No boundary edge within the beam's reach (the test of `push_boundary_edge`): no FSD,
-        // decided before any allocation.
-        let reach = EDGE_REACH_SIGMAS * params.beam_sigma;
-        let in_reach = |tl: u64| {
-            let (q, l) = (&front[(tl >> 2) as usize].st.q, (tl & 3) as usize);
-            let (qa, qb) = (q[l], q[(l + 1) % 3]);
-            (qb - qa).length() != 0.0 && segment_distance_to_origin(qa, qb) <= reach
-        };
-        if !boundary.iter().any(|&tl| in_reach(tl)) {
-            return None;
-        }
-        // Edge order by (triangle, local edge), as before.
-        boundary.sort_unstable();
-        folds.sort_unstable();
-        edges.clear();
-        proposal_edges.clear();
-        for &tl in boundary.iter() {
-            let f = &front[(tl >> 2) as usize];
-            push_boundary_edge(
-                &params,
-                &f.st,
-                (tl & 3) as usize,
-                f.gradient,
-                false,
-                edges,
-                proposal_edges,
-                stack,
-            );
-        }
-        if edges.is_empty() {
-            return None;
-        }
-        for &tl in folds.iter() {
-            let f = &front[(tl >> 2) as usize];
-            push_boundary_edge(
-                &params,
-                &f.st,
-                (tl & 3) as usize,
-                f.gradient,
-                true,
-                edges,
-                proposal_edges,
-                stack,
-            );
-        }
-        // P_Ā (FSD Eq. 31) and ∫φ (FSD Eq. 34) of the exact Gaussian over the front-facing
-        // triangles, from their edges (power.rs): Σ_T ∫_T g = Σ_edges net·I(key.0 → key.1), where
-        // net is the edge's orientation count over all its uses (region cuts included: they
-        // bound the triangles as much as real edges). An interior edge of a non-overlapping
-        // projection has net 0 and costs nothing; where projected triangles overlap (a sheet
-        // folded over itself, a non-convex closed mesh) the folded-over edge keeps net ±2 and
-        // the overlap is counted once per triangle, exactly like the per-triangle sum — so no
-        // overlap detection or fallback is needed for this sum.
-        let (mut power, mut integral) = (0.0, 0.0);
-        for &(tl, net) in net_edges.iter() {
-            // The edge as run by the first use (lowest triangle), from key.0 to key.1.
-            let f = &front[(tl >> 2) as usize];
-            let l = (tl & 3) as usize;
-            let (mut qa, mut qb) = (f.st.q[l], f.st.q[(l + 1) % 3]);
-            if f.ids[l] > f.ids[(l + 1) % 3] {
-                std::mem::swap(&mut qa, &mut qb);
-            }
-            let n = net as f64;
-            // |φ|² = e^{−|q|²/σ²} and φ = e^{−|q|²/2σ²} on shared nodes (power.rs).
-            let (p, a) = origin_triangle_beam_pair(qa, qb, params.beam_sigma);
-            power += n * p;
-            integral += n * a;
-        }
-        let k = params.wavenumber();
-        Some(Aperture {
-            frame,
-            params,
-            edges: edges.to_vec(),
-            proposal_edges: proposal_edges.to_vec(),
-            obstacle_power: power,
-            field_at_zero: k / (2.0 * PI) * integral,
-        })
+        check_params(&params);
+        build_topology(&frame, &params, triangles, scratch);
+        finish(frame, params, scratch)
     }
+
+    /// [`Aperture::build_with`] that keeps the last build's topology — the weld, the front set
+    /// and the edge uses, a third of a construction at a Fig. 8 hit — when `triangles` are
+    /// bitwise the candidates it was built from, the weld tolerance is the same, and every
+    /// candidate has the same facing and screen orientation for this frame (checked by the
+    /// projection, which runs anyway). Consecutive hits of a render on one screen region
+    /// qualify. Bitwise the same result as `build_with` (tests/fsd_reuse.rs).
+    pub fn build_reusing(
+        frame: ScreenFrame,
+        params: ApertureParams,
+        triangles: &[CandidateTriangle],
+        scratch: &mut ApertureScratch,
+    ) -> Option<Aperture> {
+        check_params(&params);
+        if !(scratch.topology
+            && scratch.last_weld_tolerance.to_bits() == params.weld_tolerance.to_bits()
+            && same_candidates(&scratch.last, triangles)
+            && reproject(&frame, triangles, scratch))
+        {
+            build_topology(&frame, &params, triangles, scratch);
+        }
+        finish(frame, params, scratch)
+    }
+
     /// Number of diffracting boundary (sub-)edges, fold sides excluded.
     pub fn diffracting_edge_count(&self) -> usize {
         self.edges.iter().filter(|e| !e.fold).count()
@@ -670,6 +514,317 @@ impl Aperture {
         }
         acc
     }
+}
+
+fn check_params(params: &ApertureParams) {
+    assert!(
+        params.wavelength > 0.0
+            && params.beam_sigma > 0.0
+            && params.max_edge_length > 0.0
+            && params.weld_tolerance > 0.0
+            && params.pl_tolerance >= 0.0,
+        "invalid FSD aperture parameters {params:?}"
+    );
+}
+
+/// Candidate index not front-facing / front-facing but collapsed by the weld (`front_of`).
+const NOT_FRONT: u32 = u32::MAX;
+const COLLAPSED: u32 = u32::MAX - 1;
+
+/// Bitwise equality of two candidate lists (−0 ≠ +0: the weld hashes bits).
+fn same_candidates(a: &[CandidateTriangle], b: &[CandidateTriangle]) -> bool {
+    a.len() == b.len()
+        && a.iter().zip(b).all(|(x, y)| {
+            x.two_sided == y.two_sided
+                && x.rim == y.rim
+                && x.vertices
+                    .iter()
+                    .zip(&y.vertices)
+                    .all(|(p, q)| p.to_array().map(f64::to_bits) == q.to_array().map(f64::to_bits))
+        })
+}
+
+/// Re-projects the kept topology's candidates onto `frame`: `false` (topology to rebuild) as
+/// soon as one changes facing or a front one changes orientation on the screen.
+fn reproject(
+    frame: &ScreenFrame,
+    triangles: &[CandidateTriangle],
+    s: &mut ApertureScratch,
+) -> bool {
+    for (t, &fi) in triangles.iter().zip(&s.front_of) {
+        match (project_front_facing(frame, t), fi) {
+            (None, NOT_FRONT) => {}
+            (Some(_), COLLAPSED) => {}
+            (Some(st), fi) if fi < COLLAPSED => {
+                let f = &mut s.front[fi as usize];
+                if f.ccw != is_ccw(&st) {
+                    return false;
+                }
+                f.st = st;
+                f.gradient = depth_gradient(&st);
+            }
+            _ => return false,
+        }
+    }
+    true
+}
+
+/// Counter-clockwise on the screen (edge-on triangles were dropped).
+#[inline]
+fn is_ccw(st: &ScreenTriangle) -> bool {
+    let q = &st.q;
+    (q[1] - q[0]).perp_dot(q[2] - q[0]) > 0.0
+}
+
+/// FSD Alg. 1's topology: projection and facing, the weld, and every welded edge's uses —
+/// boundary edges, fold candidates and net orientation counts (kept in `scratch`).
+fn build_topology(
+    frame: &ScreenFrame,
+    params: &ApertureParams,
+    triangles: &[CandidateTriangle],
+    scratch: &mut ApertureScratch,
+) {
+    let ApertureScratch {
+        projected,
+        points,
+        welded,
+        weld,
+        front,
+        uses,
+        edge_table,
+        boundary,
+        net_edges,
+        pairs,
+        last,
+        last_weld_tolerance,
+        front_of,
+        front_index,
+        topology,
+        ..
+    } = scratch;
+    *topology = false;
+    // Exact bounds up front: a fresh scratch ([`Aperture::build`]) allocates each buffer
+    // once instead of growing it by doubling (reallocation and copies); a warm one has
+    // the capacity already.
+    projected.clear();
+    projected.reserve(triangles.len());
+    points.clear();
+    points.reserve(3 * triangles.len());
+    front_of.clear();
+    front_of.reserve(triangles.len());
+    for t in triangles {
+        if let Some(st) = project_front_facing(frame, t) {
+            front_of.push(projected.len() as u32); // provisional: projected index
+            projected.push((st, t.rim));
+            points.extend_from_slice(&t.vertices);
+        } else {
+            front_of.push(NOT_FRONT);
+        }
+    }
+    weld_into(points, params.weld_tolerance, weld, welded);
+    front.clear();
+    front.reserve(projected.len());
+    // Projected index → front index (or collapsed), for `front_of`.
+    front_index.clear();
+    for (ti, &(st, rim)) in projected.iter().enumerate() {
+        let ids = [welded[3 * ti], welded[3 * ti + 1], welded[3 * ti + 2]];
+        if ids[0] == ids[1] || ids[1] == ids[2] || ids[2] == ids[0] {
+            front_index.push(COLLAPSED);
+            continue; // collapsed by welding: degenerate
+        }
+        front_index.push(front.len() as u32);
+        front.push(FrontTriangle {
+            st,
+            ids,
+            rim,
+            gradient: depth_gradient(&st),
+            ccw: is_ccw(&st),
+        });
+    }
+    for fi in front_of.iter_mut() {
+        if *fi != NOT_FRONT {
+            *fi = front_index[*fi as usize];
+        }
+    }
+    assert!(
+        front.len() < 1 << 28,
+        "FSD region of {} triangles",
+        front.len()
+    );
+    // Every edge use (Alg. 1 line 10), gathered per welded edge (key.0 < key.1) by a small
+    // open-addressing table, edges in order of first use — deterministic, and no sort of the
+    // uses (a sort of packed keys cost ~5 % of a construction). Per edge: the net
+    // orientation count (+1: the triangle lies to the left of key.0 → key.1 on the screen),
+    // the uses that are not region cuts, and the first use (lowest triangle).
+    let bits = (2 * 3 * front.len())
+        .next_power_of_two()
+        .max(16)
+        .trailing_zeros();
+    let mask = (1usize << bits) - 1;
+    edge_table.clear();
+    edge_table.resize(1 << bits, u32::MAX);
+    uses.clear();
+    uses.reserve(3 * front.len());
+    for (ti, f) in front.iter().enumerate() {
+        let ccw = f.ccw;
+        for i in 0..3 {
+            let (a, b) = (f.ids[i], f.ids[(i + 1) % 3]);
+            let key = (a.min(b) as u64) << 32 | a.max(b) as u64;
+            let tl = (ti as u64) << 2 | i as u64;
+            // Multiplicative hash (Knuth's 2⁶⁴/φ), top bits.
+            let mut h = (key.wrapping_mul(0x9E37_79B9_7F4A_7C15) >> (64 - bits)) as usize;
+            let u = loop {
+                let k = edge_table[h];
+                if k == u32::MAX {
+                    edge_table[h] = uses.len() as u32;
+                    uses.push(EdgeUses {
+                        key,
+                        first: tl,
+                        real: [0; 2],
+                        net: 0,
+                        count: 0,
+                    });
+                    break uses.last_mut().unwrap();
+                }
+                if uses[k as usize].key == key {
+                    break &mut uses[k as usize];
+                }
+                h = (h + 1) & mask;
+            };
+            u.net += if ccw == (a < b) { 1 } else { -1 };
+            if !f.rim[i] {
+                // Not a cut by the search region: a use of an obstacle edge (Alg. 1).
+                u.real[(u.count as usize).min(1)] = tl;
+                u.count += 1;
+            }
+        }
+    }
+    boundary.clear();
+    pairs.clear();
+    net_edges.clear();
+    for u in uses.iter() {
+        if u.net != 0 {
+            net_edges.push((u.first, u.net));
+        }
+        match u.count {
+            1 => boundary.push(u.real[0]),
+            2 => pairs.push((u.real[0], u.real[1])),
+            _ => {}
+        }
+    }
+    // Edge order by (triangle, local edge), as before.
+    boundary.sort_unstable();
+    last.clear();
+    last.extend_from_slice(triangles);
+    *last_weld_tolerance = params.weld_tolerance;
+    *topology = true;
+}
+
+/// The per-direction rest of FSD Alg. 1 over the topology in `scratch`: folds, the boundary's
+/// reach test, tessellation and the obstacle integrals.
+fn finish(
+    frame: ScreenFrame,
+    params: ApertureParams,
+    scratch: &mut ApertureScratch,
+) -> Option<Aperture> {
+    let ApertureScratch {
+        front,
+        boundary,
+        folds,
+        pairs,
+        net_edges,
+        stack,
+        edges,
+        proposal_edges,
+        ..
+    } = scratch;
+    // No boundary edge within the beam's reach (the test of `push_boundary_edge`): no FSD,
+    // decided before any allocation.
+    let reach = EDGE_REACH_SIGMAS * params.beam_sigma;
+    let in_reach = |tl: u64| {
+        let (q, l) = (&front[(tl >> 2) as usize].st.q, (tl & 3) as usize);
+        let (qa, qb) = (q[l], q[(l + 1) % 3]);
+        (qb - qa).length() != 0.0 && segment_distance_to_origin(qa, qb) <= reach
+    };
+    if !boundary.iter().any(|&tl| in_reach(tl)) {
+        return None;
+    }
+    // Folds: edges used by two front-facing triangles of different depth slopes.
+    folds.clear();
+    for &(a, b) in pairs.iter() {
+        if front[(a >> 2) as usize]
+            .gradient
+            .distance_squared(front[(b >> 2) as usize].gradient)
+            > FOLD_SLOPE_TOLERANCE * FOLD_SLOPE_TOLERANCE
+        {
+            folds.push(a);
+            folds.push(b);
+        }
+    }
+    folds.sort_unstable();
+    edges.clear();
+    proposal_edges.clear();
+    for &tl in boundary.iter() {
+        let f = &front[(tl >> 2) as usize];
+        push_boundary_edge(
+            &params,
+            &f.st,
+            (tl & 3) as usize,
+            f.gradient,
+            false,
+            edges,
+            proposal_edges,
+            stack,
+        );
+    }
+    if edges.is_empty() {
+        return None;
+    }
+    for &tl in folds.iter() {
+        let f = &front[(tl >> 2) as usize];
+        push_boundary_edge(
+            &params,
+            &f.st,
+            (tl & 3) as usize,
+            f.gradient,
+            true,
+            edges,
+            proposal_edges,
+            stack,
+        );
+    }
+    // P_Ā (FSD Eq. 31) and ∫φ (FSD Eq. 34) of the exact Gaussian over the front-facing
+    // triangles, from their edges (power.rs): Σ_T ∫_T g = Σ_edges net·I(key.0 → key.1), where
+    // net is the edge's orientation count over all its uses (region cuts included: they
+    // bound the triangles as much as real edges). An interior edge of a non-overlapping
+    // projection has net 0 and costs nothing; where projected triangles overlap (a sheet
+    // folded over itself, a non-convex closed mesh) the folded-over edge keeps net ±2 and
+    // the overlap is counted once per triangle, exactly like the per-triangle sum — so no
+    // overlap detection or fallback is needed for this sum.
+    let (mut power, mut integral) = (0.0, 0.0);
+    for &(tl, net) in net_edges.iter() {
+        // The edge as run by the first use (lowest triangle), from key.0 to key.1.
+        let f = &front[(tl >> 2) as usize];
+        let l = (tl & 3) as usize;
+        let (mut qa, mut qb) = (f.st.q[l], f.st.q[(l + 1) % 3]);
+        if f.ids[l] > f.ids[(l + 1) % 3] {
+            std::mem::swap(&mut qa, &mut qb);
+        }
+        let n = net as f64;
+        // |φ|² = e^{−|q|²/σ²} and φ = e^{−|q|²/2σ²} on shared nodes (power.rs).
+        let (p, a) = origin_triangle_beam_pair(qa, qb, params.beam_sigma);
+        power += n * p;
+        integral += n * a;
+    }
+    let k = params.wavenumber();
+    Some(Aperture {
+        frame,
+        params,
+        edges: edges.to_vec(),
+        proposal_edges: proposal_edges.to_vec(),
+        obstacle_power: power,
+        field_at_zero: k / (2.0 * PI) * integral,
+    })
 }
 
 /// Early exit (issue 3 §4): does any front-facing candidate have an edge shared with no other

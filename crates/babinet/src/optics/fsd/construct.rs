@@ -16,7 +16,11 @@ use glam::DVec3;
 pub struct FsdScratch {
     ids: Vec<u32>,
     candidates: Vec<CandidateTriangle>,
-    aperture: ApertureScratch,
+    /// Two constructions' intermediates, so that two regions a render alternates between (the
+    /// light's hit at a screen, a connection's end at another edge) both keep their topology;
+    /// `last` is the one the latest construction used.
+    apertures: [ApertureScratch; 2],
+    last: usize,
 }
 
 impl FsdScratch {
@@ -27,7 +31,7 @@ impl FsdScratch {
     /// The intermediates of the last construction (its projected obstacle, for the exit
     /// point): valid until the next [`construct_at_hit`] with this scratch.
     pub fn aperture(&self) -> &ApertureScratch {
-        &self.aperture
+        &self.apertures[self.last]
     }
 }
 
@@ -50,8 +54,14 @@ pub fn construct_at_hit(
         .extend(scratch.ids.iter().map(|&i| triangle(i)));
     // Alg. 1's own boundary test decides `None` (before any integral or allocation): a separate
     // pre-check here repeated the projection and a sort of every hit that goes on to build.
-    Aperture::build_with(frame, params, &scratch.candidates, &mut scratch.aperture)
-        .map(FsdLobe::new)
+    // Consecutive hits on one region (a render's light at a screen) keep its topology.
+    // The scratch that holds these candidates' topology, else the one used less recently.
+    let other = 1 - scratch.last;
+    if !scratch.apertures[scratch.last].holds(&scratch.candidates) {
+        scratch.last = other;
+    }
+    let aperture = &mut scratch.apertures[scratch.last];
+    Aperture::build_reusing(frame, params, &scratch.candidates, aperture).map(FsdLobe::new)
 }
 
 #[cfg(test)]
