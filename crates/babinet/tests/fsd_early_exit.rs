@@ -363,8 +363,10 @@ fn check(kind: usize, seed: u64, hits: usize) -> Result<Counts, TestCaseError> {
             near || !full,
             "index says no edge, full construction finds one: kind {kind}, seed {seed}, {frame:?}"
         );
+        // A fresh scratch: with the one above, the region's kept candidates would skip the
+        // adjacency pre-check this test is about.
         let fast = scene
-            .fsd_lobe(frame, params, radius, &mut scratch)
+            .fsd_lobe(frame, params, radius, &mut FsdRegionScratch::new())
             .is_some();
         prop_assert_eq!(fast, full, "kind {}, seed {}, {:?}", kind, seed, frame);
         counts.hits += 1;
@@ -380,6 +382,50 @@ proptest! {
     fn index_early_exit_is_conservative(kind in 0..KINDS, seed in any::<u64>()) {
         check(kind, seed, 12)?;
     }
+}
+
+/// Consecutive hits near one another (one region, directions turning, grazing included) with
+/// one scratch — the region's candidates and topology kept across hits while nothing they
+/// depend on changed — give bitwise the lobe a fresh scratch gives, in every scene kind (seams,
+/// overlaps, closed boxes, creases, holes).
+#[test]
+fn kept_candidates_and_topology_give_the_fresh_lobe() {
+    let params = ApertureParams::new(LAMBDA);
+    let radius = params.search_radius();
+    let (mut runs, mut built) = (0, 0);
+    for kind in 0..KINDS {
+        for seed in 0..4u64 {
+            let mut rng = Rng(77 + 1000 * kind as u64 + seed);
+            let scene = random_scene(kind, &mut rng);
+            let mut kept = FsdRegionScratch::new();
+            for _ in 0..10 {
+                let first = random_hit(&scene, &mut rng);
+                runs += 1;
+                for k in 0..6 {
+                    let frame = if k == 0 {
+                        first
+                    } else {
+                        let o = first.origin + rng.unit() * rng.range(0.0, 0.3);
+                        let z = if k % 3 == 0 {
+                            -first.z // the other side of a sheet
+                        } else {
+                            (first.z + rng.unit() * 0.2).normalize()
+                        };
+                        ScreenFrame::new(o, z, rng.unit())
+                    };
+                    let a = scene.fsd_lobe(frame, params, radius, &mut kept);
+                    let b = scene.fsd_lobe(frame, params, radius, &mut FsdRegionScratch::new());
+                    let show = |l: &Option<babinet::optics::fsd::FsdLobe>| {
+                        l.as_ref()
+                            .map(|l| format!("{:?} {:?}", l.aperture(), l.powers(8)))
+                    };
+                    assert_eq!(show(&a), show(&b), "kind {kind}, seed {seed}, {frame:?}");
+                    built += usize::from(a.is_some());
+                }
+            }
+        }
+    }
+    assert!(built > runs, "{built} lobes over {runs} runs of hits");
 }
 
 #[test]
@@ -458,12 +504,16 @@ fn assert_no_lobe_with_any_early_exit(
         FsdEarlyExit::Adjacency,
         FsdEarlyExit::EdgeIndex,
     ] {
-        assert!(
-            scene
-                .fsd_lobe_with(hit, params, params.search_radius(), scratch, mode)
-                .is_none(),
-            "{mode:?} {hit:?}"
-        );
+        // Each mode on a fresh scratch too: the shared one keeps the region's candidates after
+        // the first mode, and the others would then skip their pre-checks.
+        for s in [&mut *scratch, &mut FsdRegionScratch::new()] {
+            assert!(
+                scene
+                    .fsd_lobe_with(hit, params, params.search_radius(), s, mode)
+                    .is_none(),
+                "{mode:?} {hit:?}"
+            );
+        }
     }
 }
 
@@ -586,11 +636,15 @@ fn corner_of_differently_tessellated_walls_is_not_an_edge() {
     for hit in hits {
         assert_no_lobe_with_any_early_exit(&scene, hit, params, &mut scratch);
     }
-    // Light grazing the wall x = 0 (edge-on): the floor's border is a real silhouette.
+    // Light grazing the wall x = 0 (edge-on): the floor's border is a real silhouette — also
+    // right after a hit on the same region (the kept candidates must see the partners turn).
     let grazing = ScreenFrame::new(
-        DVec3::new(4.0, 0.0, h),
+        hits[0].origin,
         DVec3::new(0.0, -1.0, 0.3).normalize(),
         DVec3::X,
     );
+    assert!(scene
+        .fsd_lobe_with(hits[0], params, r, &mut scratch, FsdEarlyExit::Off)
+        .is_none());
     assert!(scene.fsd_lobe(grazing, params, r, &mut scratch).is_some());
 }

@@ -13,8 +13,8 @@ use super::Scene;
 use crate::geometry::adjacency::NO_EDGE;
 use crate::optics::fsd::aperture::ApertureScratch;
 use crate::optics::fsd::{
-    construct_at_hit, segment_distance_to_origin, ApertureParams, CandidateTriangle, FsdLobe,
-    FsdScratch, ScreenFrame, EDGE_REACH_SIGMAS,
+    construct_at_hit, construct_from_candidates, segment_distance_to_origin, ApertureParams,
+    CandidateTriangle, FsdLobe, FsdScratch, ScreenFrame, EDGE_REACH_SIGMAS,
 };
 
 /// Reusable per-thread buffers: once warm, a hit without diffracting edges allocates nothing.
@@ -25,6 +25,13 @@ pub struct FsdRegionScratch {
     /// The obstacle of the last construction on its screen, for the exit-point sampler
     /// (`scene::fsd_opening`).
     obstacle: Vec<super::ScreenObstacle>,
+    /// The candidates `fsd.candidates` were gathered for: this scene (uid, 0: none), this
+    /// region, and the facing of every triangle their region cuts could depend on (neighbours
+    /// outside the region, seam and overlap partners) as (shape, triangle, faces the beam).
+    /// While all three hold, the candidates are those `fsd_candidate` would give again.
+    candidates_scene: u64,
+    candidates_region: Vec<u32>,
+    consulted: Vec<(u32, u32, bool)>,
 }
 
 impl FsdRegionScratch {
@@ -90,7 +97,14 @@ impl Scene {
         {
             return None;
         }
-        let FsdRegionScratch { region, fsd, .. } = scratch;
+        let FsdRegionScratch {
+            region,
+            fsd,
+            candidates_scene,
+            candidates_region,
+            consulted,
+            ..
+        } = scratch;
         region.clear();
         self.bvh().ball_query(
             frame.origin.as_vec3(),
@@ -102,17 +116,81 @@ impl Scene {
         }
         region.sort_unstable();
         let region: &[u32] = region;
+        // Consecutive hits of a render on one screen region: the candidates (and their region
+        // cuts) are unchanged unless a triangle the cuts depend on turned. Then Alg. 1 decides
+        // directly (the pre-check below only ever skips hits Alg. 1 finds no edge at).
+        let unchanged = *candidates_scene == self.uid()
+            && candidates_region.as_slice() == region
+            && consulted
+                .iter()
+                .all(|&(s, t, facing)| self.triangle_faces_beam(s as usize, t, &frame) == facing);
+        if unchanged {
+            return construct_from_candidates(frame, params, fsd);
+        }
+        *candidates_scene = 0;
         if early_exit != FsdEarlyExit::Off && !self.region_may_diffract(&frame, &params, region) {
             return None;
         }
-        construct_at_hit(
+        let lobe = construct_at_hit(
             frame,
             params,
             search_radius,
             |_, _, out| out.extend_from_slice(region),
             |prim| self.fsd_candidate(prim, &frame, region),
             fsd,
+        );
+        self.cuts_depend_on(region, consulted);
+        for c in consulted.iter_mut() {
+            c.2 = self.triangle_faces_beam(c.0 as usize, c.1, &frame);
+        }
+        candidates_region.clear();
+        candidates_region.extend_from_slice(region);
+        *candidates_scene = self.uid();
+        lobe
+    }
+
+    /// Does triangle `tri` of `shape` face the beam (as [`CandidateTriangle::faces_beam`]
+    /// decides for the region cuts)?
+    fn triangle_faces_beam(&self, shape: usize, tri: u32, frame: &ScreenFrame) -> bool {
+        CandidateTriangle::new(
+            self.shapes[shape].mesh.vertices(tri as usize),
+            self.is_open(shape),
         )
+        .faces_beam(frame)
+    }
+
+    /// Every triangle whose facing [`Scene::fsd_candidate`] may consult for the triangles of
+    /// `region` (a superset of what it reads: the neighbours across its edges that lie outside
+    /// the region, and the seam and overlap partners of its border edges), with a placeholder
+    /// facing.
+    fn cuts_depend_on(&self, region: &[u32], out: &mut Vec<(u32, u32, bool)>) {
+        out.clear();
+        for &prim in region {
+            let (shape, tri) = self.locate_primitive(prim);
+            let adjacency = self.adjacency(shape);
+            let first = self.first_primitive(shape);
+            for edge in adjacency.edges_of_triangle(tri as u32) {
+                if edge == NO_EDGE {
+                    continue;
+                }
+                let across = adjacency.triangles_of_edge(edge);
+                if across.len() == 1 {
+                    let partners = self.border_partners();
+                    for p in partners.partners(shape, edge) {
+                        out.push((p.shape, p.triangle, false));
+                    }
+                    for p in partners.overlapping(shape, edge) {
+                        out.push((p.shape, p.triangle, false));
+                    }
+                } else {
+                    for &n in across {
+                        if n as usize != tri && region.binary_search(&(first + n)).is_err() {
+                            out.push((shape as u32, n, false));
+                        }
+                    }
+                }
+            }
+        }
     }
 
     /// The index early exit: could any edge of a triangle in the ball query's region (same f32

@@ -60,7 +60,12 @@ pub struct Scene {
     diffracting_edges: OnceLock<DiffractingEdges>,
     /// Border edges shared by two meshes (seams), built on first use.
     border_partners: OnceLock<BorderPartners>,
+    /// Unique per scene built in this process (keys per-thread caches of scene data).
+    uid: u64,
 }
+
+/// Source of [`Scene`] ids.
+static NEXT_SCENE_UID: AtomicU64 = AtomicU64::new(1);
 
 impl Scene {
     pub fn new(desc: SceneDescription) -> Result<Scene> {
@@ -123,7 +128,13 @@ impl Scene {
             bounds_min: lo,
             bounds_max: hi,
             rays_traced: AtomicU64::new(0),
+            uid: NEXT_SCENE_UID.fetch_add(1, std::sync::atomic::Ordering::Relaxed),
         })
+    }
+
+    /// This scene's process-unique id.
+    pub(super) fn uid(&self) -> u64 {
+        self.uid
     }
 
     pub fn triangle_count(&self) -> usize {

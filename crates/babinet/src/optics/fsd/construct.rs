@@ -52,6 +52,16 @@ pub fn construct_at_hit(
     scratch
         .candidates
         .extend(scratch.ids.iter().map(|&i| triangle(i)));
+    construct_from_candidates(frame, params, scratch)
+}
+
+/// [`construct_at_hit`] over the candidates its last call with `scratch` gathered (a caller
+/// that knows they are unchanged for this frame skips gathering them).
+pub fn construct_from_candidates(
+    frame: ScreenFrame,
+    params: ApertureParams,
+    scratch: &mut FsdScratch,
+) -> Option<FsdLobe> {
     // Alg. 1's own boundary test decides `None` (before any integral or allocation): a separate
     // pre-check here repeated the projection and a sort of every hit that goes on to build.
     // Consecutive hits on one region (a render's light at a screen) keep its topology.

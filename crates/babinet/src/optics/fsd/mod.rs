@@ -25,7 +25,7 @@ pub use aperture::{
     EDGE_REACH_SIGMAS,
 };
 pub use complex::Complex;
-pub use construct::{construct_at_hit, FsdScratch};
+pub use construct::{construct_at_hit, construct_from_candidates, FsdScratch};
 pub use edge_field::DiffractingEdge;
 pub use lobe::{FsdLobe, FsdPowers, FsdSample, DIRECTION_MAP};
 pub use screen::ScreenFrame;
