@@ -21,16 +21,25 @@ use crate::optics::fsd::{
 #[derive(Debug, Default)]
 pub struct FsdRegionScratch {
     region: Vec<u32>,
-    fsd: FsdScratch,
+    /// Two regions' candidates and constructions, so that both regions a render alternates
+    /// between (the light's hit at a screen, a connection's end at another edge) keep them;
+    /// `last` is the slot of the latest construction.
+    slots: [RegionSlot; 2],
+    last: usize,
     /// The obstacle of the last construction on its screen, for the exit-point sampler
     /// (`scene::fsd_opening`).
     obstacle: Vec<super::ScreenObstacle>,
-    /// The candidates `fsd.candidates` were gathered for: this scene (uid, 0: none), this
-    /// region, and the facing of every triangle their region cuts could depend on (neighbours
-    /// outside the region, seam and overlap partners) as (shape, triangle, faces the beam).
-    /// While all three hold, the candidates are those `fsd_candidate` would give again.
-    candidates_scene: u64,
-    candidates_region: Vec<u32>,
+}
+
+/// One region's construction buffers and what its candidates were gathered for: this scene
+/// (uid, 0: none), this region, and the facing of every triangle their region cuts could depend
+/// on (neighbours outside the region, seam and overlap partners) as (shape, triangle, faces the
+/// beam). While all three hold, the candidates are those `fsd_candidate` would give again.
+#[derive(Debug, Default)]
+struct RegionSlot {
+    fsd: FsdScratch,
+    scene: u64,
+    region: Vec<u32>,
     consulted: Vec<(u32, u32, bool)>,
 }
 
@@ -42,7 +51,7 @@ impl FsdRegionScratch {
     pub(super) fn aperture_and_obstacle(
         &mut self,
     ) -> (&ApertureScratch, &mut Vec<super::ScreenObstacle>) {
-        (self.fsd.aperture(), &mut self.obstacle)
+        (self.slots[self.last].fsd.aperture(), &mut self.obstacle)
     }
 }
 
@@ -99,10 +108,8 @@ impl Scene {
         }
         let FsdRegionScratch {
             region,
-            fsd,
-            candidates_scene,
-            candidates_region,
-            consulted,
+            slots,
+            last,
             ..
         } = scratch;
         region.clear();
@@ -119,15 +126,23 @@ impl Scene {
         // Consecutive hits of a render on one screen region: the candidates (and their region
         // cuts) are unchanged unless a triangle the cuts depend on turned. Then Alg. 1 decides
         // directly (the pre-check below only ever skips hits Alg. 1 finds no edge at).
-        let unchanged = *candidates_scene == self.uid()
-            && candidates_region.as_slice() == region
-            && consulted
-                .iter()
-                .all(|&(s, t, facing)| self.triangle_faces_beam(s as usize, t, &frame) == facing);
-        if unchanged {
-            return construct_from_candidates(frame, params, fsd);
+        let unchanged = |slot: &RegionSlot| {
+            slot.scene == self.uid()
+                && slot.region.as_slice() == region
+                && slot.consulted.iter().all(|&(s, t, facing)| {
+                    self.triangle_faces_beam(s as usize, t, &frame) == facing
+                })
+        };
+        for k in [*last, 1 - *last] {
+            if unchanged(&slots[k]) {
+                *last = k;
+                return construct_from_candidates(frame, params, &mut slots[k].fsd);
+            }
         }
-        *candidates_scene = 0;
+        // The slot used less recently.
+        *last = 1 - *last;
+        let slot = &mut slots[*last];
+        slot.scene = 0;
         if early_exit != FsdEarlyExit::Off && !self.region_may_diffract(&frame, &params, region) {
             return None;
         }
@@ -137,15 +152,15 @@ impl Scene {
             search_radius,
             |_, _, out| out.extend_from_slice(region),
             |prim| self.fsd_candidate(prim, &frame, region),
-            fsd,
+            &mut slot.fsd,
         );
-        self.cuts_depend_on(region, consulted);
-        for c in consulted.iter_mut() {
+        self.cuts_depend_on(region, &mut slot.consulted);
+        for c in slot.consulted.iter_mut() {
             c.2 = self.triangle_faces_beam(c.0 as usize, c.1, &frame);
         }
-        candidates_region.clear();
-        candidates_region.extend_from_slice(region);
-        *candidates_scene = self.uid();
+        slot.region.clear();
+        slot.region.extend_from_slice(region);
+        slot.scene = self.uid();
         lobe
     }
 
