@@ -1146,6 +1146,15 @@ impl BidirIntegrator {
             return 0.0;
         }
         let w_yz = d / r2.sqrt();
+        // Light along z's surface (y and z on one plane, e.g. two points of a wall or of the
+        // Fig. 8 screen: 0.9 connections per sample there): light tangent to the geometry
+        // delivers no irradiance, so the connection contributes 0 — the FSD term at z carries
+        // |n_z·w| = 0 exactly; the material term would carry the shading frame's cosine, 0 up
+        // to rounding (≤ 4·10⁻⁷ of a pixel measured). Skip its shadow rays and the FSD event
+        // at z, a grazing beam, which the early exit cannot rule out cheaply.
+        if z.ng.dot(w_yz) == 0.0 {
+            return 0.0;
+        }
         // Visibility per label of y (the FSD label leaves from y's exit point in the opening),
         // cached. With FSD, both first: shadow rays are far cheaper than the FSD event at z,
         // and connections across a screen are mostly blocked. Without FSD, on demand after the
