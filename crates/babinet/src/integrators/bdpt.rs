@@ -1146,8 +1146,8 @@ impl BidirIntegrator {
             return 0.0;
         }
         let w_yz = d / r2.sqrt();
-        // Light along z's surface (y and z on one plane, e.g. two points of a wall or of the
-        // Fig. 8 screen: 0.9 connections per sample there): light tangent to the geometry
+        // Light along z's surface (y and z on one plane, e.g. two points of the wall that holds
+        // the sensor: 2.4 connections per sample in the Fig. 8 double slit): light tangent to the geometry
         // delivers no irradiance, so the connection contributes 0 — the FSD term at z carries
         // |n_z·w| = 0 exactly; the material term would carry the shading frame's cosine, 0 up
         // to rounding (≤ 4·10⁻⁷ of a pixel measured). Skip its shadow rays and the FSD event
