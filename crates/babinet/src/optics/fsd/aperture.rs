@@ -29,6 +29,9 @@ pub const DEFAULT_WELD_TOLERANCE_WAVELENGTHS: f64 = 1e-3;
 /// ≤ σ (the paper's rule) err by up to σ²/8·φ''(0) = 1/8 = 12 % where they cross the beam
 /// centre — 6.5 % L1 on a rotated cube (tests/fsd_thick.rs); 5·10⁻³ bisects there to ≈ 0.2σ.
 pub const DEFAULT_PL_TOLERANCE: f64 = 5e-3;
+/// Below this φ(t₀)·φ(t₁) a bisection midpoint's beam comes from its exp rather than from
+/// √(φ₀φ₁) (the product keeps full precision above the smallest normal, 2.2·10⁻³⁰⁸).
+const MIDPOINT_PRODUCT_MIN: f64 = 1e-300;
 /// Bisection depth cap of the adaptive tessellation (2¹⁰ pieces per uniform piece).
 const MAX_BISECTIONS: u32 = 10;
 /// Relative margin of the analytic bound on |∂²φ/∂t²| along an edge over the rounding of the
@@ -400,6 +403,32 @@ fn push_boundary_edge(
     // as f64::max (rounding is monotonic; a NaN compares false as max ignores it), without its
     // NaN handling.
     let split_test = params.pl_tolerance > 0.0;
+    // Midpoints without an exp: ln φ is quadratic along the edge with leading coefficient
+    // −|e|²/2σ² (in t), so φ(t_m) = √(φ(t₀)φ(t₁))·e^{h²/8σ²} for a piece of length h; every
+    // piece of bisection depth k has h = h₀/2ᵏ, and e^{h²/8σ²} at depth k + 1 is the fourth
+    // root of the one at depth k (two square roots). Equal to the direct exp to a few ulps;
+    // where √(φ₀φ₁) would lose precision (the product near underflow) the exp is used.
+    let mut growth = [0.0f64; MAX_BISECTIONS as usize + 1];
+    let mut midpoint = |tm: f64, pa: f64, pb: f64, depth: u32| {
+        let prod = pa * pb;
+        if prod < MIDPOINT_PRODUCT_MIN {
+            return point(tm);
+        }
+        let d = depth as usize;
+        if growth[d] == 0.0 {
+            growth[d] = if d == 0 {
+                (h0 * h0 / (8.0 * sigma2)).exp()
+            } else {
+                growth[d - 1].sqrt().sqrt()
+            };
+        }
+        let phi = prod.sqrt() * growth[d];
+        let q = qa + e * tm;
+        (
+            phi,
+            phi * ((dir.dot(q)).powi(2) - sigma2).abs() * inv_sigma4,
+        )
+    };
     while let Some(mut v) = stack.pop() {
         loop {
             let ([t0, t1], [pa, pb]) = (v.t, v.phi);
@@ -410,7 +439,7 @@ fn push_boundary_edge(
                 && h2_8 * curvature_bound > params.pl_tolerance
             {
                 let tm = 0.5 * (t0 + t1);
-                let (pm, cm) = point(tm);
+                let (pm, cm) = midpoint(tm, pa, pb, v.depth);
                 let [ca, cb] = v.curvature;
                 let tol = params.pl_tolerance;
                 if h2_8 * ca > tol || h2_8 * cb > tol || h2_8 * cm > tol {
@@ -1052,6 +1081,44 @@ mod tests {
     /// The boundary integrals agree with the previous per-triangle bisection of the PL beam
     /// within that method's own accuracy (its bound leaves ~0.2 % on P_Ā), on sheets with
     /// interior edges, a tilt and a fold.
+    /// The bisection's midpoint amplitudes (√(φ₀φ₁)·e^{h²/8σ²}, no exp) are the beam at the
+    /// pieces' ends: a long slit through the beam centre, bisected 3 levels deep, and a
+    /// tilted one far out, where φ is ~10⁻⁶.
+    #[test]
+    fn bisected_pieces_carry_the_beam_at_their_ends() {
+        let params = ApertureParams::new(1.0);
+        for (x0, tilt) in [(-3.0, 0.0), (60.0, 0.4)] {
+            let (x1, h) = (x0 + 10.0, 300.0);
+            let mut tris = quad(
+                [(-h, -h), (x0, -h + tilt * h), (x0, h - tilt * h), (-h, h)]
+                    .map(|(x, y)| DVec3::new(x, y, 0.0)),
+                true,
+            )
+            .to_vec();
+            tris.extend(quad(
+                [(x1, -h), (h, -h), (h, h), (x1, h)].map(|(x, y)| DVec3::new(x, y, 0.0)),
+                true,
+            ));
+            let frame = ScreenFrame::new(DVec3::ZERO, DVec3::NEG_Z, DVec3::Y);
+            let a = Aperture::build(frame, params, &tris).expect("the slit diffracts");
+            let shortest = a
+                .edges
+                .iter()
+                .map(|e| e.length())
+                .fold(f64::INFINITY, f64::min);
+            if x0 < 0.0 {
+                assert!(shortest < 0.15 * params.beam_sigma, "bisected: {shortest}");
+            }
+            for e in &a.edges {
+                let (qa, qb) = (e.mid - 0.5 * e.edge, e.mid + 0.5 * e.edge);
+                for (amp, q) in [(e.amp_a, qa), (e.amp_b, qb)] {
+                    let want = params.beam(q);
+                    assert!((amp - want).abs() <= 1e-14 * want, "{amp} vs {want} at {q}");
+                }
+            }
+        }
+    }
+
     #[test]
     fn boundary_power_matches_bisection_reference() {
         let params = ApertureParams::new(1.0);
