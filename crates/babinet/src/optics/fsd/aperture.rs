@@ -504,10 +504,23 @@ impl Aperture {
         triangles: &[CandidateTriangle],
         scratch: &mut ApertureScratch,
     ) -> Option<Aperture> {
+        let holds = scratch.holds(triangles);
+        Self::build_keeping(frame, params, triangles, scratch, holds)
+    }
+
+    /// [`Aperture::build_reusing`] where the caller has just checked
+    /// `holds = scratch.holds(triangles)`.
+    pub(crate) fn build_keeping(
+        frame: ScreenFrame,
+        params: ApertureParams,
+        triangles: &[CandidateTriangle],
+        scratch: &mut ApertureScratch,
+        holds: bool,
+    ) -> Option<Aperture> {
         check_params(&params);
-        if !(scratch.topology
+        debug_assert_eq!(holds, scratch.holds(triangles));
+        if !(holds
             && scratch.last_weld_tolerance.to_bits() == params.weld_tolerance.to_bits()
-            && same_candidates(&scratch.last, triangles)
             && reproject(&frame, triangles, scratch))
         {
             build_topology(&frame, &params, triangles, scratch);

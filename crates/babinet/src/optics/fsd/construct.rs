@@ -66,12 +66,13 @@ pub fn construct_from_candidates(
     // pre-check here repeated the projection and a sort of every hit that goes on to build.
     // Consecutive hits on one region (a render's light at a screen) keep its topology.
     // The scratch that holds these candidates' topology, else the one used less recently.
-    let other = 1 - scratch.last;
-    if !scratch.apertures[scratch.last].holds(&scratch.candidates) {
-        scratch.last = other;
+    let mut holds = scratch.apertures[scratch.last].holds(&scratch.candidates);
+    if !holds {
+        scratch.last = 1 - scratch.last;
+        holds = scratch.apertures[scratch.last].holds(&scratch.candidates);
     }
     let aperture = &mut scratch.apertures[scratch.last];
-    Aperture::build_reusing(frame, params, &scratch.candidates, aperture).map(FsdLobe::new)
+    Aperture::build_keeping(frame, params, &scratch.candidates, aperture, holds).map(FsdLobe::new)
 }
 
 #[cfg(test)]
