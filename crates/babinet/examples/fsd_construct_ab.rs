@@ -1,3 +1,14 @@
+//! Timing harness for A/B runs of the FSD construction (docs/performance.md, "FSD BSDF",
+//! fourth pass): the benchmarks' holed and slit screens (benches/fsd.rs) built as a render
+//! builds them — `Aperture::build_with` on a warm scratch, then `FsdLobe::new` — and cold
+//! (`Aperture::build`), best of 7 × 2000 builds each. It uses only API that older revisions
+//! have too, so the same file runs against a checkout of an earlier commit:
+//!
+//! ```text
+//! cargo run --release -p babinet --example fsd_construct_ab            # the table
+//! perf record target/release/examples/fsd_construct_ab hole64          # one case, for perf
+//! ```
+
 use babinet::optics::fsd::aperture::ApertureScratch;
 use babinet::optics::fsd::{
     tables, Aperture, ApertureParams, CandidateTriangle, FsdLobe, ScreenFrame,
@@ -6,10 +17,13 @@ use glam::{DVec2, DVec3};
 use std::f64::consts::PI;
 use std::hint::black_box;
 use std::time::Instant;
+/// Outer half-size of every screen: 8σ, as in benches/fsd.rs.
 const HALF: f64 = 200.0;
 fn tri(a: DVec2, b: DVec2, c: DVec2) -> CandidateTriangle {
     CandidateTriangle::new([a, b, c].map(|p| DVec3::new(p.x, p.y, 0.0)), true)
 }
+/// A regular n-gon hole of radius 15λ centred 3.6λ from the hit, one quad per edge out to the
+/// square border (2n triangles), as `polygon_hole` in benches/fsd.rs.
 fn polygon_hole(n: usize) -> Vec<CandidateTriangle> {
     let c = DVec2::new(3.0, -2.0);
     let inner: Vec<DVec2> = (0..n)
@@ -30,6 +44,7 @@ fn polygon_hole(n: usize) -> Vec<CandidateTriangle> {
     }
     out
 }
+/// A 10λ slit between two columns of `rows` quads (4·rows triangles), as in benches/fsd.rs.
 fn slit(rows: usize) -> Vec<CandidateTriangle> {
     let mut out = Vec::new();
     for (x0, x1) in [(-HALF, -2.0), (8.0, HALF)] {
@@ -48,6 +63,7 @@ fn slit(rows: usize) -> Vec<CandidateTriangle> {
     }
     out
 }
+/// Best of 7 runs of `n` calls, µs per call.
 fn t(n: usize, mut f: impl FnMut()) -> f64 {
     let mut best = f64::INFINITY;
     for _ in 0..7 {
@@ -99,8 +115,8 @@ fn main() {
         println!("{name}: cold {cold:.2} warm {warm:.2} | build_with {build:.2} lobe_new {lobe:.2} µs; {} edges", ap.edges.len());
     }
 }
-#[allow(dead_code)]
-pub fn only(name: &str) {
+/// 300 000 warm builds of one case (`hole64` or else the 64-triangle slit), for a profiler.
+fn only(name: &str) {
     let frame = ScreenFrame::new(DVec3::ZERO, DVec3::NEG_Z, DVec3::Y);
     let params = ApertureParams::new(1.0);
     let tris = if name == "hole64" {
