@@ -10,59 +10,14 @@
 //! ```
 
 use babinet::optics::fsd::aperture::ApertureScratch;
-use babinet::optics::fsd::{
-    tables, Aperture, ApertureParams, CandidateTriangle, FsdLobe, ScreenFrame,
-};
-use glam::{DVec2, DVec3};
-use std::f64::consts::PI;
+use babinet::optics::fsd::{tables, Aperture, ApertureParams, FsdLobe, ScreenFrame};
+use glam::DVec3;
 use std::hint::black_box;
 use std::time::Instant;
-/// Outer half-size of every screen: 8σ, as in benches/fsd.rs.
-const HALF: f64 = 200.0;
-fn tri(a: DVec2, b: DVec2, c: DVec2) -> CandidateTriangle {
-    CandidateTriangle::new([a, b, c].map(|p| DVec3::new(p.x, p.y, 0.0)), true)
-}
-/// A regular n-gon hole of radius 15λ centred 3.6λ from the hit, one quad per edge out to the
-/// square border (2n triangles), as `polygon_hole` in benches/fsd.rs.
-fn polygon_hole(n: usize) -> Vec<CandidateTriangle> {
-    let c = DVec2::new(3.0, -2.0);
-    let inner: Vec<DVec2> = (0..n)
-        .map(|i| c + 15.0 * DVec2::from_angle(2.0 * PI * (i as f64 + 0.5) / n as f64))
-        .collect();
-    let outer: Vec<DVec2> = inner
-        .iter()
-        .map(|p| {
-            let d = (*p - c).normalize();
-            c + d * (HALF / d.x.abs().max(d.y.abs()))
-        })
-        .collect();
-    let mut out = Vec::new();
-    for i in 0..n {
-        let j = (i + 1) % n;
-        out.push(tri(inner[i], outer[i], outer[j]));
-        out.push(tri(inner[i], outer[j], inner[j]));
-    }
-    out
-}
-/// A 10λ slit between two columns of `rows` quads (4·rows triangles), as in benches/fsd.rs.
-fn slit(rows: usize) -> Vec<CandidateTriangle> {
-    let mut out = Vec::new();
-    for (x0, x1) in [(-HALF, -2.0), (8.0, HALF)] {
-        for r in 0..rows {
-            let y0 = -HALF + 2.0 * HALF * r as f64 / rows as f64;
-            let y1 = -HALF + 2.0 * HALF * (r + 1) as f64 / rows as f64;
-            let (a, b, c, d) = (
-                DVec2::new(x0, y0),
-                DVec2::new(x1, y0),
-                DVec2::new(x1, y1),
-                DVec2::new(x0, y1),
-            );
-            out.push(tri(a, b, c));
-            out.push(tri(a, c, d));
-        }
-    }
-    out
-}
+#[path = "../benches/common/screens.rs"]
+mod screens;
+use screens::{polygon_hole, slit};
+
 /// Best of 7 runs of `n` calls, µs per call.
 fn t(n: usize, mut f: impl FnMut()) -> f64 {
     let mut best = f64::INFINITY;

@@ -806,34 +806,25 @@ fn finish(
     folds.sort_unstable();
     edges.clear();
     proposal_edges.clear();
-    for &tl in boundary.iter() {
-        let f = &front[(tl >> 2) as usize];
-        push_boundary_edge(
-            &params,
-            &f.st,
-            (tl & 3) as usize,
-            f.gradient,
-            false,
-            edges,
-            proposal_edges,
-            stack,
-        );
-    }
-    if edges.is_empty() {
-        return None;
-    }
-    for &tl in folds.iter() {
-        let f = &front[(tl >> 2) as usize];
-        push_boundary_edge(
-            &params,
-            &f.st,
-            (tl & 3) as usize,
-            f.gradient,
-            true,
-            edges,
-            proposal_edges,
-            stack,
-        );
+    // Boundary edges, then fold sides — unless no boundary edge is in reach (folds alone do not
+    // diffract).
+    for (uses, fold) in [(&*boundary, false), (&*folds, true)] {
+        if fold && edges.is_empty() {
+            return None;
+        }
+        for &tl in uses {
+            let f = &front[(tl >> 2) as usize];
+            push_boundary_edge(
+                &params,
+                &f.st,
+                (tl & 3) as usize,
+                f.gradient,
+                fold,
+                edges,
+                proposal_edges,
+                stack,
+            );
+        }
     }
     // P_Ā (FSD Eq. 31) and ∫φ (FSD Eq. 34) of the exact Gaussian over the front-facing
     // triangles, from their edges (power.rs): Σ_T ∫_T g = Σ_edges net·I(key.0 → key.1), where
