@@ -2,6 +2,7 @@
 //! topological invariants of known meshes.
 
 mod accel_support;
+mod common;
 
 use accel_support::*;
 use babinet::geometry::adjacency::{EdgeAdjacency, NO_EDGE};
@@ -131,15 +132,7 @@ fn cube() -> TriangleMesh {
     let pos: Vec<Vec3> = (0..8)
         .map(|i| Vec3::new((i & 1) as f32, ((i >> 1) & 1) as f32, ((i >> 2) & 1) as f32))
         .collect();
-    let quads = [
-        [0, 2, 3, 1],
-        [4, 5, 7, 6],
-        [0, 1, 5, 4],
-        [2, 6, 7, 3],
-        [0, 4, 6, 2],
-        [1, 3, 7, 5],
-    ];
-    let idx = quads
+    let idx = common::UNIT_CUBE_QUADS
         .iter()
         .flat_map(|q: &[u32; 4]| [[q[0], q[1], q[2]], [q[0], q[2], q[3]]])
         .collect();

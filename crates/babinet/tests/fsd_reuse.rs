@@ -8,6 +8,8 @@ use babinet::optics::fsd::aperture::ApertureScratch;
 use babinet::optics::fsd::{Aperture, ApertureParams, CandidateTriangle, ScreenFrame};
 use glam::{DVec2, DVec3};
 
+mod common;
+
 /// A square sheet of half-size 200 in the plane z = `z0` with a square hole of half-size `hole`
 /// centred at (3, −2), as 8 triangles (two-sided) or as one side of a closed slab.
 fn holed_sheet(hole: f64, z0: f64, two_sided: bool, flip: bool) -> Vec<CandidateTriangle> {
@@ -42,16 +44,8 @@ fn closed_box(lo: DVec3, hi: DVec3) -> Vec<CandidateTriangle> {
             if i & 4 == 0 { lo.z } else { hi.z },
         )
     };
-    let quads = [
-        [0, 2, 3, 1],
-        [4, 5, 7, 6],
-        [0, 1, 5, 4],
-        [2, 6, 7, 3],
-        [0, 4, 6, 2],
-        [1, 3, 7, 5],
-    ];
     let mut out = Vec::new();
-    for q in quads {
+    for q in common::UNIT_CUBE_QUADS.map(|q| q.map(|i| i as usize)) {
         out.push(CandidateTriangle::new([v(q[0]), v(q[1]), v(q[2])], false));
         out.push(CandidateTriangle::new([v(q[0]), v(q[2]), v(q[3])], false));
     }

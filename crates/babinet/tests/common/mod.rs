@@ -10,6 +10,17 @@ fn placed(mut mesh: TriangleMesh, to_world: Transform) -> TriangleMesh {
     mesh
 }
 
+/// The faces of the unit cube as quads of corner indices, corner i = (i & 1, i >> 1 & 1,
+/// i >> 2 & 1), each wound counter-clockwise seen from outside (outward normals).
+pub const UNIT_CUBE_QUADS: [[u32; 4]; 6] = [
+    [0, 2, 3, 1],
+    [4, 5, 7, 6],
+    [0, 1, 5, 4],
+    [2, 6, 7, 3],
+    [0, 4, 6, 2],
+    [1, 3, 7, 5],
+];
+
 /// Square of half-side `half` in the plane z = `z`, centred on the z axis, normal +z.
 pub fn rectangle(half: f64, z: f64) -> TriangleMesh {
     let t = Transform::scale(DVec3::new(half, half, 1.0))
