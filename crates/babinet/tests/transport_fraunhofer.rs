@@ -51,6 +51,17 @@ fn screen_obj(u: &[f64], v: &[f64], open: impl Fn(usize, usize) -> bool) -> Stri
 /// at x = 5 000λ facing the screen, spanning ±`half_width` along z (columns) and ±5λ along y
 /// (thin: the line pattern of a slit falls off within tens of λ across it).
 fn scene(obj: &str, name: &str, half_width: f64, integrator: &str) -> Scene {
+    scene_with_depth(obj, name, half_width, integrator, 2)
+}
+
+/// [`scene`] with paths of up to `max_depth` segments (2: light → screen → sensor).
+fn scene_with_depth(
+    obj: &str,
+    name: &str,
+    half_width: f64,
+    integrator: &str,
+    max_depth: u32,
+) -> Scene {
     let dir = std::env::temp_dir().join(format!("babinet-transport-{}-{name}", std::process::id()));
     std::fs::create_dir_all(&dir).unwrap();
     let mesh = dir.join("screen.obj");
@@ -58,7 +69,7 @@ fn scene(obj: &str, name: &str, half_width: f64, integrator: &str) -> Scene {
     let l = |x: f64| format!("{:e}", x * LAMBDA);
     let xml = format!(
         r#"<scene version="3.0.0">
-  <integrator type="{integrator}"><integer name="max_depth" value="2"/></integrator>
+  <integrator type="{integrator}"><integer name="max_depth" value="{max_depth}"/></integrator>
   <emitter type="spot">
     <transform name="to_world"><lookat origin="{lx},0,0" target="0,0,0" up="0,1,0"/></transform>
     <spectrum name="intensity" type="uniform"><float name="value" value="1"/></spectrum>
@@ -350,6 +361,49 @@ fn square_aperture_side_lobes_match_fraunhofer() {
     let obj = screen_obj(&u, &u, |i, j| i == 1 && j == 1);
     let rects = [[-4.0, 4.0, -4.0, 4.0]];
     check_orders("square", &rects, &obj, 3_600.0, 500.0, 3);
+}
+
+/// The same double slit with the screen's one-sided material facing away from the light: its
+/// sampling fails at every light vertex that picks the material (1 − p = 10 % of them), and
+/// such a vertex must still connect (its FSD-labelled connections carry the diffraction); the
+/// pattern must equal the one with the material facing the light (reflectance 0 on both sides,
+/// and an open sheet diffracts either way). Dropping those vertices made it 5.7 % darker.
+#[test]
+fn a_material_that_cannot_continue_keeps_its_vertex() {
+    let u = [-SCREEN_HALF, -3.0, -2.0, 2.0, 3.0, SCREEN_HALF];
+    let v = [-SCREEN_HALF, -20.0, 20.0, SCREEN_HALF];
+    let front = screen_obj(&u, &v, |i, j| j == 1 && (i == 1 || i == 3));
+    // The same faces wound the other way: normals toward +x, away from the light.
+    let back: String = front
+        .lines()
+        .map(|l| match l.strip_prefix("f ") {
+            Some(f) => {
+                let ids: Vec<&str> = f.split(' ').collect();
+                format!("f {} {} {}\n", ids[0], ids[2], ids[1])
+            }
+            None => format!("{l}\n"),
+        })
+        .collect();
+    // Depth 3: the screen vertex samples a continuation (at depth 2 it is the last vertex).
+    let sum = |obj: &str, name: &str| -> f64 {
+        let f = fold(&render_profile(
+            &scene_with_depth(obj, name, 4_500.0, "bdpt", 3),
+            8,
+            0,
+        ));
+        columns(4_500.0)
+            .iter()
+            .zip(&f)
+            .filter(|(x, _)| **x > 500.0)
+            .map(|(_, v)| v)
+            .sum()
+    };
+    let (a, b) = (sum(&front, "side-front"), sum(&back, "side-back"));
+    eprintln!("sums {a:e} {b:e}");
+    assert!(
+        (b / a - 1.0).abs() < 0.01,
+        "facing away {b:e} vs facing the light {a:e}"
+    );
 }
 
 #[test]

@@ -515,6 +515,10 @@ impl BidirIntegrator {
                     };
                     if let (Some(ev), true) = (&event, u_sel < p_fsd) {
                         let Some(fs) = ev.lobe.sample([u_lobe, u_dir.x, u_dir.y]) else {
+                            // No continuation (a measure-zero draw): the vertex still connects,
+                            // like the subpath's last one — dropping it would lose its share.
+                            v.fsd = event;
+                            path.push(v);
                             break;
                         };
                         next_dir = fs.direction;
@@ -525,6 +529,8 @@ impl BidirIntegrator {
                         v.exit = v.fsd_exit;
                     } else {
                         let Some(bs) = bsdf.sample_mode(sp.lambda, wo, u_lobe, u_dir, mode) else {
+                            v.fsd = event;
+                            path.push(v);
                             break;
                         };
                         next_dir = v.frame.to_world(bs.wi);
@@ -547,6 +553,7 @@ impl BidirIntegrator {
                 }
                 TransportMode::Radiance => {
                     let Some(bs) = bsdf.sample_mode(sp.lambda, wo, u_lobe, u_dir, mode) else {
+                        path.push(v); // still connects (NEE, light vertices), like the last one
                         break;
                     };
                     next_dir = v.frame.to_world(bs.wi);
