@@ -244,6 +244,12 @@ pub struct ApertureScratch {
     /// The two uses of every welded edge used exactly twice (fold candidates: whether they fold
     /// depends on the direction).
     pairs: Vec<(u64, u64)>,
+    /// The net edges as positive-count directed segments linked into collinear runs, per welded
+    /// id the first run starting there, and per run the next one with the same start (the
+    /// obstacle integrals of `finish`).
+    runs: Vec<Run>,
+    run_start: Vec<u32>,
+    run_order: Vec<u32>,
     /// The candidates the topology above (weld, front set, uses) was built from, the weld
     /// tolerance it used, and per candidate its front index (`NOT_FRONT`: culled,
     /// `COLLAPSED`: front-facing but degenerate after welding); `topology` is false until a
@@ -285,6 +291,24 @@ impl ApertureScratch {
         })
     }
 }
+
+/// A net edge as a directed segment p → q (welded ids `from` → `to`) of positive orientation
+/// count, and the edge that continues it on the same line with the same count (`NO_RUN`: none;
+/// `continues`: this one continues another).
+#[derive(Debug, Clone, Copy)]
+struct Run {
+    from: u32,
+    to: u32,
+    p: DVec2,
+    q: DVec2,
+    count: u32,
+    next: u32,
+    continues: bool,
+}
+
+const NO_RUN: u32 = u32::MAX;
+/// Largest |sin| of the turn between two net edges merged into one run of the obstacle integrals.
+const COLLINEAR_SINE: f64 = 1e-12;
 
 /// A piece of an edge being tessellated: parameters, beam amplitude and |∂²φ/∂t²| at its ends.
 #[derive(Debug, Clone, Copy)]
@@ -775,6 +799,9 @@ fn finish(
         folds,
         pairs,
         net_edges,
+        runs,
+        run_start,
+        run_order,
         stack,
         edges,
         proposal_edges,
@@ -834,21 +861,93 @@ fn finish(
     // folded over itself, a non-convex closed mesh) the folded-over edge keeps net ±2 and
     // the overlap is counted once per triangle, exactly like the per-triangle sum — so no
     // overlap detection or fallback is needed for this sum.
-    let (mut power, mut integral) = (0.0, 0.0);
+    //
+    // Collinear runs integrate as one segment: I(P, Q) + I(Q, R) = I(P, R) for Q on PR (the
+    // origin triangles OPQ and OQR tile OPR), so a slit side split at every row of a tessellated
+    // wall costs one window, not one per piece. Each net edge is directed so that its count is
+    // positive, and followed by an edge of the same count that starts where it ends and runs on
+    // in its direction (within 10⁻¹² rad: the triangle dropped or added is ≤ 10⁻¹²|PQ||QR|/2 in
+    // area, far below the integrals' 4·10⁻¹² relative accuracy).
+    runs.clear();
     for &(tl, net) in net_edges.iter() {
-        // The edge as run by the first use (lowest triangle), from key.0 to key.1.
         let f = &front[(tl >> 2) as usize];
         let l = (tl & 3) as usize;
-        let (mut qa, mut qb) = (f.st.q[l], f.st.q[(l + 1) % 3]);
-        if f.ids[l] > f.ids[(l + 1) % 3] {
-            std::mem::swap(&mut qa, &mut qb);
-        }
-        let n = net as f64;
-        // |φ|² = e^{−|q|²/σ²} and φ = e^{−|q|²/2σ²} on shared nodes (power.rs).
-        let (p, a) = origin_triangle_beam_pair(qa, qb, params.beam_sigma);
-        power += n * p;
-        integral += n * a;
+        let (ends, q) = (
+            [f.ids[l], f.ids[(l + 1) % 3]],
+            [f.st.q[l], f.st.q[(l + 1) % 3]],
+        );
+        // The edge from key.0 (lower id) to key.1 carries `net`; reversed, −net.
+        let forward = (ends[0] < ends[1]) == (net > 0);
+        let (i, j) = if forward { (0, 1) } else { (1, 0) };
+        runs.push(Run {
+            from: ends[i],
+            to: ends[j],
+            p: q[i],
+            q: q[j],
+            count: net.unsigned_abs(),
+            next: NO_RUN,
+            continues: false,
+        });
     }
+    // Runs by start vertex, without a sort: per welded id the first run starting there, then a
+    // chain through the others (in run order).
+    let ids = runs
+        .iter()
+        .map(|r| r.from.max(r.to) as usize + 1)
+        .max()
+        .unwrap_or(0);
+    run_start.clear();
+    run_start.resize(ids, NO_RUN);
+    run_order.clear();
+    run_order.resize(runs.len(), NO_RUN);
+    for r in (0..runs.len()).rev() {
+        let from = runs[r].from as usize;
+        run_order[r] = run_start[from];
+        run_start[from] = r as u32;
+    }
+    for r in 0..runs.len() {
+        let (to, count, d) = (runs[r].to, runs[r].count, runs[r].q - runs[r].p);
+        let mut s = run_start[to as usize];
+        while s != NO_RUN {
+            let n = &runs[s as usize];
+            let e = n.q - n.p;
+            if n.count == count
+                && !n.continues
+                && d.dot(e) > 0.0
+                && d.perp_dot(e).powi(2)
+                    <= COLLINEAR_SINE * COLLINEAR_SINE * d.length_squared() * e.length_squared()
+            {
+                runs[r].next = s;
+                runs[s as usize].continues = true;
+                break;
+            }
+            s = run_order[s as usize];
+        }
+    }
+    let (mut power, mut integral) = (0.0, 0.0);
+    let mut integrate = |p: DVec2, q: DVec2, count: u32| {
+        // |φ|² = e^{−|q|²/σ²} and φ = e^{−|q|²/2σ²} on shared nodes (power.rs).
+        let (pw, a) = origin_triangle_beam_pair(p, q, params.beam_sigma);
+        power += count as f64 * pw;
+        integral += count as f64 * a;
+    };
+    let mut walked = 0;
+    for r in 0..runs.len() {
+        if runs[r].continues {
+            continue; // inside a run: integrated from the run's first edge
+        }
+        let (p, count) = (runs[r].p, runs[r].count);
+        let mut last = r;
+        while runs[last].next != NO_RUN {
+            last = runs[last].next as usize;
+            walked += 1;
+        }
+        integrate(p, runs[last].q, count);
+        walked += 1;
+    }
+    // Links only go forward along a line (d·e > 0, zero-length edges never link), so they form
+    // paths, never loops: every edge was integrated once, in the path from its run's head.
+    debug_assert_eq!(walked, runs.len());
     let k = params.wavenumber();
     Some(Aperture {
         frame,
@@ -1119,6 +1218,47 @@ mod tests {
                     let want = params.beam(q);
                     assert!((amp - want).abs() <= 1e-14 * want, "{amp} vs {want} at {q}");
                 }
+            }
+        }
+    }
+
+    /// A slit whose sides are split at every row of the screen's quads (collinear net edges,
+    /// merged into runs for the obstacle integrals) has the obstacle integrals of the same slit
+    /// in one piece per side, and of a tilted view of it (runs on oblique lines).
+    #[test]
+    fn collinear_runs_integrate_like_one_segment() {
+        let params = ApertureParams::new(1.0);
+        let h = 300.0;
+        let screen = |rows: usize| {
+            let mut tris = Vec::new();
+            for (x0, x1) in [(-h, -2.0), (8.0, h)] {
+                for r in 0..rows {
+                    let y0 = -h + 2.0 * h * r as f64 / rows as f64;
+                    let y1 = -h + 2.0 * h * (r + 1) as f64 / rows as f64;
+                    tris.extend(quad(
+                        [(x0, y0), (x1, y0), (x1, y1), (x0, y1)]
+                            .map(|(x, y)| DVec3::new(x, y, 0.0)),
+                        true,
+                    ));
+                }
+            }
+            tris
+        };
+        for z in [DVec3::NEG_Z, DVec3::new(0.3, -0.2, -1.0).normalize()] {
+            let frame = ScreenFrame::new(DVec3::new(1.0, 4.0, 0.0), z, DVec3::Y);
+            let one = Aperture::build(frame, params, &screen(1)).unwrap();
+            for rows in [3, 16, 64] {
+                let split = Aperture::build(frame, params, &screen(rows)).unwrap();
+                let rel = |a: f64, b: f64| (a - b).abs() / b.abs();
+                assert!(
+                    rel(split.obstacle_power, one.obstacle_power) < 1e-12
+                        && rel(split.field_at_zero, one.field_at_zero) < 1e-12,
+                    "{rows} rows: {} vs {}, {} vs {}",
+                    split.obstacle_power,
+                    one.obstacle_power,
+                    split.field_at_zero,
+                    one.field_at_zero
+                );
             }
         }
     }
