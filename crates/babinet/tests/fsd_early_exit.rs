@@ -517,6 +517,16 @@ fn assert_no_lobe_with_any_early_exit(
     }
 }
 
+/// The floor y = 0 of the corner tests, x, z ∈ [0, 2h], one 2-triangle quad.
+fn corner_floor(h: f64) -> TriangleMesh {
+    quad([
+        DVec3::new(0.0, 0.0, 0.0),
+        DVec3::new(0.0, 0.0, 2.0 * h),
+        DVec3::new(2.0 * h, 0.0, 2.0 * h),
+        DVec3::new(2.0 * h, 0.0, 0.0),
+    ])
+}
+
 /// A 2-triangle quad mesh over corners c₀ c₁ c₂ c₃ (winding c₀ → c₁ → c₂).
 fn quad(c: [DVec3; 4]) -> TriangleMesh {
     TriangleMesh {
@@ -535,12 +545,7 @@ fn box_corner_of_separate_walls_is_not_an_edge() {
     let r = params.search_radius();
     let h = 40.0;
     // Floor y = 0 (x, z ∈ [0, 2h]) and wall x = 0 (y, z ∈ [0, 2h]), sharing the line x = y = 0.
-    let floor = quad([
-        DVec3::new(0.0, 0.0, 0.0),
-        DVec3::new(0.0, 0.0, 2.0 * h),
-        DVec3::new(2.0 * h, 0.0, 2.0 * h),
-        DVec3::new(2.0 * h, 0.0, 0.0),
-    ]);
+    let floor = corner_floor(h);
     let wall = quad([
         DVec3::new(0.0, 0.0, 0.0),
         DVec3::new(0.0, 2.0 * h, 0.0),
@@ -603,12 +608,7 @@ fn corner_of_differently_tessellated_walls_is_not_an_edge() {
     let params = ApertureParams::new(LAMBDA);
     let r = params.search_radius();
     let h = 40.0;
-    let floor = quad([
-        DVec3::new(0.0, 0.0, 0.0),
-        DVec3::new(0.0, 0.0, 2.0 * h),
-        DVec3::new(2.0 * h, 0.0, 2.0 * h),
-        DVec3::new(2.0 * h, 0.0, 0.0),
-    ]);
+    let floor = corner_floor(h);
     let n = 16;
     let step = 2.0 * h / n as f64;
     let wall = sheet(

@@ -176,8 +176,8 @@ impl Scene {
 
     /// Every triangle whose facing [`Scene::fsd_candidate`] may consult for the triangles of
     /// `region` (a superset of what it reads: the neighbours across its edges that lie outside
-    /// the region, and the seam and overlap partners of its border edges), with a placeholder
-    /// facing.
+    /// the region, and the seam and overlap partners of its border edges); their facing field is
+    /// filled in by the caller.
     fn cuts_depend_on(&self, region: &[u32], out: &mut Vec<(u32, u32, bool)>) {
         out.clear();
         for &prim in region {
