@@ -45,7 +45,7 @@ fn frame() -> ScreenFrame {
 
 #[path = "common/screens.rs"]
 mod screens;
-use screens::{polygon_hole, slit};
+use screens::{polygon_hole, slit, wall_border};
 
 fn lobe_of(tris: &[CandidateTriangle]) -> FsdLobe {
     FsdLobe::new(Aperture::build(frame(), params(), tris).expect("aperture has edges"))
@@ -87,6 +87,11 @@ fn bench_construct(c: &mut Criterion) {
             b.iter(|| warm_lobe(black_box(t), &mut scratch))
         });
     }
+    let tris = wall_border();
+    g.throughput(Throughput::Elements(tris.len() as u64));
+    g.bench_with_input(BenchmarkId::new("wall_border", 2), &tris, |b, t| {
+        b.iter(|| warm_lobe(black_box(t), &mut scratch))
+    });
     g.finish();
     // The same from a fresh scratch (every intermediate allocated): a one-off probe.
     let mut g = c.benchmark_group("construct_cold");

@@ -16,7 +16,7 @@ use std::hint::black_box;
 use std::time::Instant;
 #[path = "../benches/common/screens.rs"]
 mod screens;
-use screens::{polygon_hole, slit};
+use screens::{polygon_hole, slit, wall_border};
 
 /// Best of 7 runs of `n` calls, µs per call.
 fn t(n: usize, mut f: impl FnMut()) -> f64 {
@@ -43,6 +43,7 @@ fn main() {
         ("hole64", polygon_hole(32)),
         ("slit32", slit(8)),
         ("slit64", slit(16)),
+        ("wall2", wall_border()),
     ] {
         let mut sc = ApertureScratch::default();
         let cold = t(2000, || {

@@ -56,3 +56,16 @@ pub fn slit(rows: usize) -> Vec<CandidateTriangle> {
     }
     out
 }
+
+/// The border of a wall 2000σ wide passing 1σ from the hit (2 triangles): a Cornell box's wall
+/// seen near its edge, whose borders are thousands of pieces ≤ σ long.
+pub fn wall_border() -> Vec<CandidateTriangle> {
+    let (w, d) = (2000.0 * 25.0, 25.0);
+    let (a, b, c, e) = (
+        DVec2::new(-w / 2.0, d),
+        DVec2::new(w / 2.0, d),
+        DVec2::new(w / 2.0, d + w),
+        DVec2::new(-w / 2.0, d + w),
+    );
+    vec![tri(a, b, c), tri(a, c, e)]
+}

@@ -400,10 +400,30 @@ fn push_boundary_edge(
             fold,
         }
     };
+    // Only uniform pieces that meet the disc |q| ≤ reach can keep a sub-piece: outside it
+    // φ < AMPLITUDE_CUTOFF (EDGE_REACH_SIGMAS), and a (sub-)piece is kept only where an end
+    // reaches the cutoff. The grid t = s/n stays the whole edge's, so the pieces kept are
+    // bitwise those of the whole edge — a wall's 800σ-long border costs the dozen pieces near O,
+    // not 800 exps. The disc holds t ∈ [t_f − w, t_f + w] (t_f the foot of O, w the half chord);
+    // piece s spans [s/n, (s+1)/n]; one piece of padding each side covers the rounding. Edges
+    // no longer than the disc's diameter and a few pieces (most) skip the clip: it would keep
+    // all or nearly all.
+    let (s_lo, s_hi) = if len <= 2.0 * reach + 4.0 * max_len {
+        (0, n - 1)
+    } else {
+        let foot = -qa.dot(e) / (len * len);
+        let d = qa.perp_dot(dir);
+        let r = reach * (1.0 + LINE_REACH_MARGIN);
+        let w = (r * r - d * d).max(0.0).sqrt() / len;
+        let last = (n - 1) as f64;
+        let lo = ((foot - w) * n as f64).floor() - 2.0;
+        let hi = ((foot + w) * n as f64).floor() + 1.0;
+        (lo.clamp(0.0, last) as usize, hi.clamp(0.0, last) as usize)
+    };
     stack.clear();
-    let mut t1 = 1.0;
+    let mut t1 = (s_hi + 1) as f64 / n as f64;
     let (mut phi1, mut c1) = point(t1);
-    for s in (0..n).rev() {
+    for s in (s_lo..=s_hi).rev() {
         let t0 = s as f64 / n as f64;
         let (phi0, c0) = point(t0);
         stack.push(Interval {
