@@ -41,6 +41,8 @@ class RenderStats:
     threads: int
     #: Free-space-diffraction lobes built (ptracer and bdpt with FSD; 0 otherwise).
     fsd_lobes: int = 0
+    #: One-off preparation before the first sample (FSD tables and edge index), not in seconds.
+    setup_seconds: float = 0.0
 
     @staticmethod
     def summed(stats: Iterable["RenderStats"]) -> "RenderStats":
@@ -53,6 +55,7 @@ class RenderStats:
             invalid_samples=sum(x.invalid_samples for x in s),
             threads=max((x.threads for x in s), default=0),
             fsd_lobes=sum(x.fsd_lobes for x in s),
+            setup_seconds=sum(x.setup_seconds for x in s),
         )
 
 

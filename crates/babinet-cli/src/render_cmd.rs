@@ -143,10 +143,11 @@ pub fn run(args: RenderArgs) -> Result<ExitCode> {
         let s = out.stats;
         if !args.quiet || out.interrupted {
             eprintln!(
-                "{name}: {} samples in {:.2} s on {} threads — {:.3} M samples/s, {:.3} M rays/s{}{}{}",
+                "{name}: {} samples in {:.2} s on {} threads{} — {:.3} M samples/s, {:.3} M rays/s{}{}{}",
                 s.samples,
                 s.seconds,
                 s.threads,
+                if s.setup_seconds > 0.0 { format!(" (after {:.2} s of FSD set-up)", s.setup_seconds) } else { String::new() },
                 s.samples as f64 / s.seconds.max(1e-9) / 1e6,
                 s.rays as f64 / s.seconds.max(1e-9) / 1e6,
                 if s.fsd_lobes > 0 { format!(", {:.3} FSD lobes per sample", s.fsd_lobes as f64 / s.samples.max(1) as f64) } else { String::new() },

@@ -151,6 +151,7 @@ pub fn render<'py>(
     let s = out.stats;
     let stats = PyDict::new(py);
     stats.set_item("seconds", s.seconds)?;
+    stats.set_item("setup_seconds", s.setup_seconds)?;
     stats.set_item("samples", s.samples)?;
     stats.set_item("rays", s.rays)?;
     stats.set_item("fsd_lobes", s.fsd_lobes)?;

@@ -59,6 +59,11 @@ pub(super) fn render_bidirectional(
     let (rays, fsd_lobes) = (AtomicU64::new(0), AtomicU64::new(0));
     let mut completed = 0u64;
     let mut invalid = 0u64;
+    let setup = Instant::now();
+    if integrator.settings.fsd.enabled {
+        scene.prepare_fsd();
+    }
+    let setup_seconds = setup.elapsed().as_secs_f64();
     let start = Instant::now();
     let pass_spp = spp.div_ceil(TARGET_PASSES).max(1);
     let mut next = 0u32;
@@ -144,6 +149,7 @@ pub(super) fn render_bidirectional(
     }
     let stats = RenderStats {
         seconds: start.elapsed().as_secs_f64(),
+        setup_seconds,
         samples: completed,
         rays: rays.load(Ordering::Relaxed),
         fsd_lobes: fsd_lobes.load(Ordering::Relaxed),

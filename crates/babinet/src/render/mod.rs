@@ -52,7 +52,11 @@ pub struct RenderOptions {
 
 #[derive(Debug, Clone, Copy, Default, PartialEq)]
 pub struct RenderStats {
+    /// Seconds spent on the samples.
     pub seconds: f64,
+    /// Seconds of one-off preparation before the first sample, not in `seconds`: the FSD lobe
+    /// tables and diffracting-edge index ([`Scene::prepare_fsd`]) where FSD is on.
+    pub setup_seconds: f64,
     /// Camera samples taken (pixel samples).
     pub samples: u64,
     pub rays: u64,
@@ -268,6 +272,7 @@ fn render_pixels(
         samples,
         rays: rays.load(Ordering::Relaxed),
         fsd_lobes: 0,
+        setup_seconds: 0.0,
         invalid_samples: invalid.load(Ordering::Relaxed),
         threads,
     };

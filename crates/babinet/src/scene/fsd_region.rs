@@ -18,14 +18,14 @@ use crate::optics::fsd::{
 };
 
 /// Reusable per-thread buffers: once warm, a hit without diffracting edges allocates nothing.
-#[derive(Debug, Default)]
+#[derive(Debug)]
 pub struct FsdRegionScratch {
     region: Vec<u32>,
-    /// Two regions' candidates and constructions, so that both regions a render alternates
-    /// between (the light's hit at a screen, a connection's end at another edge) keep them;
-    /// `last` is the slot of the latest construction.
-    slots: [RegionSlot; 2],
-    last: usize,
+    /// [`REGION_SLOTS`] regions' candidates and constructions, so that the regions a render
+    /// alternates between (the light's hit at a screen, connection ends at its back and at the
+    /// box's corners) keep them; `recent` lists the slots from the latest construction's on.
+    slots: [RegionSlot; REGION_SLOTS],
+    recent: [u8; REGION_SLOTS],
     /// The obstacle of the last construction on its screen, for the exit-point sampler
     /// (`scene::fsd_opening`).
     obstacle: Vec<super::ScreenObstacle>,
@@ -43,6 +43,22 @@ struct RegionSlot {
     consulted: Vec<(u32, u32, bool)>,
 }
 
+impl Default for FsdRegionScratch {
+    fn default() -> Self {
+        FsdRegionScratch {
+            region: Vec::new(),
+            slots: Default::default(),
+            recent: std::array::from_fn(|k| k as u8),
+            obstacle: Vec::new(),
+        }
+    }
+}
+
+/// Regions whose candidates a thread keeps. In the Fig. 8 box a render alternates between the
+/// screen's region and the box's corners (camera vertices there); with two slots 7.5 % of the
+/// screen's constructions were cold (1.4× the cost of a kept one), with four 2.3 %.
+const REGION_SLOTS: usize = 4;
+
 impl FsdRegionScratch {
     pub fn new() -> Self {
         Self::default()
@@ -51,7 +67,10 @@ impl FsdRegionScratch {
     pub(super) fn aperture_and_obstacle(
         &mut self,
     ) -> (&ApertureScratch, &mut Vec<super::ScreenObstacle>) {
-        (self.slots[self.last].fsd.aperture(), &mut self.obstacle)
+        (
+            self.slots[self.recent[0] as usize].fsd.aperture(),
+            &mut self.obstacle,
+        )
     }
 }
 
@@ -109,7 +128,7 @@ impl Scene {
         let FsdRegionScratch {
             region,
             slots,
-            last,
+            recent,
             ..
         } = scratch;
         region.clear();
@@ -133,15 +152,18 @@ impl Scene {
                     self.triangle_faces_beam(s as usize, t, &frame) == facing
                 })
         };
-        for k in [*last, 1 - *last] {
-            if unchanged(&slots[k]) {
-                *last = k;
-                return construct_from_candidates(frame, params, &mut slots[k].fsd);
-            }
+        // The matching slot (most recent first), else the least recently used one.
+        let (at, kept) = match (0..REGION_SLOTS).find(|&i| unchanged(&slots[recent[i] as usize])) {
+            Some(i) => (i, true),
+            None => (REGION_SLOTS - 1, false),
+        };
+        let k = recent[at];
+        recent.copy_within(0..at, 1);
+        recent[0] = k;
+        let slot = &mut slots[k as usize];
+        if kept {
+            return construct_from_candidates(frame, params, &mut slot.fsd);
         }
-        // The slot used less recently.
-        *last = 1 - *last;
-        let slot = &mut slots[*last];
         slot.scene = 0;
         if early_exit != FsdEarlyExit::Off && !self.region_may_diffract(&frame, &params, region) {
             return None;

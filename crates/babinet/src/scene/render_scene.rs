@@ -231,6 +231,15 @@ impl Scene {
         })
     }
 
+    /// Builds everything free-space diffraction builds on first use — every shape's adjacency,
+    /// the seam partners, the diffracting-edge index and the process's lobe tables — so that a
+    /// render can time its samples alone (the tables take ~60 ms; the index of a city, seconds)
+    /// and its threads do not wait on one another for them.
+    pub fn prepare_fsd(&self) {
+        self.diffracting_edges();
+        crate::optics::fsd::tables::tables();
+    }
+
     pub(super) fn border_partners_cell(&self) -> &OnceLock<BorderPartners> {
         &self.border_partners
     }
