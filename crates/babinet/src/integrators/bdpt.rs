@@ -71,7 +71,9 @@ struct Vertex {
     /// The sampled continuation was a Dirac lobe.
     delta: bool,
     /// Light subpaths: the FSD interaction for the incident direction (if the region diffracts).
-    fsd: Option<FsdEvent>,
+    /// Boxed: a lobe is ~0.6 kB, and vertices are moved into paths (inline, 3 % of a Fig. 8
+    /// render went to memmove).
+    fsd: Option<Box<FsdEvent>>,
     /// Light subpaths: the continuation sampled the FSD lobe (label FSD).
     fsd_label: bool,
     /// Camera subpaths: a lobe existed for the light direction the camera sampled (then the
@@ -483,7 +485,7 @@ impl BidirIntegrator {
             // Light side: the FSD event for this incident direction, also needed when the
             // subpath ends here (its connections evaluate the lobe).
             let event = if mode == TransportMode::Importance {
-                Self::fsd_event(scene, &fsd, sp.lambda, s.p, dir, scratch, rng)
+                Self::fsd_event(scene, &fsd, sp.lambda, s.p, dir, scratch, rng).map(Box::new)
             } else {
                 None
             };
@@ -631,12 +633,12 @@ impl BidirIntegrator {
             return 0.0;
         };
         if fsd_label {
-            return y.fsd.as_ref().map_or(0.0, |e| e.eval_projected(out));
+            return y.fsd.as_deref().map_or(0.0, |e| e.eval_projected(out));
         }
         let bsdf = &scene.bsdfs[scene.shapes[shape].bsdf];
         let wi = y.frame.to_local((from - y.p).normalize());
         let f = bsdf.eval(sp.lambda, wi, y.frame.to_local(out));
-        y.fsd.as_ref().map_or(f, |e| e.material_term(f))
+        y.fsd.as_deref().map_or(f, |e| e.material_term(f))
     }
 
     /// Light-side solid-angle density at surface vertex `y` (arrived from `from`) toward
@@ -1227,7 +1229,7 @@ impl BidirIntegrator {
             // y_prev from y by the camera side (arriving from z).
             m.rev[s - 2] = Self::camera_density_of_light_prev(scene, sp, light, s, z.p, label);
             // z from y by the light side.
-            let pdf_y = self.light_side_pdf(scene, sp, y, y.fsd.as_ref(), y_prev, w_yz, label);
+            let pdf_y = self.light_side_pdf(scene, sp, y, y.fsd.as_deref(), y_prev, w_yz, label);
             m.fwd[s] = to_area(pdf_y, y.p, z);
             // z_prev from z by the light side (material at z, light arriving from y).
             let pdf_z =
