@@ -648,3 +648,60 @@ fn corner_of_differently_tessellated_walls_is_not_an_edge() {
         .is_none());
     assert!(scene.fsd_lobe(grazing, params, r, &mut scratch).is_some());
 }
+
+/// A kept region's stability radius (the ball query is skipped while the hit stays within it)
+/// never changes a lobe: hits marching in small steps across a sheet with a hole — triangles
+/// entering and leaving the ball, the hole's edges coming into reach one by one — give bitwise
+/// the lobe a fresh scratch gives; on the coarse sheet most of them skip the query.
+#[test]
+fn stable_regions_skip_the_ball_query_exactly() {
+    let params = ApertureParams::new(LAMBDA);
+    let radius = params.search_radius();
+    // 24 × 24 unit quads (σ = 1) over [−12, 12]², a 4 × 4 hole at the centre; and the same
+    // sheet as two big triangles around the hole's quads (the Fig. 8 screen's kind of region).
+    let fine = sheet(
+        24,
+        24,
+        |i, j| DVec3::new(i as f64 - 12.0, j as f64 - 12.0, 0.0),
+        |i, j| !(10..14).contains(&i) || !(10..14).contains(&j),
+    );
+    let coarse = sheet(
+        3,
+        3,
+        |i, j| {
+            let c = [-12.0, -2.0, 2.0, 12.0];
+            DVec3::new(c[i as usize], c[j as usize], 0.0)
+        },
+        |i, j| i != 1 || j != 1,
+    );
+    // (name, mesh, step, least fraction of hits that skip the query): on unit quads the region
+    // changes every few tenths of σ, so the stability radius is small.
+    for (name, mesh, step, least) in [("fine", fine, 0.01, 0.1), ("coarse", coarse, 0.02, 0.3)] {
+        let scene = scene_of(vec![mesh]);
+        let mut kept = FsdRegionScratch::new();
+        let (mut hits, mut built) = (0u64, 0);
+        let mut x = -9.0;
+        while x < 9.0 {
+            let o = DVec3::new(x, 0.3 + 0.1 * (x * 0.7).sin(), 0.0);
+            let z = DVec3::new(0.05 * (x * 1.3).cos(), 0.1, -1.0).normalize();
+            let frame = ScreenFrame::new(o, z, DVec3::Y);
+            let a = scene.fsd_lobe(frame, params, radius, &mut kept);
+            let b = scene.fsd_lobe(frame, params, radius, &mut FsdRegionScratch::new());
+            let show = |l: &Option<babinet::optics::fsd::FsdLobe>| {
+                l.as_ref()
+                    .map(|l| format!("{:?} {:?}", l.aperture(), l.powers(8)))
+            };
+            assert_eq!(show(&a), show(&b), "{name}: hit at {o:?}");
+            hits += 1;
+            built += usize::from(a.is_some());
+            x += step;
+        }
+        let skipped = kept.skipped_ball_queries();
+        assert!(built > 100, "{name}: {built} lobes");
+        assert!(
+            skipped as f64 > least * hits as f64,
+            "{name}: {skipped} of {hits} hits skipped the query"
+        );
+        eprintln!("{name}: {skipped} of {hits} hits skipped the query");
+    }
+}

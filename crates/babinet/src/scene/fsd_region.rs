@@ -10,12 +10,14 @@
 //! ≤ 1 µs, no allocation).
 
 use super::Scene;
+use crate::accel::triangle::distance_sq_point_triangle;
 use crate::geometry::adjacency::NO_EDGE;
 use crate::optics::fsd::aperture::ApertureScratch;
 use crate::optics::fsd::{
     construct_at_hit, construct_from_candidates, segment_distance_to_origin, ApertureParams,
     CandidateTriangle, FsdLobe, FsdScratch, ScreenFrame, EDGE_REACH_SIGMAS,
 };
+use glam::{DVec3, Vec3};
 
 /// Reusable per-thread buffers: once warm, a hit without diffracting edges allocates nothing.
 #[derive(Debug)]
@@ -29,6 +31,10 @@ pub struct FsdRegionScratch {
     /// The obstacle of the last construction on its screen, for the exit-point sampler
     /// (`scene::fsd_opening`).
     obstacle: Vec<super::ScreenObstacle>,
+    /// The wider ball query of [`Scene::region_stability`].
+    wide: Vec<u32>,
+    /// Hits whose ball query a region's stability radius made unnecessary.
+    skipped_queries: u64,
 }
 
 /// One region's construction buffers and what its candidates were gathered for: this scene
@@ -41,6 +47,16 @@ struct RegionSlot {
     scene: u64,
     region: Vec<u32>,
     consulted: Vec<(u32, u32, bool)>,
+    /// The ball query (f32 centre, padded f32 radius) gives exactly `region` for every centre
+    /// within `stable` of `center`: the region's stability radius, found once the slot is
+    /// reused (NaN: not yet; negative: none). See [`Scene::region_stability`].
+    center: DVec3,
+    radius: f32,
+    stable: f64,
+    /// Hits that skipped the query since `stable` was found: a kept hit beyond it finds a new
+    /// one around itself only if the last one paid (regions of fine tessellations, whose
+    /// stability radii are tiny, do not pay twice for their ball queries).
+    skips: u32,
 }
 
 impl Default for FsdRegionScratch {
@@ -50,6 +66,8 @@ impl Default for FsdRegionScratch {
             slots: Default::default(),
             recent: std::array::from_fn(|k| k as u8),
             obstacle: Vec::new(),
+            wide: Vec::new(),
+            skipped_queries: 0,
         }
     }
 }
@@ -64,6 +82,12 @@ impl FsdRegionScratch {
         Self::default()
     }
 
+    /// Hits so far whose ball query was skipped because a kept region provably holds there
+    /// (for tests and profiling).
+    pub fn skipped_ball_queries(&self) -> u64 {
+        self.skipped_queries
+    }
+
     pub(super) fn aperture_and_obstacle(
         &mut self,
     ) -> (&ApertureScratch, &mut Vec<super::ScreenObstacle>) {
@@ -76,6 +100,13 @@ impl FsdRegionScratch {
 
 /// The ball query runs in f32: pad its radius so no triangle the f64 region touches is missed.
 const BALL_RADIUS_PADDING: f64 = 1.0 + 1e-5;
+/// Reach of the stability radius's wider query, in ball radii (so the stability radius is at
+/// most half the ball's).
+const STABILITY_REACH: f64 = 1.5;
+/// Rounding margin of the stability radius, relative to the ball's radius: the exact test's
+/// f64 distance from f32 inputs errs by ~10⁻¹⁶ of the coordinates; 10⁻⁶ leaves room for any
+/// scene whose extent is below 10⁹ ball radii.
+const STABILITY_MARGIN: f64 = 1e-6;
 
 /// Which early exits run before FSD Alg. 1. Each only skips hits where Alg. 1's boundary test
 /// finds no edge, so all three give the same result (tested in tests/fsd_early_exit.rs); the
@@ -131,16 +162,32 @@ impl Scene {
             recent,
             ..
         } = scratch;
-        region.clear();
-        self.bvh().ball_query(
+        let (center, radius) = (
             frame.origin.as_vec3(),
             (search_radius * BALL_RADIUS_PADDING) as f32,
-            region,
         );
-        if region.is_empty() {
-            return None;
+        let c = center.as_dvec3();
+        // Within a kept region's stability radius the ball query is known to give that region
+        // (the Fig. 8 spot's hits on the screen all are): it is not run.
+        let stable = (0..REGION_SLOTS).map(|i| recent[i] as usize).find(|&k| {
+            let s = &slots[k];
+            s.scene == self.uid()
+                && s.radius == radius
+                && s.stable >= 0.0
+                && c.distance_squared(s.center) <= s.stable * s.stable
+        });
+        region.clear();
+        if let Some(k) = stable {
+            region.extend_from_slice(&slots[k].region);
+            slots[k].skips += 1;
+            scratch.skipped_queries += 1;
+        } else {
+            self.bvh().ball_query(center, radius, region);
+            if region.is_empty() {
+                return None;
+            }
+            region.sort_unstable();
         }
-        region.sort_unstable();
         let region: &[u32] = region;
         // Consecutive hits of a render on one screen region: the candidates (and their region
         // cuts) are unchanged unless a triangle the cuts depend on turned. Then Alg. 1 decides
@@ -162,9 +209,18 @@ impl Scene {
         recent[0] = k;
         let slot = &mut slots[k as usize];
         if kept {
+            // Reused from a ball query: worth the wider one that bounds where the region holds
+            // (found again here if the last bound paid off).
+            if stable.is_none() && (slot.stable.is_nan() || slot.skips > 0) {
+                slot.center = c;
+                slot.radius = radius;
+                slot.stable = self.region_stability(center, radius, &mut scratch.wide);
+                slot.skips = 0;
+            }
             return construct_from_candidates(frame, params, &mut slot.fsd);
         }
         slot.scene = 0;
+        slot.stable = f64::NAN;
         if early_exit != FsdEarlyExit::Off && !self.region_may_diffract(&frame, &params, region) {
             return None;
         }
@@ -184,6 +240,27 @@ impl Scene {
         slot.region.extend_from_slice(region);
         slot.scene = self.uid();
         lobe
+    }
+
+    /// How far the ball query's centre can move from `center` before its result — the triangles
+    /// whose exact (f64) distance from the f32 centre is ≤ `radius` — can change: the smallest
+    /// gap |d − r| between a triangle's distance and the radius, over every triangle within
+    /// [`STABILITY_REACH`]·r (those farther are at least that far off), less a margin of
+    /// [`STABILITY_MARGIN`]·r for rounding. The distance to a triangle is 1-Lipschitz in the
+    /// centre, so within that radius every triangle stays on its side. Negative: none.
+    fn region_stability(&self, center: Vec3, radius: f32, wide: &mut Vec<u32>) -> f64 {
+        let r = radius as f64;
+        let r_wide = radius * STABILITY_REACH as f32;
+        wide.clear();
+        self.bvh().ball_query(center, r_wide, wide);
+        let gap = wide.iter().fold(r_wide as f64 - r, |gap, &prim| {
+            let (shape, tri) = self.locate_primitive(prim);
+            let [a, b, c] = self.shapes[shape].mesh.indices[tri];
+            let p = &self.shapes[shape].mesh.positions;
+            let t = [p[a as usize], p[b as usize], p[c as usize]];
+            gap.min((distance_sq_point_triangle(center, &t).sqrt() - r).abs())
+        });
+        gap - STABILITY_MARGIN * r
     }
 
     /// Does triangle `tri` of `shape` face the beam (as [`CandidateTriangle::faces_beam`]
