@@ -21,7 +21,7 @@
 use super::aperture::Aperture;
 use super::batch::EdgeBatch;
 use super::complex::Complex;
-use super::edge_field::{one_minus_cos_from_sin2, DiffractingEdge, SIGMA_ZETA};
+use super::edge_field::{one_minus_cos_from_sin2, SIGMA_ZETA};
 use super::tables::{tables, LobeTable, TABLE_RHO_MAX};
 use crate::math::Distribution1D;
 use glam::{DVec2, DVec3};
@@ -96,6 +96,20 @@ pub struct FsdLobe {
     edge_power_sum: f64,
     /// The evaluation edges as a struct of arrays for the vectorised field sum (batch.rs).
     batch: EdgeBatch,
+    /// Per proposal edge with a component, what [`FsdLobe::pdf_sines`] needs: ζ = (ξ·z_x, ξ·z_y)
+    /// and each lobe's weight in the density (selection probability × Jacobian (k e)² ÷ mass
+    /// inside the horizon; 0 without that component).
+    pdf_edges: Vec<PdfEdge>,
+}
+
+/// One proposal edge's terms of the mixture density (see `FsdLobe::pdf_edges`).
+#[derive(Debug, Clone, Copy)]
+struct PdfEdge {
+    /// k·e_j and k·e_j·m̂_j: ζ = k (ξ·e, e ξ·m̂) (FSD Eq. 38's map Ξ_j⁻ᵀ).
+    zeta_x: DVec2,
+    zeta_y: DVec2,
+    /// [linear, mean] lobe weights.
+    weight: [f64; 2],
 }
 
 fn table(lobe: u8) -> &'static LobeTable {
@@ -177,8 +191,29 @@ impl FsdLobe {
             Distribution1D::new(&weights).expect("FSD aperture without diffracting power");
         let chi_scale = k * aperture.params.beam_sigma / SIGMA_ZETA;
         let batch = EdgeBatch::new(k, &aperture.edges);
+        let mut pdf_edges: Vec<PdfEdge> = Vec::with_capacity(aperture.proposal_edges.len());
+        let mut last = u32::MAX;
+        for (c, comp) in components.iter().enumerate() {
+            if comp.edge != last {
+                last = comp.edge;
+                let e = &aperture.proposal_edges[comp.edge as usize];
+                let s = k * e.length();
+                pdf_edges.push(PdfEdge {
+                    zeta_x: e.edge * k,
+                    zeta_y: e.normal * s,
+                    weight: [0.0; 2],
+                });
+            }
+            let e = &aperture.proposal_edges[comp.edge as usize];
+            let s = k * e.length();
+            if let Some(pe) = pdf_edges.last_mut() {
+                pe.weight[comp.lobe as usize] =
+                    selection.pmf(c + 2) * s * s * comp.inv_horizon_fraction;
+            }
+        }
         FsdLobe {
             batch,
+            pdf_edges,
             aperture,
             k,
             chi_scale,
@@ -272,25 +307,14 @@ impl FsdLobe {
         if r >= r_min {
             p += self.selection.pmf(1) / (2.0 * PI * r * r * (1.0 / r_min).ln());
         }
-        let edges = &self.aperture.proposal_edges;
         let t = tables();
-        // An edge's two lobes are consecutive components and the tables share their grid: find
-        // ζ's cell once per edge.
-        let (mut last, mut cell, mut s) = (u32::MAX, None, 0.0);
-        for (c, comp) in self.components.iter().enumerate() {
-            if comp.edge != last {
-                last = comp.edge;
-                let e: &DiffractingEdge = &edges[comp.edge as usize];
-                s = self.k * e.length();
-                cell = t.linear.cell_of(e.zeta(self.k, xi));
+        // An edge's two lobes share the tables' grid: ζ's cell is found once per edge.
+        for e in &self.pdf_edges {
+            let zeta = DVec2::new(xi.dot(e.zeta_x), xi.dot(e.zeta_y));
+            if let Some(cell) = t.linear.cell_of(zeta) {
+                p +=
+                    e.weight[0] * t.linear.density_in(cell) + e.weight[1] * t.mean.density_in(cell);
             }
-            let Some(cell) = cell else { continue };
-            let lobe = if comp.lobe == 0 { &t.linear } else { &t.mean };
-            p += self.selection.pmf(c + 2)
-                * lobe.density_in(cell)
-                * s
-                * s
-                * comp.inv_horizon_fraction;
         }
         p
     }
