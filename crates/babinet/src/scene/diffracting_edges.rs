@@ -167,6 +167,9 @@ struct FlatGroup {
     normals: [[[f32; 4]; 3]; 2],
     margins: [[f32; 4]; 2],
     kind: [u8; 4],
+    /// Records' segment ends and radii (patches: radius +∞), for the lanes' line test.
+    ends: [[[f32; 4]; 3]; 2],
+    radius: [f32; 4],
     entry: [u32; 4],
 }
 
@@ -184,6 +187,8 @@ impl FlatGroup {
             normals: [[[0.0; 4]; 3]; 2],
             margins: [[f32::INFINITY; 4]; 2],
             kind: [LANE_NO_FACING; 4],
+            ends: [[[0.0; 4]; 3]; 2],
+            radius: [f32::INFINITY; 4],
             entry: [u32::MAX; 4],
         }
     }
@@ -204,6 +209,12 @@ fn flat_groups(entries: &[Entry], edges: &[EdgeRecord]) -> Vec<FlatGroup> {
             f.entry[l] = (4 * g + l) as u32;
             if e.edge != NO_RECORD {
                 let r = &edges[e.edge as usize];
+                for (k, p) in r.ends.iter().enumerate() {
+                    for a in 0..3 {
+                        f.ends[k][a][l] = p[a];
+                    }
+                }
+                f.radius[l] = r.radius;
                 f.kind[l] = match r.kind {
                     EdgeKind::Always => LANE_NO_FACING,
                     EdgeKind::OneSided => LANE_ONE_SIDED,
@@ -572,6 +583,19 @@ impl DiffractingEdges {
         };
         let abs = |x: F4| F4::max_keep(x, zero.sub(x));
         let slack = F4::splat(LANE_DOT_SLACK);
+        // The lanes' line test in f32, on the screen axes and the ends relative to the f32
+        // centre (the exact test projects on the f64 origin). Ends and centre are within 2√3·m
+        // of each other, so each projected end errs by < 2⁷·2⁻²⁴·m (the centre's rounding, the
+        // difference, the axis, the dot product). If the true segment is within T of O, the
+        // computed one is within T + that, so is its line, and the computed |a × e|/|e| exceeds
+        // the line's distance by < 2⁵·2⁻²⁴·m: a margin m·2⁻¹⁶ on T keeps every such lane, and
+        // 2⁻¹⁰ on the squared bound covers the rounding of |e|²T².
+        let xf = frame.x.as_vec3().to_array().map(F4::splat);
+        let yf = frame.y.as_vec3().to_array().map(F4::splat);
+        let line_reach = F4::splat(up(reach + m * 2f64.powi(-16)));
+        let line_rel = F4::splat(1.0 + 2f32.powi(-10));
+        // Bounds this small may have lost their value to underflow: no line test there.
+        let tiny = F4::splat(1e-30);
         for g in &self.flat {
             let mut d2 = zero;
             for (a, &ca) in c.iter().enumerate() {
@@ -606,6 +630,24 @@ impl DiffractingEdges {
                         live &= !(1 << l);
                     }
                 }
+            }
+            if live != 0 {
+                // The record's segment is at least as far from O on the screen as its line:
+                // lanes whose line is surely beyond reach + radius leave before the exact f64
+                // test (2-D cross product against the length, squared: no division or root).
+                let end = |k: usize, a: usize| F4::load(&g.ends[k][a]).sub(c[a]);
+                let on = |k: usize, axis: &[F4; 3]| {
+                    end(k, 0)
+                        .mul(axis[0])
+                        .add(end(k, 1).mul(axis[1]))
+                        .add(end(k, 2).mul(axis[2]))
+                };
+                let (ax, ay, bx, by) = (on(0, &xf), on(0, &yf), on(1, &xf), on(1, &yf));
+                let (ex, ey) = (bx.sub(ax), by.sub(ay));
+                let cross = ax.mul(ey).sub(ay.mul(ex));
+                let t = F4::load(&g.radius).add(line_reach);
+                let bound = ex.mul(ex).add(ey.mul(ey)).mul(t).mul(t).mul(line_rel);
+                live &= !(bound.lt_mask(cross.mul(cross)) & tiny.le_mask(bound));
             }
             while live != 0 {
                 let l = live.trailing_zeros() as usize;
