@@ -14,10 +14,16 @@ impl Distribution1D {
     /// Builds the distribution. Negative or non-finite weights are an error (returns `None`), as is
     /// an all-zero weight vector.
     pub fn new(weights: &[f64]) -> Option<Self> {
+        Self::new_in(weights, Vec::new(), Vec::new())
+    }
+
+    /// [`Distribution1D::new`] in the storage of `cdf` and `pmf` (any contents: overwritten).
+    pub fn new_in(weights: &[f64], mut cdf: Vec<f64>, mut pmf: Vec<f64>) -> Option<Self> {
         if weights.is_empty() || weights.iter().any(|w| !w.is_finite() || *w < 0.0) {
             return None;
         }
-        let mut cdf = Vec::with_capacity(weights.len() + 1);
+        cdf.clear();
+        cdf.reserve(weights.len() + 1);
         cdf.push(0.0);
         let mut acc = 0.0;
         for w in weights {
@@ -30,7 +36,8 @@ impl Distribution1D {
         for c in cdf.iter_mut() {
             *c /= acc;
         }
-        let pmf = weights.iter().map(|w| w / acc).collect();
+        pmf.clear();
+        pmf.extend(weights.iter().map(|w| w / acc));
         *cdf.last_mut().unwrap() = 1.0;
         Some(Distribution1D {
             cdf,
@@ -49,6 +56,12 @@ impl Distribution1D {
     pub fn total(&self) -> f64 {
         self.total
     }
+    /// Takes the storage out (cdf, pmf) for reuse by [`Distribution1D::new_in`], leaving an
+    /// empty distribution.
+    pub fn take_storage(&mut self) -> (Vec<f64>, Vec<f64>) {
+        (std::mem::take(&mut self.cdf), std::mem::take(&mut self.pmf))
+    }
+
     pub fn pmf(&self, i: usize) -> f64 {
         self.pmf[i]
     }

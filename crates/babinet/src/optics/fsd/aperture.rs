@@ -969,11 +969,16 @@ fn finish(
     // paths, never loops: every edge was integrated once, in the path from its run's head.
     debug_assert_eq!(walked, runs.len());
     let k = params.wavenumber();
+    // The filled vectors go to the aperture; the scratch keeps two recycled empty ones (lobe.rs's
+    // pool), so neither a copy nor, once warm, an allocation is made.
+    let (mut out_edges, mut out_proposal) = super::lobe::recycled_edge_vectors();
+    std::mem::swap(edges, &mut out_edges);
+    std::mem::swap(proposal_edges, &mut out_proposal);
     Some(Aperture {
         frame,
         params,
-        edges: edges.to_vec(),
-        proposal_edges: proposal_edges.to_vec(),
+        edges: out_edges,
+        proposal_edges: out_proposal,
         obstacle_power: power,
         field_at_zero: k / (2.0 * PI) * integral,
     })

@@ -561,9 +561,15 @@ pub struct EdgeBatch {
 
 impl EdgeBatch {
     pub fn new(k: f64, edges: &[DiffractingEdge]) -> Self {
+        Self::new_in(k, edges, Vec::new())
+    }
+
+    /// [`EdgeBatch::new`] in the storage of `data` (any length: it is overwritten).
+    pub fn new_in(k: f64, edges: &[DiffractingEdge], mut data: Vec<f64>) -> Self {
         let n = edges.len().div_ceil(LANES) * LANES;
         // Inert padding: all columns 0 make every term of the edge exactly 0.
-        let mut data = vec![0.0; COLUMNS * n];
+        data.clear();
+        data.resize(COLUMNS * n, 0.0);
         // Bounds for the range check of the phases: max |v_j| + e_j/2, max |∇z|, max |z(v_j)|,
         // max k e_j. Maxima of lengths from their squares and k·max e_j (sqrt and the rounding
         // of k·e are monotonic: the same values, one sqrt per edge fewer); plain comparisons,
@@ -628,6 +634,12 @@ impl EdgeBatch {
             data,
             poly_range: Self::in_poly_range(k, reach, max_gradient, max_depth, max_k_length),
         }
+    }
+
+    /// Takes the storage out (for reuse by [`EdgeBatch::new_in`]), leaving an empty batch.
+    pub fn take_storage(&mut self) -> Vec<f64> {
+        self.n = 0;
+        std::mem::take(&mut self.data)
     }
 
     #[inline(always)]

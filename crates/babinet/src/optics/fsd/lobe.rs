@@ -21,10 +21,11 @@
 use super::aperture::Aperture;
 use super::batch::EdgeBatch;
 use super::complex::Complex;
-use super::edge_field::{one_minus_cos_from_sin2, SIGMA_ZETA};
+use super::edge_field::{one_minus_cos_from_sin2, DiffractingEdge, SIGMA_ZETA};
 use super::tables::{tables, LobeTable, TABLE_RHO_MAX};
 use crate::math::Distribution1D;
 use glam::{DVec2, DVec3};
+use std::cell::RefCell;
 use std::f64::consts::{FRAC_1_PI, PI};
 
 /// The ξ ↔ direction map, for reports (the CLI's JSON "direction_map").
@@ -100,6 +101,8 @@ pub struct FsdLobe {
     /// and each lobe's weight in the density (selection probability × Jacobian (k e)² ÷ mass
     /// inside the horizon; 0 without that component).
     pdf_edges: Vec<PdfEdge>,
+    /// The construction's selection weights, kept only to recycle their vector.
+    weights: Vec<f64>,
 }
 
 /// One proposal edge's terms of the mixture density (see `FsdLobe::pdf_edges`).
@@ -110,6 +113,80 @@ struct PdfEdge {
     zeta_y: DVec2,
     /// [linear, mean] lobe weights.
     weight: [f64; 2],
+}
+
+/// The vectors of dropped lobes, for the next constructions on the same thread: a render
+/// builds about one lobe per sample, and each would otherwise allocate (and free) eight. Two
+/// pools, each given one entry per lobe dropped and taken one per lobe built: the aperture's
+/// edge vectors (aperture.rs takes them) and the lobe's own.
+#[derive(Debug, Default)]
+struct Buffers {
+    components: Vec<Component>,
+    weights: Vec<f64>,
+    pdf_edges: Vec<PdfEdge>,
+    cdf: Vec<f64>,
+    pmf: Vec<f64>,
+    batch: Vec<f64>,
+}
+
+type EdgeVectors = (Vec<DiffractingEdge>, Vec<DiffractingEdge>);
+
+/// Lobes alive at once per thread in a render: a light subpath's few, plus connections'.
+const POOL_SIZE: usize = 8;
+
+thread_local! {
+    static LOBE_POOL: RefCell<Vec<Buffers>> = const { RefCell::new(Vec::new()) };
+    static EDGE_POOL: RefCell<Vec<EdgeVectors>> = const { RefCell::new(Vec::new()) };
+}
+
+fn take<T: Default>(pool: &'static std::thread::LocalKey<RefCell<Vec<T>>>) -> T {
+    pool.try_with(|p| p.try_borrow_mut().ok().and_then(|mut p| p.pop()))
+        .ok()
+        .flatten()
+        .unwrap_or_default()
+}
+
+fn give<T>(pool: &'static std::thread::LocalKey<RefCell<Vec<T>>>, item: T) {
+    // During thread teardown the pool may be gone: the vectors are then just freed.
+    let _ = pool.try_with(|p| {
+        if let Ok(mut p) = p.try_borrow_mut() {
+            if p.len() < POOL_SIZE {
+                p.push(item);
+            }
+        }
+    });
+}
+
+/// Two empty edge vectors (with the capacity of a dropped lobe's) for a new [`Aperture`].
+pub(super) fn recycled_edge_vectors() -> EdgeVectors {
+    let (mut edges, mut proposal) = take(&EDGE_POOL);
+    edges.clear();
+    proposal.clear();
+    (edges, proposal)
+}
+
+impl Drop for FsdLobe {
+    fn drop(&mut self) {
+        give(
+            &EDGE_POOL,
+            (
+                std::mem::take(&mut self.aperture.edges),
+                std::mem::take(&mut self.aperture.proposal_edges),
+            ),
+        );
+        let (cdf, pmf) = self.selection.take_storage();
+        give(
+            &LOBE_POOL,
+            Buffers {
+                components: std::mem::take(&mut self.components),
+                weights: std::mem::take(&mut self.weights),
+                pdf_edges: std::mem::take(&mut self.pdf_edges),
+                cdf,
+                pmf,
+                batch: self.batch.take_storage(),
+            },
+        );
+    }
 }
 
 fn table(lobe: u8) -> &'static LobeTable {
@@ -130,10 +207,13 @@ impl FsdLobe {
         let t = tables();
         let (j1, j2) = (t.linear.total(), t.mean.total());
         let sigma = aperture.params.beam_sigma;
-        let mut components = Vec::with_capacity(2 * aperture.proposal_edges.len());
+        let mut buffers: Buffers = take(&LOBE_POOL);
+        let mut components = std::mem::take(&mut buffers.components);
+        components.clear();
         // [uniform, log-radial, then per component its power inside the horizon]; rescaled and
         // split below (no second buffer: the transfer share is recomputed from the edge).
-        let mut weights = Vec::with_capacity(2 + 2 * aperture.proposal_edges.len());
+        let mut weights = std::mem::take(&mut buffers.weights);
+        weights.clear();
         weights.extend([DEFENSIVE_UNIFORM, DEFENSIVE_LOG_RADIAL]);
         let mut edge_power_sum = 0.0;
         // The proposal uses the uniformly tessellated boundary (no folds: fold pairs cancel near
@@ -187,11 +267,16 @@ impl FsdLobe {
         for (w, c) in weights[2..].iter_mut().zip(&components) {
             *w = *w * (1.0 - transfer(c)) * scale; // the former order of rounding
         }
-        let selection =
-            Distribution1D::new(&weights).expect("FSD aperture without diffracting power");
+        let selection = Distribution1D::new_in(
+            &weights,
+            std::mem::take(&mut buffers.cdf),
+            std::mem::take(&mut buffers.pmf),
+        )
+        .expect("FSD aperture without diffracting power");
         let chi_scale = k * aperture.params.beam_sigma / SIGMA_ZETA;
-        let batch = EdgeBatch::new(k, &aperture.edges);
-        let mut pdf_edges: Vec<PdfEdge> = Vec::with_capacity(aperture.proposal_edges.len());
+        let batch = EdgeBatch::new_in(k, &aperture.edges, std::mem::take(&mut buffers.batch));
+        let mut pdf_edges = std::mem::take(&mut buffers.pdf_edges);
+        pdf_edges.clear();
         let mut last = u32::MAX;
         for (c, comp) in components.iter().enumerate() {
             if comp.edge != last {
@@ -214,6 +299,7 @@ impl FsdLobe {
         FsdLobe {
             batch,
             pdf_edges,
+            weights,
             aperture,
             k,
             chi_scale,
