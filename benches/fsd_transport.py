@@ -9,9 +9,11 @@ excluded: it is ray optics; so is the dark rest of the wall) and the spp where i
 below 5 %. The reference's own noise bounds what can be seen: at n spp the RMSE tends to
 √(1 + n/1024) times the image's own noise.
 
-Cost: render seconds per spp (as the CLI reports them: scene loading excluded) of the double slit with FSD on and off (`-D fsd=false`), and
+Cost: render µs per sample (as the CLI reports them: scene loading and the one-off FSD set-up —
+lobe tables, edge index — excluded) of the double slit with FSD on and off (`-D fsd=false`), and
 of the same box with ≈ 200 k-triangle walls (fig8-double-slit-dense.xml: many triangles, few
-diffracting edges: the early exit). Both runs of a pair alternate on the same machine.
+diffracting edges: the early exit). FSD off renders 4× the samples so both runs of a pair take
+about as long; pairs alternate on the same machine; the ratio is of the medians.
 
     python3 benches/fsd_transport.py [--res 64] [--ref-spp 1024] [--threads 2]
 
@@ -58,6 +60,7 @@ def main():
     ap.add_argument("--ref-spp", type=int, default=1024)
     ap.add_argument("--threads", type=int, default=2)
     ap.add_argument("--cost-spp", type=int, default=16)
+    ap.add_argument("--cost-rounds", type=int, default=5, help="alternated on/off pairs")
     ap.add_argument("--cost-only", action="store_true", help="skip the convergence study")
     args = ap.parse_args()
     subprocess.run(["cargo", "build", "--release", "-p", "babinet-cli"], cwd=ROOT, check=True)
@@ -99,23 +102,26 @@ def convergence(args):
 
 
 def cost(args):
-    print("| scene | FSD on s/spp | FSD off s/spp | on / off | µs/sample on, off | rays/sample on, off "
-          "| FSD lobes/sample |")
-    print("|---|---|---|---|---|---|---|")
+    # FSD off runs 4× the samples, so both runs of a pair last about as long (≈ 1 s at res 48)
+    # and see the same load; each pair alternates; the ratio is of the medians over the pairs
+    # (the minima are printed too: on a shared host a short run can catch a quiet moment).
+    print("| scene | FSD on µs/sample (median, min) | FSD off µs/sample (median, min) | on / off "
+          "(medians) | rays/sample on, off | FSD lobes/sample |")
+    print("|---|---|---|---|---|---|")
     for name in ["scenes/fsd/fig8-double-slit.xml", "scenes/fsd/fig8-double-slit-dense.xml"]:
-        best = {"true": float("inf"), "false": float("inf")}
+        times = {"true": [], "false": []}
         info = {}
-        for _ in range(3):
-            for fsd in ["true", "false"]:
-                _, s = render(name, args.cost_spp, 1, args.res, args.threads, ["-D", f"fsd={fsd}"])
-                if s / args.cost_spp < best[fsd]:
-                    best[fsd] = s / args.cost_spp
-                    info[fsd] = render.last
+        for _ in range(args.cost_rounds):
+            for fsd, spp in [("true", args.cost_spp), ("false", 4 * args.cost_spp)]:
+                render(name, spp, 1, args.res, args.threads, ["-D", f"fsd={fsd}"])
+                times[fsd].append(render.last["us_per_sample"])
+                info[fsd] = render.last
         on, off = info["true"], info["false"]
-        print(f"| {os.path.basename(name)} | {best['true']:.4f} | {best['false']:.4f} | "
-              f"{best['true'] / best['false']:.2f} | {on['us_per_sample']:.1f}, "
-              f"{off['us_per_sample']:.1f} | {on['rays_per_sample']:.1f}, "
-              f"{off['rays_per_sample']:.1f} | {on['lobes_per_sample']:.3f} |")
+        med = {k: float(np.median(v)) for k, v in times.items()}
+        print(f"| {os.path.basename(name)} | {med['true']:.1f}, {min(times['true']):.1f} | "
+              f"{med['false']:.1f}, {min(times['false']):.1f} | {med['true'] / med['false']:.2f} | "
+              f"{on['rays_per_sample']:.1f}, {off['rays_per_sample']:.1f} | "
+              f"{on['lobes_per_sample']:.3f} |")
 
 
 if __name__ == "__main__":

@@ -216,6 +216,7 @@ impl FsdLobe {
         weights.clear();
         weights.extend([DEFENSIVE_UNIFORM, DEFENSIVE_LOG_RADIAL]);
         let mut edge_power_sum = 0.0;
+        let (mut last_horizon, mut fractions) = (f64::NAN, [0.0; 2]);
         // The proposal uses the uniformly tessellated boundary (no folds: fold pairs cancel near
         // the axis and the defensive components cover them).
         for (j, e) in aperture.proposal_edges.iter().enumerate() {
@@ -232,7 +233,10 @@ impl FsdLobe {
                 e2 * (0.5 * (e.amp_a + e.amp_b)).powi(2) * j2,
             ];
             edge_power_sum += p[0] + p[1];
-            let fractions = t.mass_fractions_within(horizon);
+            // The pieces of a uniformly tessellated edge share one length: look up once.
+            if horizon != last_horizon {
+                (last_horizon, fractions) = (horizon, t.mass_fractions_within(horizon));
+            }
             for (lobe, (&pw, &frac)) in p.iter().zip(&fractions).enumerate() {
                 if pw > 0.0 && frac > 0.0 {
                     components.push(Component {
