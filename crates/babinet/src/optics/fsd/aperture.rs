@@ -155,6 +155,15 @@ pub struct Aperture {
     pub field_at_zero: f64,
 }
 
+impl Drop for Aperture {
+    fn drop(&mut self) {
+        super::lobe::recycle_edge_vectors((
+            std::mem::take(&mut self.edges),
+            std::mem::take(&mut self.proposal_edges),
+        ));
+    }
+}
+
 /// A front-facing triangle projected on the screen.
 #[derive(Debug, Clone, Copy)]
 pub(super) struct ScreenTriangle {
@@ -969,11 +978,17 @@ fn finish(
     // paths, never loops: every edge was integrated once, in the path from its run's head.
     debug_assert_eq!(walked, runs.len());
     let k = params.wavenumber();
-    // The filled vectors go to the aperture; the scratch keeps two recycled empty ones (lobe.rs's
-    // pool), so neither a copy nor, once warm, an allocation is made.
-    let (mut out_edges, mut out_proposal) = super::lobe::recycled_edge_vectors();
-    std::mem::swap(edges, &mut out_edges);
-    std::mem::swap(proposal_edges, &mut out_proposal);
+    // The filled vectors go to the aperture and the scratch keeps a dropped aperture's empty
+    // ones (lobe.rs's pool): neither a copy nor, once warm, an allocation. Without any, a copy
+    // (the scratch keeps its capacity).
+    let (out_edges, out_proposal) = match super::lobe::recycled_edge_vectors() {
+        Some((mut e, mut p)) => {
+            std::mem::swap(edges, &mut e);
+            std::mem::swap(proposal_edges, &mut p);
+            (e, p)
+        }
+        None => (edges.to_vec(), proposal_edges.to_vec()),
+    };
     Some(Aperture {
         frame,
         params,

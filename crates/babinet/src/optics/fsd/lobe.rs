@@ -117,8 +117,8 @@ struct PdfEdge {
 
 /// The vectors of dropped lobes, for the next constructions on the same thread: a render
 /// builds about one lobe per sample, and each would otherwise allocate (and free) eight. Two
-/// pools, each given one entry per lobe dropped and taken one per lobe built: the aperture's
-/// edge vectors (aperture.rs takes them) and the lobe's own.
+/// pools, each given one entry per aperture or lobe dropped and taken one per one built: the
+/// aperture's edge vectors (aperture.rs) and the lobe's own.
 #[derive(Debug, Default)]
 struct Buffers {
     components: Vec<Component>,
@@ -157,23 +157,27 @@ fn give<T>(pool: &'static std::thread::LocalKey<RefCell<Vec<T>>>, item: T) {
     });
 }
 
-/// Two empty edge vectors (with the capacity of a dropped lobe's) for a new [`Aperture`].
-pub(super) fn recycled_edge_vectors() -> EdgeVectors {
-    let (mut edges, mut proposal) = take(&EDGE_POOL);
+/// Two empty edge vectors of a dropped [`Aperture`] (with their capacity), if the pool has any.
+pub(super) fn recycled_edge_vectors() -> Option<EdgeVectors> {
+    let (mut edges, mut proposal) = EDGE_POOL
+        .try_with(|p| p.try_borrow_mut().ok().and_then(|mut p| p.pop()))
+        .ok()
+        .flatten()?;
     edges.clear();
     proposal.clear();
-    (edges, proposal)
+    Some((edges, proposal))
+}
+
+/// An aperture's edge vectors back to the pool (from `Aperture`'s drop).
+pub(super) fn recycle_edge_vectors(v: EdgeVectors) {
+    if v.0.capacity() > 0 || v.1.capacity() > 0 {
+        give(&EDGE_POOL, v);
+    }
 }
 
 impl Drop for FsdLobe {
     fn drop(&mut self) {
-        give(
-            &EDGE_POOL,
-            (
-                std::mem::take(&mut self.aperture.edges),
-                std::mem::take(&mut self.aperture.proposal_edges),
-            ),
-        );
+        // (The aperture returns its edge vectors itself.)
         let (cdf, pmf) = self.selection.take_storage();
         give(
             &LOBE_POOL,
