@@ -29,8 +29,10 @@
 //!
 //! Small indices (≤ [`FLAT_ENTRIES`] entries: a Cornell box of a few huge triangles, whose boxes
 //! each span a wall, so the tree culls little) are also stored in lanes of four and scanned
-//! whole: box, cone and crease-facing tests four at a time in f32, each widened by a bound on its
-//! rounding so it keeps every entry the f64 tests keep (the Fig. 8 box: 2× faster per query).
+//! whole: box, cone, crease-facing and line tests four at a time in f32, each widened by a
+//! bound on its rounding so it keeps every entry the f64 tests keep (the Fig. 8 box: 2× faster
+//! per query), or sixteen at a time where the CPU has AVX-512F (`diffracting_edges_wide.rs`,
+//! deciding exactly as four; −40 % per query again).
 
 use super::border_partners::BorderPartners;
 use crate::accel::simd::F4;
@@ -144,10 +146,20 @@ pub struct DiffractingEdges {
     /// lanes, tested all at once instead of through the tree (whose nodes cull little when a
     /// few huge triangles bound every entry: the Fig. 8 box's queries visited 19 of 31 nodes).
     flat: Vec<FlatGroup>,
+    /// `flat` by sixteen lanes, for CPUs with AVX-512F.
+    #[cfg(target_arch = "x86_64")]
+    wide: Vec<wide::WideGroup>,
+    /// Use `wide` where the CPU can (off: the four-lane scan, for the tests that compare them).
+    #[cfg_attr(not(target_arch = "x86_64"), allow(dead_code))]
+    wide_lanes: bool,
     /// Largest |coordinate| of any entry box (the f32 lanes' rounding bound).
     max_abs: f64,
     stats: DiffractingEdgeStats,
 }
+
+#[cfg(target_arch = "x86_64")]
+#[path = "diffracting_edges_wide.rs"]
+mod wide;
 
 /// Entries up to which queries scan [`FlatGroup`]s instead of the tree.
 pub const FLAT_ENTRIES: usize = 64;
@@ -440,6 +452,8 @@ impl DiffractingEdges {
         } else {
             Vec::new()
         };
+        #[cfg(target_arch = "x86_64")]
+        let wide = wide::wide_groups(&flat);
         let max_abs = entries
             .iter()
             .flat_map(|e| [e.lo, e.hi])
@@ -450,11 +464,19 @@ impl DiffractingEdges {
             + entries.capacity() * size_of::<Entry>()
             + edges.capacity() * size_of::<EdgeRecord>()
             + flat.capacity() * size_of::<FlatGroup>();
+        #[cfg(target_arch = "x86_64")]
+        let bytes_wide = wide.capacity() * size_of::<wide::WideGroup>();
+        #[cfg(not(target_arch = "x86_64"))]
+        let bytes_wide = 0;
+        stats.bytes += bytes_wide;
         DiffractingEdges {
             nodes,
             entries,
             edges,
             flat,
+            #[cfg(target_arch = "x86_64")]
+            wide,
+            wide_lanes: true,
             max_abs,
             stats,
         }
@@ -571,7 +593,8 @@ impl DiffractingEdges {
         // that < M·2⁻²¹. Squares and sum add ≤ 3·2⁻²⁴ relative: the threshold covers both.
         let m = center.abs().max_element().max(self.max_abs);
         let padded = radius * (1.0 + BALL_SLACK) + m * 2f64.powi(-21);
-        let r2 = F4::splat(up(padded * padded * (1.0 + 2f64.powi(-20))));
+        let r2s = up(padded * padded * (1.0 + 2f64.powi(-20)));
+        let r2 = F4::splat(r2s);
         let c = center.as_vec3().to_array().map(F4::splat);
         let zero = F4::splat(0.0);
         let zf = frame.z.as_vec3().to_array().map(F4::splat);
@@ -592,10 +615,42 @@ impl DiffractingEdges {
         // 2⁻¹⁰ on the squared bound covers the rounding of |e|²T².
         let xf = frame.x.as_vec3().to_array().map(F4::splat);
         let yf = frame.y.as_vec3().to_array().map(F4::splat);
-        let line_reach = F4::splat(up(reach + m * 2f64.powi(-16)));
-        let line_rel = F4::splat(1.0 + 2f32.powi(-10));
+        let line_reach_s = up(reach + m * 2f64.powi(-16));
+        let line_rel_s = 1.0 + 2f32.powi(-10);
         // Bounds this small may have lost their value to underflow: no line test there.
-        let tiny = F4::splat(1e-30);
+        let tiny_s = 1e-30f32;
+        let (line_reach, line_rel, tiny) = (
+            F4::splat(line_reach_s),
+            F4::splat(line_rel_s),
+            F4::splat(tiny_s),
+        );
+        // The exact f64 test of a lane that survived: true if it decides "within reach".
+        let exact = |entry: u32| {
+            let en = &self.entries[entry as usize];
+            if en.edge == NO_RECORD {
+                return true; // a flat patch grazed by the beam
+            }
+            let rec = &self.edges[en.edge as usize];
+            let [a, b] = rec.ends.map(|p| frame.project(p.as_dvec3()).0);
+            segment_distance_to_origin(a, b) - rec.radius as f64 <= reach
+        };
+        #[cfg(target_arch = "x86_64")]
+        if self.wide_lanes && wide::available() {
+            let q = wide::LaneQuery {
+                center: center.as_vec3().to_array(),
+                r2: r2s,
+                unit,
+                z: frame.z.as_vec3().to_array(),
+                x: frame.x.as_vec3().to_array(),
+                y: frame.y.as_vec3().to_array(),
+                dot_slack: LANE_DOT_SLACK,
+                line_reach: line_reach_s,
+                line_rel: line_rel_s,
+                tiny: tiny_s,
+            };
+            // SAFETY: the CPU supports AVX-512F (checked at run time).
+            return unsafe { wide::scan(&self.wide, &q, exact) };
+        }
         for g in &self.flat {
             let mut d2 = zero;
             for (a, &ca) in c.iter().enumerate() {
@@ -652,13 +707,7 @@ impl DiffractingEdges {
             while live != 0 {
                 let l = live.trailing_zeros() as usize;
                 live &= live - 1;
-                let en = &self.entries[g.entry[l] as usize];
-                if en.edge == NO_RECORD {
-                    return true; // a flat patch grazed by the beam
-                }
-                let rec = &self.edges[en.edge as usize];
-                let [a, b] = rec.ends.map(|p| frame.project(p.as_dvec3()).0);
-                if segment_distance_to_origin(a, b) - rec.radius as f64 <= reach {
+                if exact(g.entry[l]) {
                     return true;
                 }
             }
@@ -1079,6 +1128,12 @@ mod tests {
             (&tent, &adj[2], true),
         ]);
         assert!(!idx.flat.is_empty() && idx.entries.len() <= FLAT_ENTRIES);
+        let mut idx4 = DiffractingEdges::build(&[
+            (&cube, &adj[0], false),
+            (&sheet, &adj[1], true),
+            (&tent, &adj[2], true),
+        ]);
+        idx4.wide_lanes = false;
         let mut state = 7u64;
         let mut u = || {
             state = state
@@ -1101,6 +1156,9 @@ mod tests {
             let (radius, reach) = (40.0 * u(), 60.0 * u());
             let tree = idx.traverse(&frame, o, radius, reach, true);
             let lanes = idx.scan_flat(&frame, o, radius, reach, true);
+            // Sixteen lanes (where the CPU has AVX-512F) decide exactly as four.
+            let four = idx4.scan_flat(&frame, o, radius, reach, true);
+            assert_eq!(lanes, four, "16 and 4 lanes differ at {o} {z}");
             assert!(
                 lanes || !tree,
                 "the lanes dropped an entry the tree keeps at {o} {z}"
