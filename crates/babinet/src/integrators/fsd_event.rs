@@ -104,7 +104,7 @@ impl FsdEvent {
         }
         let params = settings.aperture_params(lambda);
         let radius = settings.search_radius_sigmas * params.beam_sigma;
-        let frame = ScreenFrame::new(p, z, any_orthogonal(z));
+        let frame = ScreenFrame::from_unit_direction(p, z);
         let lobe = scene.fsd_lobe(frame, params, radius, scratch)?;
         let share_u = [rng.next_f64(), rng.next_f64(), rng.next_f64()];
         Some(FsdEvent {
@@ -230,10 +230,4 @@ impl FsdEvent {
         }
         fallback
     }
-}
-
-/// A unit vector orthogonal to unit `z` (the lobe does not depend on the screen's rotation).
-fn any_orthogonal(z: DVec3) -> DVec3 {
-    let a = if z.x.abs() < 0.9 { DVec3::X } else { DVec3::Y };
-    a.cross(z).normalize()
 }
