@@ -103,6 +103,9 @@ pub struct FsdLobe {
     pdf_edges: Vec<PdfEdge>,
     /// The construction's selection weights, kept only to recycle their vector.
     weights: Vec<f64>,
+    /// The log-radial component's inner radius r_min and ln(1/r_min) (per pdf evaluation
+    /// otherwise).
+    log_radial: (f64, f64),
 }
 
 /// One proposal edge's terms of the mixture density (see `FsdLobe::pdf_edges`).
@@ -304,7 +307,9 @@ impl FsdLobe {
                     selection.pmf(c + 2) * s * s * comp.inv_horizon_fraction;
             }
         }
+        let r_min = (1.0 / (k * aperture.params.beam_sigma)).min(0.5);
         FsdLobe {
+            log_radial: (r_min, (1.0 / r_min).ln()),
             batch,
             pdf_edges,
             weights,
@@ -397,9 +402,9 @@ impl FsdLobe {
         }
         let mut p = self.selection.pmf(0) * FRAC_1_PI;
         let r = s2.sqrt();
-        let r_min = self.log_radial_min();
+        let (r_min, log_span) = self.log_radial;
         if r >= r_min {
-            p += self.selection.pmf(1) / (2.0 * PI * r * r * (1.0 / r_min).ln());
+            p += self.selection.pmf(1) / (2.0 * PI * r * r * log_span);
         }
         let t = tables();
         // An edge's two lobes share the tables' grid: ζ's cell is found once per edge.
@@ -420,10 +425,6 @@ impl FsdLobe {
             return 0.0;
         }
         self.pdf_sines(xi) * c
-    }
-
-    fn log_radial_min(&self) -> f64 {
-        (1.0 / (self.k * self.aperture.params.beam_sigma)).min(0.5)
     }
 
     /// Importance-samples a direction (FSD Alg. 3, exact): component by the selection
@@ -455,7 +456,7 @@ impl FsdLobe {
         match c {
             0 => u[0].sqrt() * DVec2::from_angle(2.0 * PI * u[1]),
             1 => {
-                let r_min = self.log_radial_min();
+                let r_min = self.log_radial.0;
                 r_min * (1.0 / r_min).powf(u[0]) * DVec2::from_angle(2.0 * PI * u[1])
             }
             _ => {
