@@ -214,6 +214,13 @@ impl FsdEvent {
                 }
                 u * (sigma * (-(-s).ln_1p() / s).sqrt())
             };
+            // Outside the opening's box the disc is covered (and the obstacle list holds only
+            // the triangles meeting the box).
+            let outside = opening
+                .is_some_and(|(lo, hi)| q.x < lo.x || q.y < lo.y || q.x > hi.x || q.y > hi.y);
+            if outside {
+                continue;
+            }
             if let Some(i) = fsd_opening_covered(obstacle, last, q) {
                 last = i;
                 continue;

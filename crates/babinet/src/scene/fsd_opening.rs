@@ -64,7 +64,9 @@ impl ScreenObstacle {
 
 /// The obstacle of the construction the last [`super::Scene::fsd_lobe`] call with `scratch`
 /// built (on that lobe's screen), and the box of its opening within `radius` ([`opening_box`]).
-/// Valid until the next `fsd_lobe` call with the same scratch.
+/// With a box, the obstacle holds only the triangles that meet it: a point outside the box is
+/// covered, one inside is covered exactly when one of those covers it. Valid until the next
+/// `fsd_lobe` call with the same scratch.
 #[allow(clippy::type_complexity)]
 pub fn last_opening(
     scratch: &mut FsdRegionScratch,
@@ -78,6 +80,11 @@ pub fn last_opening(
             .filter_map(ScreenObstacle::new),
     );
     let boxed = opening_box(out, radius, aperture.obstacle_transitions());
+    // Every uncovered point of the disc is in the box, so only triangles meeting it can decide
+    // a proposal there; callers reject proposals outside it (covered) without a test.
+    if let Some((lo, hi)) = boxed {
+        out.retain(|t| t.lo.x <= hi.x && t.hi.x >= lo.x && t.lo.y <= hi.y && t.hi.y >= lo.y);
+    }
     (out, boxed)
 }
 
