@@ -384,6 +384,12 @@ proptest! {
     }
 }
 
+/// A lobe's aperture and powers, for bitwise comparisons of two constructions.
+fn show(l: &Option<babinet::optics::fsd::FsdLobe>) -> Option<String> {
+    l.as_ref()
+        .map(|l| format!("{:?} {:?}", l.aperture(), l.powers(8)))
+}
+
 /// Consecutive hits near one another (one region, directions turning, grazing included) with
 /// one scratch — the region's candidates and topology kept across hits while nothing they
 /// depend on changed — give bitwise the lobe a fresh scratch gives, in every scene kind (seams,
@@ -415,10 +421,6 @@ fn kept_candidates_and_topology_give_the_fresh_lobe() {
                     };
                     let a = scene.fsd_lobe(frame, params, radius, &mut kept);
                     let b = scene.fsd_lobe(frame, params, radius, &mut FsdRegionScratch::new());
-                    let show = |l: &Option<babinet::optics::fsd::FsdLobe>| {
-                        l.as_ref()
-                            .map(|l| format!("{:?} {:?}", l.aperture(), l.powers(8)))
-                    };
                     assert_eq!(show(&a), show(&b), "kind {kind}, seed {seed}, {frame:?}");
                     built += usize::from(a.is_some());
                 }
@@ -687,10 +689,6 @@ fn stable_regions_skip_the_ball_query_exactly() {
             let frame = ScreenFrame::new(o, z, DVec3::Y);
             let a = scene.fsd_lobe(frame, params, radius, &mut kept);
             let b = scene.fsd_lobe(frame, params, radius, &mut FsdRegionScratch::new());
-            let show = |l: &Option<babinet::optics::fsd::FsdLobe>| {
-                l.as_ref()
-                    .map(|l| format!("{:?} {:?}", l.aperture(), l.powers(8)))
-            };
             assert_eq!(show(&a), show(&b), "{name}: hit at {o:?}");
             hits += 1;
             built += usize::from(a.is_some());
