@@ -288,20 +288,18 @@ impl FsdLobe {
         let batch = EdgeBatch::new_in(k, &aperture.edges, std::mem::take(&mut buffers.batch));
         let mut pdf_edges = std::mem::take(&mut buffers.pdf_edges);
         pdf_edges.clear();
-        let mut last = u32::MAX;
+        let (mut last, mut s) = (u32::MAX, 0.0);
         for (c, comp) in components.iter().enumerate() {
             if comp.edge != last {
                 last = comp.edge;
                 let e = &aperture.proposal_edges[comp.edge as usize];
-                let s = k * e.length();
+                s = k * e.length();
                 pdf_edges.push(PdfEdge {
                     zeta_x: e.edge * k,
                     zeta_y: e.normal * s,
                     weight: [0.0; 2],
                 });
             }
-            let e = &aperture.proposal_edges[comp.edge as usize];
-            let s = k * e.length();
             if let Some(pe) = pdf_edges.last_mut() {
                 pe.weight[comp.lobe as usize] =
                     selection.pmf(c + 2) * s * s * comp.inv_horizon_fraction;
