@@ -61,6 +61,22 @@ pub const TAIL_X: f64 = 30.0;
 struct Rule {
     half_width: f64,
     nodes: &'static [(f64, f64)],
+    /// The abscissae alone, padded with zeros to [`MAX_NODES`] (for [`panel_lanes`]).
+    abscissae: &'static [f64; MAX_NODES],
+}
+
+/// Most nodes of one panel (the 32-point rule's).
+const MAX_NODES: usize = 32;
+
+/// The abscissae of `nodes`, zero-padded.
+const fn abscissae(nodes: &[(f64, f64)]) -> [f64; MAX_NODES] {
+    let mut t = [0.0; MAX_NODES];
+    let mut i = 0;
+    while i < nodes.len() {
+        t[i] = nodes[i].0;
+        i += 1;
+    }
+    t
 }
 
 /// Gauss–Legendre nodes and weights (computed with 40-digit arithmetic, rounded to f64).
@@ -193,34 +209,42 @@ const RULES: [Rule; 8] = [
     Rule {
         half_width: 0.0112,
         nodes: &GL3,
+        abscissae: &abscissae(&GL3),
     },
     Rule {
         half_width: 0.0479,
         nodes: &GL4,
+        abscissae: &abscissae(&GL4),
     },
     Rule {
         half_width: 0.217,
         nodes: &GL6,
+        abscissae: &abscissae(&GL6),
     },
     Rule {
         half_width: 0.485,
         nodes: &GL8,
+        abscissae: &abscissae(&GL8),
     },
     Rule {
         half_width: 1.167,
         nodes: &GL12,
+        abscissae: &abscissae(&GL12),
     },
     Rule {
         half_width: 1.92,
         nodes: &GL16,
+        abscissae: &abscissae(&GL16),
     },
     Rule {
         half_width: 3.46,
         nodes: &GL24,
+        abscissae: &abscissae(&GL24),
     },
     Rule {
         half_width: 4.99,
         nodes: &GL32,
+        abscissae: &abscissae(&GL32),
     },
 ];
 
@@ -284,8 +308,100 @@ fn angle(a: f64, p: f64, q: f64) -> f64 {
     }
 }
 
+/// One panel's nodes t (zero-padded) at w = c + hp·t, n of them rounded up to whole groups of 8:
+/// x = (d² + w²)/2σ² into `x` and the series branch of [`h_pair`] into `h2x`, `hx` — the same
+/// IEEE operations per lane as the scalar code (Rust never contracts into FMAs), in fixed-size
+/// groups the compiler vectorises. Lanes with x ≥ [`H_SERIES_MAX`] get finite values that the
+/// caller replaces.
+#[inline(always)]
+fn panel_lanes(
+    t: &[f64; MAX_NODES],
+    n: usize,
+    (c, hp, d2, inv_2s2): (f64, f64, f64, f64),
+    x: &mut [f64; MAX_NODES],
+    h2x: &mut [f64; MAX_NODES],
+    hx: &mut [f64; MAX_NODES],
+) {
+    let k = &H_SERIES;
+    let groups = t
+        .chunks_exact(8)
+        .zip(x.chunks_exact_mut(8))
+        .zip(h2x.chunks_exact_mut(8).zip(hx.chunks_exact_mut(8)))
+        .take(n.div_ceil(8));
+    for ((t, x), (h2x, hx)) in groups {
+        // Fixed-size groups: no bounds checks, one vector operation per step.
+        let (t, x, h2x, hx): (&[f64; 8], &mut [f64; 8], &mut [f64; 8], &mut [f64; 8]) = (
+            t.try_into().unwrap(),
+            x.try_into().unwrap(),
+            h2x.try_into().unwrap(),
+            hx.try_into().unwrap(),
+        );
+        for l in 0..8 {
+            let w = c + hp * t[l];
+            let x0 = (d2 + w * w) * inv_2s2;
+            x[l] = x0;
+            let (x2, x4) = (x0 * x0, (x0 * x0) * (x0 * x0));
+            let p = |i: usize| k[i] + k[i + 1] * x0;
+            let q = |i: usize| p(i) + p(i + 2) * x2;
+            let o = |i: usize| q(i) + q(i + 4) * x4;
+            let h = o(0) + o(8) * (x4 * x4);
+            h2x[l] = h * (1.0 - 0.5 * x0 * h);
+            hx[l] = h;
+        }
+    }
+}
+
+/// [`panel_lanes`] in AVX-512 or AVX2 registers where the CPU has them (bitwise the same: the
+/// same operations per lane in any width).
+fn panel(
+    t: &[f64; MAX_NODES],
+    n: usize,
+    a: (f64, f64, f64, f64),
+    x: &mut [f64; MAX_NODES],
+    h2x: &mut [f64; MAX_NODES],
+    hx: &mut [f64; MAX_NODES],
+) {
+    #[cfg(target_arch = "x86_64")]
+    {
+        type Out<'a> = &'a mut [f64; MAX_NODES];
+        #[target_feature(enable = "avx512f")]
+        unsafe fn wide(
+            t: &[f64; MAX_NODES],
+            n: usize,
+            a: (f64, f64, f64, f64),
+            x: Out,
+            h2x: Out,
+            hx: Out,
+        ) {
+            panel_lanes(t, n, a, x, h2x, hx)
+        }
+        #[target_feature(enable = "avx2")]
+        unsafe fn mid(
+            t: &[f64; MAX_NODES],
+            n: usize,
+            a: (f64, f64, f64, f64),
+            x: Out,
+            h2x: Out,
+            hx: Out,
+        ) {
+            panel_lanes(t, n, a, x, h2x, hx)
+        }
+        if std::arch::is_x86_feature_detected!("avx512f") {
+            // SAFETY: the CPU has AVX-512F (checked just above).
+            return unsafe { wide(t, n, a, x, h2x, hx) };
+        }
+        if std::arch::is_x86_feature_detected!("avx2") {
+            // SAFETY: the CPU has AVX2 (checked just above).
+            return unsafe { mid(t, n, a, x, h2x, hx) };
+        }
+    }
+    panel_lanes(t, n, a, x, h2x, hx)
+}
+
 /// (∫ h(r²/σ²), ∫ h(r²/2σ²)) dw over [c0, c1] (scene units), r² = d2 + w², by Gauss–Legendre
-/// panels sized for σ (module docs).
+/// panels sized for σ (module docs). Per panel, x and the series of every node at once in
+/// vector lanes ([`panel`]), then the exp branch of [`h_pair`] for the nodes beyond the
+/// series: bitwise the node-by-node `h_pair` sum, in the same order.
 fn window_pair(d2: f64, c0: f64, c1: f64, sigma: f64) -> (f64, f64) {
     let hs = 0.5 * (c1 - c0) / sigma;
     let last = &RULES[RULES.len() - 1];
@@ -295,13 +411,26 @@ fn window_pair(d2: f64, c0: f64, c1: f64, sigma: f64) -> (f64, f64) {
     };
     let hp = 0.5 * (c1 - c0) / panels as f64;
     let inv_2s2 = 0.5 / (sigma * sigma);
+    let n = rule.nodes.len();
+    let (mut x, mut h2x, mut hx) = ([0.0; MAX_NODES], [0.0; MAX_NODES], [0.0; MAX_NODES]);
     let (mut acc1, mut acc2) = (0.0, 0.0);
     for p in 0..panels {
         let c = c0 + (2 * p + 1) as f64 * hp;
+        panel(
+            rule.abscissae,
+            n,
+            (c, hp, d2, inv_2s2),
+            &mut x,
+            &mut h2x,
+            &mut hx,
+        );
         let (mut sum1, mut sum2) = (0.0, 0.0);
-        for &(x, wgt) in rule.nodes {
-            let w = c + hp * x;
-            let (h1, h2) = h_pair((d2 + w * w) * inv_2s2);
+        for (k, &(_, wgt)) in rule.nodes.iter().enumerate() {
+            let (h1, h2) = if x[k] < H_SERIES_MAX {
+                (h2x[k], hx[k])
+            } else {
+                h_pair(x[k])
+            };
             sum1 += wgt * h1;
             sum2 += wgt * h2;
         }
@@ -541,6 +670,57 @@ mod tests {
             origin_triangle_gaussian(DVec2::new(-3.0, 0.0), DVec2::new(5.0, 0.0), s),
             0.0
         );
+    }
+
+    /// The lane panels give bitwise the node-by-node sum of `h_pair` over every rule (1 to 4
+    /// groups of 8, padded), in and beyond the series' range and across it within one panel,
+    /// in whatever vector width this CPU runs them.
+    #[test]
+    fn window_lanes_equal_node_by_node_sum() {
+        let node_by_node = |d2: f64, c0: f64, c1: f64, sigma: f64| {
+            let hs = 0.5 * (c1 - c0) / sigma;
+            let last = &RULES[RULES.len() - 1];
+            let (rule, panels) = match RULES.iter().find(|r| r.half_width >= hs) {
+                Some(r) => (r, 1),
+                None => (last, (hs / last.half_width).ceil() as usize),
+            };
+            let hp = 0.5 * (c1 - c0) / panels as f64;
+            let inv_2s2 = 0.5 / (sigma * sigma);
+            let (mut acc1, mut acc2) = (0.0, 0.0);
+            for p in 0..panels {
+                let c = c0 + (2 * p + 1) as f64 * hp;
+                let (mut sum1, mut sum2) = (0.0, 0.0);
+                for &(x, wgt) in rule.nodes {
+                    let w = c + hp * x;
+                    let (h1, h2) = h_pair((d2 + w * w) * inv_2s2);
+                    sum1 += wgt * h1;
+                    sum2 += wgt * h2;
+                }
+                acc1 += hp * sum1;
+                acc2 += hp * sum2;
+            }
+            (acc1, acc2)
+        };
+        let sigma = 25.0;
+        let mut rules_seen = [false; RULES.len()];
+        for i in 0..400 {
+            let d = sigma * 0.02 * i as f64;
+            let c0 = -sigma * (0.001 + 0.05 * (i % 37) as f64);
+            let c1 = c0 + sigma * 0.0005 * (1.0 + (i * i % 97) as f64).powi(2) * (1 + i % 3) as f64;
+            let hs = 0.5 * (c1 - c0) / sigma;
+            let k = RULES.iter().position(|r| r.half_width >= hs);
+            rules_seen[k.unwrap_or(RULES.len() - 1)] = true; // beyond: panels of the last
+            let (a, b) = (
+                window_pair(d * d, c0, c1, sigma),
+                node_by_node(d * d, c0, c1, sigma),
+            );
+            assert_eq!(
+                (a.0.to_bits(), a.1.to_bits()),
+                (b.0.to_bits(), b.1.to_bits()),
+                "{i}"
+            );
+        }
+        assert!(rules_seen.iter().all(|&s| s), "{rules_seen:?}");
     }
 
     /// The series of h agrees with expm1 below H_SERIES_MAX, and h(2x) from h(x) with h(2x).

@@ -2,31 +2,30 @@
 //! triangles of different meshes, or by duplicated vertices of one mesh, are recognised as
 //! interior (FSD Alg. 1 line 10).
 //!
-//! Two passes over the ≲ 10³ vertices of one hit, with buffers kept in a [`WeldScratch`]:
-//! bitwise duplicates (shared mesh vertices: most of them) are grouped by a small open-addressing
-//! hash table, in input order; then only the groups are swept within the tolerance along a
-//! fixed generic direction (a screen is often a plane of one x and a wall a grid of quads:
-//! sweeping along an axis there compares whole rows). A hash grid with the std hasher cost 27
-//! SipHash look-ups per vertex (~80 % of a construction); the previous lexicographic sort of
-//! 32-byte keys ~15 %.
+//! One pass over the ≲ 10³ vertices of one hit, with buffers kept in a [`WeldScratch`]: each
+//! point's projection on a fixed generic direction (a screen is often a plane of one x and a
+//! wall a grid of quads: an axis would put whole rows at one coordinate) falls in a bucket of
+//! twice the tolerance's reach; representatives are linked per bucket in a small
+//! open-addressing table, and a point looks only at the representatives of its own bucket and
+//! its two neighbours. A bitwise duplicate of a representative (shared mesh vertices: most
+//! points) stops at its own bucket. History: a hash grid with the std hasher cost 27 SipHash
+//! look-ups per vertex (~80 % of a construction); a lexicographic sort of 32-byte keys ~15 %;
+//! bitwise groups then a sorted sweep of 128-bit keys 13 % of a 64-triangle build (the sort
+//! alone a third of it).
 
 use glam::DVec3;
 
 /// Reusable buffers of [`weld_into`] (capacity kept between calls).
 #[derive(Debug, Default, Clone)]
 pub struct WeldScratch {
-    /// Open-addressing table of group ids (`u32::MAX`: empty), indexed by a position hash.
-    table: Vec<u32>,
-    /// Per group (in order of first appearance), its first point.
-    lead: Vec<u32>,
-    /// Per group, (sweep coordinate as a total-order key) << 32 | group, sorted.
-    sorted: Vec<u128>,
-    /// Per group, its sweep coordinate.
-    proj: Vec<f64>,
-    /// Per group, its position in `sorted`.
-    pos: Vec<u32>,
-    /// Per group, its representative group.
-    rep: Vec<u32>,
+    /// Open-addressing table indexed by a bucket hash: the first representative of the bucket
+    /// (`u32::MAX`: empty slot).
+    head: Vec<u32>,
+    /// Per slot, its bucket (valid where `head` is not `u32::MAX`).
+    bucket: Vec<i64>,
+    /// Per point, the next representative of its bucket (`u32::MAX`: none; only
+    /// representatives are linked).
+    next: Vec<u32>,
 }
 
 /// The sweep direction (1, √2, √3)/√6 (unit length to rounding).
@@ -36,23 +35,11 @@ const SWEEP: DVec3 = DVec3::new(
     std::f64::consts::FRAC_1_SQRT_2,
 );
 
-/// f64 bits mapped to an unsigned key with the order of `f64::total_cmp`.
+/// Hash of a bucket index (multiplicative, Knuth's 2⁶⁴/φ; the top bits are used).
 #[inline]
-fn total_key(x: f64) -> u64 {
-    let b = x.to_bits();
-    if b >> 63 == 1 {
-        !b
-    } else {
-        b | 1 << 63
-    }
-}
-
-/// Hash of a position's bits (multiplicative, Knuth's 2⁶⁴/φ; the top bits are used).
-#[inline]
-fn position_hash(p: DVec3) -> u64 {
-    let h = p.x.to_bits() ^ p.y.to_bits().rotate_left(21) ^ p.z.to_bits().rotate_left(42);
-    let h = h.wrapping_mul(0x9E37_79B9_7F4A_7C15);
-    (h ^ (h >> 32)).wrapping_mul(0x9E37_79B9_7F4A_7C15)
+fn bucket_hash(b: i64) -> u64 {
+    let h = (b as u64).wrapping_mul(0x9E37_79B9_7F4A_7C15);
+    (h ^ (h >> 29)).wrapping_mul(0x9E37_79B9_7F4A_7C15)
 }
 
 #[inline]
@@ -60,6 +47,29 @@ fn same_bits(a: DVec3, b: DVec3) -> bool {
     a.x.to_bits() == b.x.to_bits()
         && a.y.to_bits() == b.y.to_bits()
         && a.z.to_bits() == b.z.to_bits()
+}
+
+/// max |p|₁ over the points with finite |p|₁ (0 if none), in four independent chains.
+#[inline]
+fn max_finite_l1(points: &[DVec3]) -> f64 {
+    let mut m = [0.0f64; 4];
+    let mut chunks = points.chunks_exact(4);
+    for c in &mut chunks {
+        for k in 0..4 {
+            let n = c[k].abs().element_sum();
+            // Comparisons are false for NaN; ∞ fails the second.
+            if n > m[k] && n < f64::INFINITY {
+                m[k] = n;
+            }
+        }
+    }
+    for p in chunks.remainder() {
+        let n = p.abs().element_sum();
+        if n > m[0] && n < f64::INFINITY {
+            m[0] = n;
+        }
+    }
+    m[0].max(m[1]).max(m[2].max(m[3]))
 }
 
 /// For every point, the index of its representative: the lowest-index earlier representative
@@ -81,95 +91,77 @@ pub fn weld_into(points: &[DVec3], tolerance: f64, s: &mut WeldScratch, out: &mu
     let n = points.len();
     out.clear();
     out.reserve(n); // exact: one allocation for a fresh buffer
+    const NONE: u32 = u32::MAX;
 
-    // Bitwise duplicates share a group, led by their lowest index (groups in input order, so
-    // group order is lead-index order). Load factor ≤ 1/2.
+    // Sweep coordinate c = p·SWEEP. Its rounding, ≤ 3ε·|p|₁ per point, widens the reach so
+    // that no pair within the tolerance is missed; the term 8ε·max|p|₁ also keeps
+    // |c|/(2·reach) ≤ 2⁴⁸, so the bucket index c/(2·reach) rounds by < 2⁻⁴ and two points
+    // within `reach` of each other fall in the same or adjacent buckets.
+    let l1 = max_finite_l1(points);
+    let reach = tolerance * (1.0 + 4.0 * f64::EPSILON) + 8.0 * f64::EPSILON * l1;
+    let inv_width = 0.5 / reach;
+    // Truncation, not floor (a libm call without SSE4.1): any monotone rounding whose buckets
+    // are at least one unit wide keeps neighbours within one bucket (the bucket of 0 is two
+    // wide). Non-finite coordinates saturate (NaN: bucket 0); they match only bitwise copies.
+    let bucket_of = |p: DVec3| (p.dot(SWEEP) * inv_width) as i64;
+
+    // Load factor ≤ 1/2: at most one bucket per point.
     let bits = (2 * n).next_power_of_two().max(16).trailing_zeros();
     let mask = (1usize << bits) - 1;
-    s.table.clear();
-    s.table.resize(1 << bits, u32::MAX);
-    s.lead.clear();
-    s.lead.reserve(n); // at most one group per point
-    for (i, &p) in points.iter().enumerate() {
-        let mut h = (position_hash(p) >> (64 - bits)) as usize;
-        let group = loop {
-            let g = s.table[h];
-            if g == u32::MAX {
-                let g = s.lead.len() as u32;
-                s.table[h] = g;
-                s.lead.push(i as u32);
-                break g;
-            }
-            if same_bits(points[s.lead[g as usize] as usize], p) {
-                break g;
-            }
+    s.head.clear();
+    s.head.resize(1 << bits, NONE);
+    if s.bucket.len() < 1 << bits {
+        s.bucket.resize(1 << bits, 0); // read only where `head` is set: never cleared
+    }
+    s.next.clear();
+    s.next.resize(n, NONE);
+    // The slot of bucket `b`: its own, or the empty one where it would go.
+    let slot = |head: &[u32], bucket: &[i64], b: i64| {
+        let mut h = (bucket_hash(b) >> (64 - bits)) as usize;
+        while head[h] != NONE && bucket[h] != b {
             h = (h + 1) & mask;
-        };
-        out.push(group);
-    }
-    let g = s.lead.len();
-    // Sweep coordinate: the projection on a fixed unit direction ∝ (1, √2, √3) (rationally
-    // independent components, so no grid of vertices puts a whole row at one coordinate, as an
-    // axis would for a screen in a plane x = const or a grid of quads). Its rounding, ≤ 3ε·|p|₁
-    // per point, widens the window so that no pair within the tolerance is missed.
-    s.proj.clear();
-    s.proj.reserve(g);
-    let mut l1 = 0.0f64;
-    for &l in &s.lead {
-        let p = points[l as usize];
-        s.proj.push(p.dot(SWEEP));
-        let n = p.abs().element_sum();
-        if n.is_finite() {
-            l1 = l1.max(n);
         }
-    }
-    let reach = tolerance * (1.0 + 4.0 * f64::EPSILON) + 8.0 * f64::EPSILON * l1;
-    let coord = |k: u32| s.proj[k as usize];
-    s.sorted.clear();
-    s.sorted
-        .extend((0..g as u32).map(|k| (total_key(coord(k)) as u128) << 32 | k as u128));
-    s.sorted.sort_unstable();
-    s.pos.clear();
-    s.pos.resize(g, 0);
-    for (k, &e) in s.sorted.iter().enumerate() {
-        s.pos[e as u32 as usize] = k as u32;
-    }
-    // Greedy in input order: a group welds to the lowest-index earlier representative group
-    // within the tolerance (looking only at neighbours within `reach` along the sweep).
+        h
+    };
     let t2 = tolerance * tolerance;
-    s.rep.clear();
-    s.rep.resize(g, u32::MAX);
-    for k in 0..g {
-        let p = points[s.lead[k] as usize];
-        let c = s.proj[k];
-        let at = s.pos[k] as usize;
-        let mut best = k as u32;
-        let mut consider = |h: u32| {
-            if h < best
-                && s.rep[h as usize] == h
-                && points[s.lead[h as usize] as usize].distance_squared(p) <= t2
-            {
-                best = h;
-            }
-        };
-        for &e in s.sorted[..at].iter().rev() {
-            let h = e as u32;
-            if c - coord(h) > reach {
+    for (i, &p) in points.iter().enumerate() {
+        let b = bucket_of(p);
+        let own = slot(&s.head, &s.bucket, b);
+        // A bitwise copy of a representative welds to it: a lower representative within the
+        // tolerance of this position would have claimed the copy's original, and a later one
+        // within it could not be a representative.
+        let (mut best, mut exact) = (NONE, false);
+        let mut r = s.head[own];
+        while r != NONE {
+            let q = points[r as usize];
+            if same_bits(q, p) {
+                (best, exact) = (r, true);
                 break;
             }
-            consider(h);
-        }
-        for &e in &s.sorted[at + 1..] {
-            let h = e as u32;
-            if coord(h) - c > reach {
-                break;
+            if r < best && q.distance_squared(p) <= t2 {
+                best = r;
             }
-            consider(h);
+            r = s.next[r as usize];
         }
-        s.rep[k] = best;
-    }
-    for w in out.iter_mut() {
-        *w = s.lead[s.rep[*w as usize] as usize];
+        if !exact {
+            for nb in [b.wrapping_sub(1), b.wrapping_add(1)] {
+                let mut r = s.head[slot(&s.head, &s.bucket, nb)];
+                while r != NONE {
+                    if r < best && points[r as usize].distance_squared(p) <= t2 {
+                        best = r;
+                    }
+                    r = s.next[r as usize];
+                }
+            }
+        }
+        if best == NONE {
+            // A new representative: first in its bucket's list.
+            s.next[i] = s.head[own];
+            s.head[own] = i as u32;
+            s.bucket[own] = b;
+            best = i as u32;
+        }
+        out.push(best);
     }
 }
 
