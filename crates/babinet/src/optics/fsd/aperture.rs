@@ -12,7 +12,7 @@
 //! supplemental Fig. 3: edges ≤ σ).
 
 use super::edge_field::DiffractingEdge;
-use super::power::origin_triangle_beam_pair;
+use super::power::BeamPairs;
 use super::screen::ScreenFrame;
 use super::tables::TABLE_RHO_MAX;
 use super::weld::{weld_into, WeldScratch};
@@ -179,22 +179,36 @@ pub(super) fn project_front_facing(
     frame: &ScreenFrame,
     t: &CandidateTriangle,
 ) -> Option<ScreenTriangle> {
+    faces_front(frame, t).then(|| project_triangle(frame, t))
+}
+
+/// The facing test of [`project_front_facing`]: neither edge-on nor a back face.
+#[inline]
+fn faces_front(frame: &ScreenFrame, t: &CandidateTriangle) -> bool {
     let (e1, e2) = (t.vertices[1] - t.vertices[0], t.vertices[2] - t.vertices[0]);
     let facing = e1.cross(e2).dot(frame.z);
     // |n·ẑ| ≤ sin θ_edge-on·|e₁||e₂|, squared: no square roots (both sides are ≥ 0).
     let scale2 = e1.length_squared() * e2.length_squared();
     if facing * facing <= EDGE_ON_SINE * EDGE_ON_SINE * scale2 || !facing.is_finite() {
-        return None;
+        return false;
     }
     // Front-facing: the geometric normal faces the incoming ray (n·ẑ < 0).
-    if facing > 0.0 && !t.two_sided {
-        return None;
+    facing <= 0.0 || t.two_sided
+}
+
+/// The triangle on the screen.
+#[inline]
+fn project_triangle(frame: &ScreenFrame, t: &CandidateTriangle) -> ScreenTriangle {
+    // Corner by corner (`array::map` went through an unoptimised try-fold: ~8 % of a build).
+    let (a, b, c) = (
+        frame.project(t.vertices[0]),
+        frame.project(t.vertices[1]),
+        frame.project(t.vertices[2]),
+    );
+    ScreenTriangle {
+        q: [a.0, b.0, c.0],
+        z: [a.1, b.1, c.1],
     }
-    let p: [(DVec2, f64); 3] = t.vertices.map(|v| frame.project(v));
-    Some(ScreenTriangle {
-        q: [p[0].0, p[1].0, p[2].0],
-        z: [p[0].1, p[1].1, p[2].1],
-    })
 }
 
 /// ∇z on the screen of the plane through the triangle's vertices.
@@ -237,7 +251,7 @@ struct EdgeUses {
 /// aperture's own edge lists are allocated per call, since the lobe keeps them).
 #[derive(Debug, Default, Clone)]
 pub struct ApertureScratch {
-    projected: Vec<(ScreenTriangle, [bool; 3])>,
+    /// The front-facing candidates' corners, and their welded ids.
     points: Vec<DVec3>,
     welded: Vec<u32>,
     weld: WeldScratch,
@@ -259,6 +273,9 @@ pub struct ApertureScratch {
     runs: Vec<Run>,
     run_start: Vec<u32>,
     run_order: Vec<u32>,
+    /// The runs' obstacle integrals and orientation counts, in run order.
+    beam_pairs: BeamPairs,
+    counts: Vec<u32>,
     /// The candidates the topology above (weld, front set, uses) was built from, the weld
     /// tolerance it used, and per candidate its front index (`NOT_FRONT`: culled,
     /// `COLLAPSED`: front-facing but degenerate after welding); `topology` is false until a
@@ -266,7 +283,6 @@ pub struct ApertureScratch {
     last: Vec<CandidateTriangle>,
     last_weld_tolerance: f64,
     front_of: Vec<u32>,
-    front_index: Vec<u32>,
     topology: bool,
     stack: Vec<Interval>,
     /// The aperture's edge lists, built here and copied out at their exact length.
@@ -680,7 +696,6 @@ fn build_topology(
     scratch: &mut ApertureScratch,
 ) {
     let ApertureScratch {
-        projected,
         points,
         welded,
         weld,
@@ -693,7 +708,6 @@ fn build_topology(
         last,
         last_weld_tolerance,
         front_of,
-        front_index,
         topology,
         ..
     } = scratch;
@@ -701,16 +715,17 @@ fn build_topology(
     // Exact bounds up front: a fresh scratch ([`Aperture::build`]) allocates each buffer
     // once instead of growing it by doubling (reallocation and copies); a warm one has
     // the capacity already.
-    projected.clear();
-    projected.reserve(triangles.len());
+    // The facing test first: only front-facing candidates' corners are welded, and only
+    // those that survive the weld are projected, straight into `front`.
     points.clear();
     points.reserve(3 * triangles.len());
     front_of.clear();
     front_of.reserve(triangles.len());
+    let mut facing = 0u32;
     for t in triangles {
-        if let Some(st) = project_front_facing(frame, t) {
-            front_of.push(projected.len() as u32); // provisional: projected index
-            projected.push((st, t.rim));
+        if faces_front(frame, t) {
+            front_of.push(facing); // provisional: index among the front-facing candidates
+            facing += 1;
             points.extend_from_slice(&t.vertices);
         } else {
             front_of.push(NOT_FRONT);
@@ -718,28 +733,26 @@ fn build_topology(
     }
     weld_into(points, params.weld_tolerance, weld, welded);
     front.clear();
-    front.reserve(projected.len());
-    // Projected index → front index (or collapsed), for `front_of`.
-    front_index.clear();
-    for (ti, &(st, rim)) in projected.iter().enumerate() {
-        let ids = [welded[3 * ti], welded[3 * ti + 1], welded[3 * ti + 2]];
+    front.reserve(facing as usize);
+    for (t, fi) in triangles.iter().zip(front_of.iter_mut()) {
+        if *fi == NOT_FRONT {
+            continue;
+        }
+        let w = 3 * *fi as usize;
+        let ids = [welded[w], welded[w + 1], welded[w + 2]];
         if ids[0] == ids[1] || ids[1] == ids[2] || ids[2] == ids[0] {
-            front_index.push(COLLAPSED);
+            *fi = COLLAPSED;
             continue; // collapsed by welding: degenerate
         }
-        front_index.push(front.len() as u32);
+        let st = project_triangle(frame, t);
+        *fi = front.len() as u32;
         front.push(FrontTriangle {
             st,
             ids,
-            rim,
+            rim: t.rim,
             gradient: depth_gradient(&st),
             ccw: is_ccw(&st),
         });
-    }
-    for fi in front_of.iter_mut() {
-        if *fi != NOT_FRONT {
-            *fi = front_index[*fi as usize];
-        }
     }
     assert!(
         front.len() < 1 << 28,
@@ -834,6 +847,8 @@ fn finish(
         stack,
         edges,
         proposal_edges,
+        beam_pairs,
+        counts,
         ..
     } = scratch;
     // No boundary edge within the beam's reach (the test of `push_boundary_edge`): no FSD,
@@ -953,13 +968,10 @@ fn finish(
             s = run_order[s as usize];
         }
     }
-    let (mut power, mut integral) = (0.0, 0.0);
-    let mut integrate = |p: DVec2, q: DVec2, count: u32| {
-        // |φ|² = e^{−|q|²/σ²} and φ = e^{−|q|²/2σ²} on shared nodes (power.rs).
-        let (pw, a) = origin_triangle_beam_pair(p, q, params.beam_sigma);
-        power += count as f64 * pw;
-        integral += count as f64 * a;
-    };
+    // |φ|² = e^{−|q|²/σ²} and φ = e^{−|q|²/2σ²} on shared nodes (power.rs), the short windows
+    // of all runs eight at a time; summed in run order as before.
+    beam_pairs.clear(params.beam_sigma);
+    counts.clear();
     let mut walked = 0;
     for r in 0..runs.len() {
         if runs[r].continues {
@@ -971,12 +983,20 @@ fn finish(
             last = runs[last].next as usize;
             walked += 1;
         }
-        integrate(p, runs[last].q, count);
+        beam_pairs.push(p, runs[last].q);
+        counts.push(count);
         walked += 1;
     }
     // Links only go forward along a line (d·e > 0, zero-length edges never link), so they form
     // paths, never loops: every edge was integrated once, in the path from its run's head.
     debug_assert_eq!(walked, runs.len());
+    beam_pairs.resolve();
+    let (mut power, mut integral) = (0.0, 0.0);
+    for (i, &count) in counts.iter().enumerate() {
+        let (pw, a) = beam_pairs.get(i);
+        power += count as f64 * pw;
+        integral += count as f64 * a;
+    }
     let k = params.wavenumber();
     // The filled vectors go to the aperture and the scratch keeps a dropped aperture's empty
     // ones (lobe.rs's pool): neither a copy nor, once warm, an allocation. Without any, a copy

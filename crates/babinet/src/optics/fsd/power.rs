@@ -444,27 +444,71 @@ fn window_pair(d2: f64, c0: f64, c1: f64, sigma: f64) -> (f64, f64) {
 /// φ = e^{−|q|²/2σ²} (Eq. 34) at once, sharing nodes (module docs); each equal to
 /// [`origin_triangle_gaussian`] within the documented accuracy. Antisymmetric bitwise.
 pub fn origin_triangle_beam_pair(a: DVec2, b: DVec2, sigma: f64) -> (f64, f64) {
-    if (b.x, b.y) < (a.x, a.y) {
-        let (p, q) = origin_triangle_beam_pair(b, a, sigma);
-        return (-p, -q);
+    let (mut parts, window) = pair_parts(a, b, sigma);
+    if let Some((d2, c0, c1)) = window {
+        parts.win = window_pair(d2, c0, c1, sigma);
     }
+    parts.value()
+}
+
+/// The parts of [`origin_triangle_beam_pair`] but the window integral: the orientation, d,
+/// s²·sign(d)·(tail angle), and the window (d², c₀, c₁) if there is one.
+#[derive(Debug, Clone, Copy, Default)]
+struct PairParts {
+    /// A and B were swapped to put A first (lexicographically): the value is negated.
+    swapped: bool,
+    d: f64,
+    s2: f64,
+    st: f64,
+    win: (f64, f64),
+}
+
+impl PairParts {
+    #[inline]
+    fn value(&self) -> (f64, f64) {
+        // I_s = (s²/2)·sign(d)·(tail angle) + (d/2)·∫_window h(r²/s²) dw (scene units).
+        let (s2, st, d, win) = (self.s2, self.st, self.d, self.win);
+        let v = (
+            0.5 * (s2 * st + d * win.0),
+            0.5 * (2.0 * s2 * st + d * win.1),
+        );
+        if self.swapped {
+            (-v.0, -v.1)
+        } else {
+            v
+        }
+    }
+}
+
+#[inline]
+fn pair_parts(a: DVec2, b: DVec2, sigma: f64) -> (PairParts, Option<(f64, f64, f64)>) {
+    let (a, b, swapped) = if (b.x, b.y) < (a.x, a.y) {
+        (b, a, true)
+    } else {
+        (a, b, false)
+    };
+    let s2 = sigma * sigma;
+    let zero = PairParts {
+        swapped,
+        s2,
+        ..PairParts::default()
+    };
     let e = b - a;
     let len = e.length();
     if len == 0.0 {
-        return (0.0, 0.0);
+        return (zero, None);
     }
     let u = e / len;
     let d = a.perp_dot(u); // signed distance of the line AB from O (scene units)
     if d == 0.0 {
-        return (0.0, 0.0); // O on the line: the triangle OAB is degenerate
+        return (zero, None); // O on the line: the triangle OAB is degenerate
     }
     let w0 = a.dot(u);
     let w1 = w0 + len;
     let (d2, ad) = (d * d, d.abs());
-    let s2 = sigma * sigma;
     // The window of s = √2σ: r²/(2σ²) < TAIL_X.
     let r2_tail = 2.0 * TAIL_X * s2;
-    let (mut tail, mut win) = (0.0, (0.0, 0.0));
+    let (mut tail, mut window) = (0.0, None);
     if d2 >= r2_tail {
         tail = angle(ad, w0, w1);
     } else {
@@ -474,18 +518,170 @@ pub fn origin_triangle_beam_pair(a: DVec2, b: DVec2, sigma: f64) -> (f64, f64) {
         }
         let (c0, c1) = (w0.max(-half), w1.min(half));
         if c1 > c0 {
-            win = window_pair(d2, c0, c1, sigma);
+            window = Some((d2, c0, c1));
         }
         if w1 > half {
             tail += angle(ad, w0.max(half), w1);
         }
     }
-    // I_s = (s²/2)·sign(d)·(tail angle) + (d/2)·∫_window h(r²/s²) dw (both in scene units).
-    let st = d.signum() * tail;
-    (
-        0.5 * (s2 * st + d * win.0),
-        0.5 * (2.0 * s2 * st + d * win.1),
-    )
+    let parts = PairParts {
+        swapped,
+        d,
+        s2,
+        st: d.signum() * tail,
+        win: (0.0, 0.0),
+    };
+    (parts, window)
+}
+
+/// A one-panel window waiting for [`BeamPairs::resolve`]: its pair's index, d², the panel's
+/// centre c and half-width hp.
+#[derive(Debug, Clone, Copy)]
+struct Deferred {
+    pair: u32,
+    d2: f64,
+    c: f64,
+    hp: f64,
+}
+
+/// [`origin_triangle_beam_pair`] of many edges, bitwise: the windows that fit one panel (short
+/// edges: most of a tessellated or polygonal boundary) are integrated eight edges at a time,
+/// one edge per vector lane and the nodes in the scalar order, instead of one edge's nodes
+/// across the lanes; longer windows as before. Buffers are kept between uses.
+#[derive(Debug, Clone, Default)]
+pub struct BeamPairs {
+    sigma: f64,
+    parts: Vec<PairParts>,
+    deferred: [Vec<Deferred>; RULES.len()],
+}
+
+impl BeamPairs {
+    /// Empties the batch for beam width `sigma`.
+    pub fn clear(&mut self, sigma: f64) {
+        self.sigma = sigma;
+        self.parts.clear();
+        for d in &mut self.deferred {
+            d.clear();
+        }
+    }
+
+    /// Queues the pair of A → B; its value is `get(i)` after [`BeamPairs::resolve`], for the
+    /// i-th push since `clear`.
+    pub fn push(&mut self, a: DVec2, b: DVec2) {
+        let (mut parts, window) = pair_parts(a, b, self.sigma);
+        if let Some((d2, c0, c1)) = window {
+            // The rule choice and panel of `window_pair`, the same operations.
+            let hs = 0.5 * (c1 - c0) / self.sigma;
+            match RULES.iter().position(|r| r.half_width >= hs) {
+                Some(r) => self.deferred[r].push(Deferred {
+                    pair: self.parts.len() as u32,
+                    d2,
+                    c: c0 + 0.5 * (c1 - c0),
+                    hp: 0.5 * (c1 - c0),
+                }),
+                None => parts.win = window_pair(d2, c0, c1, self.sigma),
+            }
+        }
+        self.parts.push(parts);
+    }
+
+    /// Integrates the queued windows.
+    pub fn resolve(&mut self) {
+        let inv_2s2 = 0.5 / (self.sigma * self.sigma);
+        for (rule, queue) in RULES.iter().zip(&self.deferred) {
+            for group in queue.chunks(8) {
+                let lane = |f: &dyn Fn(&Deferred) -> f64| -> [f64; 8] {
+                    std::array::from_fn(|l| group.get(l).map_or(0.0, f))
+                };
+                let (d2, c, hp) = (lane(&|w| w.d2), lane(&|w| w.c), lane(&|w| w.hp));
+                let (s1, s2) = windows(rule, inv_2s2, &d2, &c, &hp);
+                for (l, w) in group.iter().enumerate() {
+                    // `window_pair`'s accumulators start at 0 (one panel).
+                    self.parts[w.pair as usize].win = (0.0 + hp[l] * s1[l], 0.0 + hp[l] * s2[l]);
+                }
+            }
+        }
+    }
+
+    /// The i-th pair (after [`BeamPairs::resolve`]).
+    pub fn get(&self, i: usize) -> (f64, f64) {
+        self.parts[i].value()
+    }
+}
+
+/// Eight one-panel windows of `rule` (d², centre, half-width per lane): per lane the sums
+/// Σ w_k·h(2x_k) and Σ w_k·h(x_k) of `window_pair`, node by node in its order and with its
+/// operations, the series in the lanes and the exp branch per lane where a node needs it.
+#[inline(always)]
+fn window_lanes(
+    rule: &Rule,
+    inv_2s2: f64,
+    d2: &[f64; 8],
+    c: &[f64; 8],
+    hp: &[f64; 8],
+) -> ([f64; 8], [f64; 8]) {
+    let k = &H_SERIES;
+    let (mut s1, mut s2) = ([0.0f64; 8], [0.0f64; 8]);
+    for &(t, wgt) in rule.nodes {
+        let (mut x, mut h2x, mut hx) = ([0.0f64; 8], [0.0f64; 8], [0.0f64; 8]);
+        for l in 0..8 {
+            let w = c[l] + hp[l] * t;
+            let x0 = (d2[l] + w * w) * inv_2s2;
+            x[l] = x0;
+            let (x2, x4) = (x0 * x0, (x0 * x0) * (x0 * x0));
+            let p = |i: usize| k[i] + k[i + 1] * x0;
+            let q = |i: usize| p(i) + p(i + 2) * x2;
+            let o = |i: usize| q(i) + q(i + 4) * x4;
+            let h = o(0) + o(8) * (x4 * x4);
+            h2x[l] = h * (1.0 - 0.5 * x0 * h);
+            hx[l] = h;
+        }
+        // `h_pair`'s branch: the series only below H_SERIES_MAX (NaN takes the exp branch).
+        let series = |v: f64| v < H_SERIES_MAX;
+        if !x.iter().all(|&v| series(v)) {
+            for l in 0..8 {
+                if !series(x[l]) {
+                    (h2x[l], hx[l]) = h_pair(x[l]);
+                }
+            }
+        }
+        for l in 0..8 {
+            s1[l] += wgt * h2x[l];
+            s2[l] += wgt * hx[l];
+        }
+    }
+    (s1, s2)
+}
+
+/// [`window_lanes`] in AVX-512 or AVX2 registers where the CPU has them (bitwise the same).
+fn windows(
+    rule: &Rule,
+    inv_2s2: f64,
+    d2: &[f64; 8],
+    c: &[f64; 8],
+    hp: &[f64; 8],
+) -> ([f64; 8], [f64; 8]) {
+    #[cfg(target_arch = "x86_64")]
+    {
+        type L<'a> = &'a [f64; 8];
+        #[target_feature(enable = "avx512f")]
+        unsafe fn wide(r: &Rule, s: f64, d2: L, c: L, hp: L) -> ([f64; 8], [f64; 8]) {
+            window_lanes(r, s, d2, c, hp)
+        }
+        #[target_feature(enable = "avx2")]
+        unsafe fn mid(r: &Rule, s: f64, d2: L, c: L, hp: L) -> ([f64; 8], [f64; 8]) {
+            window_lanes(r, s, d2, c, hp)
+        }
+        if std::arch::is_x86_feature_detected!("avx512f") {
+            // SAFETY: the CPU has AVX-512F (checked just above).
+            return unsafe { wide(rule, inv_2s2, d2, c, hp) };
+        }
+        if std::arch::is_x86_feature_detected!("avx2") {
+            // SAFETY: the CPU has AVX2 (checked just above).
+            return unsafe { mid(rule, inv_2s2, d2, c, hp) };
+        }
+    }
+    window_lanes(rule, inv_2s2, d2, c, hp)
 }
 
 /// ∫_{p}^{q} dw/(a² + w²) for a > 0 and p ≤ q on one side of 0 or with a² ≥ TAIL_X.
@@ -670,6 +866,50 @@ mod tests {
             origin_triangle_gaussian(DVec2::new(-3.0, 0.0), DVec2::new(5.0, 0.0), s),
             0.0
         );
+    }
+
+    /// The batch gives bitwise the pair integrals one edge at a time, in any order of pushes
+    /// and batch sizes: short and long windows, edges near and far (nodes on both sides of the
+    /// series' range in one lane group), swapped ends, zero length, O on the line.
+    #[test]
+    fn batched_pairs_equal_single_pairs() {
+        let sigma = 25.0;
+        let mut state = 11u64;
+        let mut uniform = || {
+            state = state
+                .wrapping_mul(6_364_136_223_846_793_005)
+                .wrapping_add(1_442_695_040_888_963_407);
+            (state >> 11) as f64 / (1u64 << 53) as f64
+        };
+        let mut batch = BeamPairs::default();
+        for round in 0..40 {
+            let n = 1 + round * 3 % 29;
+            let mut edges = Vec::new();
+            for i in 0..n {
+                let a = DVec2::new(uniform() - 0.5, uniform() - 0.5) * sigma * 12.0;
+                let len = sigma * [0.01, 0.1, 0.5, 2.0, 30.0][i % 5] * uniform();
+                let dir = DVec2::from_angle(uniform() * 7.0);
+                let b = match i % 11 {
+                    3 => a,                     // zero length
+                    7 => a * (1.0 + uniform()), // O on the line
+                    _ => a + dir * len,
+                };
+                edges.push((a, b));
+            }
+            batch.clear(sigma);
+            for &(a, b) in &edges {
+                batch.push(a, b);
+            }
+            batch.resolve();
+            for (i, &(a, b)) in edges.iter().enumerate() {
+                let (got, want) = (batch.get(i), origin_triangle_beam_pair(a, b, sigma));
+                assert_eq!(
+                    (got.0.to_bits(), got.1.to_bits()),
+                    (want.0.to_bits(), want.1.to_bits()),
+                    "round {round} edge {i}: {a} → {b}"
+                );
+            }
+        }
     }
 
     /// The lane panels give bitwise the node-by-node sum of `h_pair` over every rule (1 to 4

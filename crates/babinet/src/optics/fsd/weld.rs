@@ -85,6 +85,7 @@ pub fn weld(points: &[DVec3], tolerance: f64) -> Vec<u32> {
 
 /// [`weld`] into `out`, with reusable buffers: no heap allocation once `scratch` and `out`
 /// have the capacity.
+#[inline]
 pub fn weld_into(points: &[DVec3], tolerance: f64, s: &mut WeldScratch, out: &mut Vec<u32>) {
     assert!(tolerance > 0.0 && tolerance.is_finite());
     assert!(points.len() < u32::MAX as usize);
