@@ -26,10 +26,11 @@ impl Distribution1D {
         cdf.reserve(weights.len() + 1);
         cdf.push(0.0);
         let mut acc = 0.0;
-        for w in weights {
+        // A mapped slice iterator: extended without a capacity check per element.
+        cdf.extend(weights.iter().map(|w| {
             acc += w;
-            cdf.push(acc);
-        }
+            acc
+        }));
         if acc <= 0.0 {
             return None;
         }

@@ -276,6 +276,7 @@ pub struct ApertureScratch {
     /// The runs' obstacle integrals and orientation counts, in run order.
     beam_pairs: BeamPairs,
     counts: Vec<u32>,
+    vertex_beam: VertexBeam,
     /// The candidates the topology above (weld, front set, uses) was built from, the weld
     /// tolerance it used, and per candidate its front index (`NOT_FRONT`: culled,
     /// `COLLAPSED`: front-facing but degenerate after welding); `topology` is false until a
@@ -344,17 +345,56 @@ pub(super) struct Interval {
     depth: u32,
 }
 
-/// Appends the tessellated sub-edges of a boundary edge (qa→qb of triangle `t`, third vertex qc).
+/// The beam amplitude at welded vertices already evaluated in this `finish` (an entry holds
+/// when its stamp is the current one and its screen position is bitwise the asked one): a
+/// polygon's corner ends two boundary edges, and its exp is paid once.
+#[derive(Debug, Default, Clone)]
+struct VertexBeam {
+    entries: Vec<(u32, DVec2, f64)>,
+    stamp: u32,
+}
+
+impl VertexBeam {
+    /// Invalidates every entry and makes room for `n` welded ids.
+    fn start(&mut self, n: usize) {
+        if self.entries.len() < n {
+            self.entries.resize(n, (0, DVec2::ZERO, 0.0));
+        }
+        self.stamp = self.stamp.wrapping_add(1);
+        if self.stamp == 0 {
+            self.entries.fill((0, DVec2::ZERO, 0.0));
+            self.stamp = 1;
+        }
+    }
+
+    /// φ(q) at welded vertex `id`.
+    #[inline]
+    fn at(&mut self, params: &ApertureParams, id: u32, q: DVec2) -> f64 {
+        let e = &mut self.entries[id as usize];
+        if e.0 == self.stamp && e.1.x.to_bits() == q.x.to_bits() && e.1.y.to_bits() == q.y.to_bits()
+        {
+            return e.2;
+        }
+        let phi = params.beam(q);
+        *e = (self.stamp, q, phi);
+        phi
+    }
+}
+
+/// Appends the tessellated sub-edges of a boundary edge (qa→qb of triangle `t`, third vertex qc;
+/// welded ids `ends`).
 #[allow(clippy::too_many_arguments)]
 fn push_boundary_edge(
     params: &ApertureParams,
     t: &ScreenTriangle,
     i: usize,
+    ends: [u32; 2],
     gradient: DVec2,
     fold: bool,
     edges: &mut Vec<DiffractingEdge>,
     proposal: &mut Vec<DiffractingEdge>,
     stack: &mut Vec<Interval>,
+    vertex_beam: &mut VertexBeam,
 ) {
     let (ia, ib, ic) = (i, (i + 1) % 3, (i + 2) % 3);
     let (qa, qb) = (t.q[ia], t.q[ib]);
@@ -445,12 +485,29 @@ fn push_boundary_edge(
         let hi = ((foot + w) * n as f64).floor() + 1.0;
         (lo.clamp(0.0, last) as usize, hi.clamp(0.0, last) as usize)
     };
+    // The edge's own corners from the vertex cache: the beam at qb itself (not at qa + e·1,
+    // which may round differently), at qa bitwise as point(0).
+    let mut corner = |id: u32, q: DVec2| {
+        let phi = vertex_beam.at(params, id, q);
+        (
+            phi,
+            phi * ((dir.dot(q)).powi(2) - sigma2).abs() * inv_sigma4,
+        )
+    };
     stack.clear();
     let mut t1 = (s_hi + 1) as f64 / n as f64;
-    let (mut phi1, mut c1) = point(t1);
+    let (mut phi1, mut c1) = if s_hi + 1 == n {
+        corner(ends[1], qb)
+    } else {
+        point(t1)
+    };
     for s in (s_lo..=s_hi).rev() {
         let t0 = s as f64 / n as f64;
-        let (phi0, c0) = point(t0);
+        let (phi0, c0) = if s == 0 {
+            corner(ends[0], qa)
+        } else {
+            point(t0)
+        };
         stack.push(Interval {
             t: [t0, t1],
             phi: [phi0, phi1],
@@ -849,6 +906,8 @@ fn finish(
         proposal_edges,
         beam_pairs,
         counts,
+        vertex_beam,
+        welded,
         ..
     } = scratch;
     // No boundary edge within the beam's reach (the test of `push_boundary_edge`): no FSD,
@@ -875,6 +934,7 @@ fn finish(
         }
     }
     folds.sort_unstable();
+    vertex_beam.start(welded.len());
     edges.clear();
     proposal_edges.clear();
     // Boundary edges, then fold sides — unless no boundary edge is in reach (folds alone do not
@@ -885,15 +945,18 @@ fn finish(
         }
         for &tl in uses {
             let f = &front[(tl >> 2) as usize];
+            let l = (tl & 3) as usize;
             push_boundary_edge(
                 &params,
                 &f.st,
-                (tl & 3) as usize,
+                l,
+                [f.ids[l], f.ids[(l + 1) % 3]],
                 f.gradient,
                 fold,
                 edges,
                 proposal_edges,
                 stack,
+                vertex_beam,
             );
         }
     }

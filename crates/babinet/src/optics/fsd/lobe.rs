@@ -56,6 +56,8 @@ struct Component {
     lobe: u8,
     /// 1/(tabulated mass fraction inside the horizon |ζ| < k e_j).
     inv_horizon_fraction: f64,
+    /// The edge's length e_j (one square root per edge for the weights and the pdf table).
+    length: f64,
 }
 
 /// A sampled outgoing direction.
@@ -227,7 +229,8 @@ impl FsdLobe {
         // The proposal uses the uniformly tessellated boundary (no folds: fold pairs cancel near
         // the axis and the defensive components cover them).
         for (j, e) in aperture.proposal_edges.iter().enumerate() {
-            let horizon = k * e.length();
+            let length = e.length();
+            let horizon = k * length;
             assert!(
                 horizon <= TABLE_RHO_MAX,
                 "FSD edge of {} wavelengths exceeds the sampling tables",
@@ -250,6 +253,7 @@ impl FsdLobe {
                         edge: j as u32,
                         lobe: lobe as u8,
                         inv_horizon_fraction: 1.0 / frac,
+                        length,
                     });
                     // Select ∝ the power of the lobe inside the horizon.
                     weights.push(pw * frac);
@@ -262,8 +266,7 @@ impl FsdLobe {
         let mut transfer = |c: &Component| {
             if c.edge != last {
                 last = c.edge;
-                share =
-                    short_edge_transfer(aperture.proposal_edges[c.edge as usize].length(), sigma);
+                share = short_edge_transfer(c.length, sigma);
             }
             share
         };
@@ -293,7 +296,7 @@ impl FsdLobe {
             if comp.edge != last {
                 last = comp.edge;
                 let e = &aperture.proposal_edges[comp.edge as usize];
-                s = k * e.length();
+                s = k * comp.length;
                 pdf_edges.push(PdfEdge {
                     zeta_x: e.edge * k,
                     zeta_y: e.normal * s,
