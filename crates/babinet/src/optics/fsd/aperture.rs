@@ -381,6 +381,17 @@ impl VertexBeam {
     }
 }
 
+/// The segment qa → qa + e (|e|² = `len2` > 0) is at least as far from O as its line,
+/// |qa × e|/|e|: is that beyond `reach`? Squared, so most far edges leave without a square root
+/// or a division. The margin keeps the test conservative (the rounding of the cross product
+/// and the squares is ≲ 10⁻¹⁰ relative even 10⁶σ from O), so the edges kept by the exact
+/// segment test after it are exactly those within reach.
+#[inline]
+fn beyond_line_reach(qa: DVec2, e: DVec2, len2: f64, reach: f64) -> bool {
+    let (c, r) = (qa.perp_dot(e), reach * (1.0 + LINE_REACH_MARGIN));
+    c * c > r * r * len2
+}
+
 /// Appends the tessellated sub-edges of a boundary edge (qa→qb of triangle `t`, third vertex qc;
 /// welded ids `ends`).
 #[allow(clippy::too_many_arguments)]
@@ -399,18 +410,15 @@ fn push_boundary_edge(
     let (ia, ib, ic) = (i, (i + 1) % 3, (i + 2) % 3);
     let (qa, qb) = (t.q[ia], t.q[ib]);
     let e = qb - qa;
-    let len = e.length();
+    let len2 = e.length_squared();
     let reach = EDGE_REACH_SIGMAS * params.beam_sigma;
-    // The segment is at least as far as its line (|qa × e|/|e|): most far edges leave here
-    // without the segment distance's division and square root. The margin keeps the test
-    // conservative (the cross product's rounding is ≲ 10⁻¹⁰ relative even 10⁶σ from O), so
-    // the edges kept are exactly those within reach.
-    if len == 0.0
-        || qa.perp_dot(e).abs() > reach * len * (1.0 + LINE_REACH_MARGIN)
+    if len2 == 0.0
+        || beyond_line_reach(qa, e, len2, reach)
         || segment_distance_to_origin(qa, qb) > reach
     {
         return;
     }
+    let len = len2.sqrt(); // = e.length()
     let mut normal = e.perp() / len;
     if normal.dot(t.q[ic] - qa) > 0.0 {
         normal = -normal; // out of the obstacle: away from the triangle's own interior.
@@ -916,7 +924,10 @@ fn finish(
     let in_reach = |tl: u64| {
         let (q, l) = (&front[(tl >> 2) as usize].st.q, (tl & 3) as usize);
         let (qa, qb) = (q[l], q[(l + 1) % 3]);
-        (qb - qa).length() != 0.0 && segment_distance_to_origin(qa, qb) <= reach
+        let len2 = (qb - qa).length_squared();
+        len2 != 0.0
+            && !beyond_line_reach(qa, qb - qa, len2, reach)
+            && segment_distance_to_origin(qa, qb) <= reach
     };
     if !boundary.iter().any(|&tl| in_reach(tl)) {
         return None;
