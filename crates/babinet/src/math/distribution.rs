@@ -19,7 +19,10 @@ impl Distribution1D {
 
     /// [`Distribution1D::new`] in the storage of `cdf` and `pmf` (any contents: overwritten).
     pub fn new_in(weights: &[f64], mut cdf: Vec<f64>, mut pmf: Vec<f64>) -> Option<Self> {
-        if weights.is_empty() || weights.iter().any(|w| !w.is_finite() || *w < 0.0) {
+        // Finite and ≥ 0 (NaN fails both comparisons), folded without a branch per weight
+        // (`any` with short-circuit was half of this function for a 64-weight lobe).
+        let valid = |w: f64| (0.0..f64::INFINITY).contains(&w);
+        if weights.is_empty() || !weights.iter().fold(true, |ok, &w| ok & valid(w)) {
             return None;
         }
         cdf.clear();
