@@ -277,11 +277,60 @@ const H_SERIES: [f64; 16] = {
 /// Below this x, h comes from its series (alternating, no cancellation); above, from exp.
 const H_SERIES_MAX: f64 = 0.5;
 
+/// ln 2 in two parts, by their bits (fdlibm e_exp.c: ln2HI[0] = 0x3fe62e42 fee00000,
+/// ln2LO[0] = 0x3dea39ef 35793c76; k·LN2_HI is exact for |k| < 2²⁰).
+const LN2_HI: f64 = f64::from_bits(0x3fe6_2e42_fee0_0000);
+const LN2_LO: f64 = f64::from_bits(0x3dea_39ef_3579_3c76);
+/// 1.5·2⁵²: adding it rounds an f64 below 2⁵¹ to an integer and leaves that integer in the low
+/// mantissa bits.
+const EXP_ROUND: f64 = 6_755_399_441_055_744.0;
+/// Above this x, e^{−x} is taken as e^{−700} ≈ 10⁻³⁰⁴ (only ever beside 1 in h).
+const EXP_NEG_MAX: f64 = 700.0;
+/// 1/n! for n = 0 … 13: e^t on |t| ≤ ln 2/2 to a truncation of 0.35¹⁴/14! = 4·10⁻¹⁸.
+const EXP_TAYLOR: [f64; 14] = {
+    let mut c = [1.0; 14];
+    let mut n = 1;
+    while n < 14 {
+        c[n] = c[n - 1] / n as f64;
+        n += 1;
+    }
+    c
+};
+
+/// e^{−x} for x ≥ 0 without a branch or a libm call, so the same operations run in every vector
+/// lane (`window_lanes`, `panel_lanes`) and in the scalar `h_pair`: x = k·ln 2 + r
+/// (Cody–Waite, |r| ≤ ln 2/2), e^{−r} by its Taylor series (Estrin), 2^{−k} from the bits.
+/// Within 5·10⁻¹⁶ relative (2 ulp) of libm on [0, 700] (`exp_neg_matches_libm`).
+#[inline(always)]
+fn exp_neg(x: f64) -> f64 {
+    let x = x.min(EXP_NEG_MAX);
+    let kr = x * std::f64::consts::LOG2_E + EXP_ROUND;
+    let k = kr - EXP_ROUND;
+    let t = k * LN2_HI - x + k * LN2_LO; // −r
+    let c = &EXP_TAYLOR;
+    let (t2, t4) = (t * t, (t * t) * (t * t));
+    let p = |i: usize| c[i] + c[i + 1] * t;
+    let q = |i: usize| p(i) + p(i + 2) * t2;
+    let lo = q(0) + q(4) * t4; // degrees 0–7
+    let hi = q(8) + (c[12] + c[13] * t) * t4; // degrees 8–13, over t⁸
+    let e = lo + hi * (t4 * t4);
+    // 0 ≤ k ≤ 1010: 2^{−k} is a normal number.
+    e * f64::from_bits((1023 - (kr.to_bits() & 0xFFFF_FFFF)) << 52)
+}
+
+/// (h(2x), h(x)) for x ≥ [`H_SERIES_MAX`] from one exp (e^{−2x} = (e^{−x})²) and one division.
+#[inline(always)]
+fn h_pair_exp(x: f64) -> (f64, f64) {
+    let (e, r) = (exp_neg(x), 1.0 / x);
+    ((1.0 - e * e) * (0.5 * r), (1.0 - e) * r)
+}
+
 /// (h(2x), h(x)) for x ≥ 0, from one exp (e^{−2x} = (e^{−x})²) or, below [`H_SERIES_MAX`], the
 /// series and h(2x) = h(x)·(1 − x·h(x)/2) (from e^{−2x} − 1 = m(m + 2), m = e^{−x} − 1 = −x·h(x)).
 /// The series by Estrin's scheme: depth 4 instead of Horner's 15 dependent steps (Horner was
 /// ~40 % of `window_pair` on the Fig. 8 hit).
-#[inline]
+/// (The lanes run the same operations; this scalar form is their reference in the tests.)
+#[cfg(test)]
 fn h_pair(x: f64) -> (f64, f64) {
     if x < H_SERIES_MAX {
         let c = &H_SERIES;
@@ -292,8 +341,7 @@ fn h_pair(x: f64) -> (f64, f64) {
         let h = o(0) + o(8) * (x4 * x4);
         (h * (1.0 - 0.5 * x * h), h)
     } else {
-        let (e, r) = ((-x).exp(), 1.0 / x); // one division for both
-        ((1.0 - e * e) * (0.5 * r), (1.0 - e) * r)
+        h_pair_exp(x)
     }
 }
 
@@ -309,7 +357,7 @@ fn angle(a: f64, p: f64, q: f64) -> f64 {
 }
 
 /// One panel's nodes t (zero-padded) at w = c + hp·t, n of them rounded up to whole groups of 8:
-/// x = (d² + w²)/2σ² into `x` and the series branch of [`h_pair`] into `h2x`, `hx` — the same
+/// x = (d² + w²)/2σ² into `x` and the series branch of `h_pair` into `h2x`, `hx` — the same
 /// IEEE operations per lane as the scalar code (Rust never contracts into FMAs), in fixed-size
 /// groups the compiler vectorises. Lanes with x ≥ [`H_SERIES_MAX`] get finite values that the
 /// caller replaces.
@@ -347,6 +395,23 @@ fn panel_lanes(
             let h = o(0) + o(8) * (x4 * x4);
             h2x[l] = h * (1.0 - 0.5 * x0 * h);
             hx[l] = h;
+        }
+        exp_branch_lanes(x, h2x, hx);
+    }
+}
+
+/// `h_pair`'s branch per lane: where x ≥ [`H_SERIES_MAX`] (or NaN), the exp form replaces the
+/// series; computed for the whole group, in the lanes, only if some lane needs it.
+#[inline(always)]
+fn exp_branch_lanes(x: &[f64; 8], h2x: &mut [f64; 8], hx: &mut [f64; 8]) {
+    let series = |v: f64| v < H_SERIES_MAX;
+    if x.iter().all(|&v| series(v)) {
+        return;
+    }
+    for l in 0..8 {
+        let (a, b) = h_pair_exp(x[l]);
+        if !series(x[l]) {
+            (h2x[l], hx[l]) = (a, b);
         }
     }
 }
@@ -399,9 +464,9 @@ fn panel(
 }
 
 /// (∫ h(r²/σ²), ∫ h(r²/2σ²)) dw over [c0, c1] (scene units), r² = d2 + w², by Gauss–Legendre
-/// panels sized for σ (module docs). Per panel, x and the series of every node at once in
-/// vector lanes ([`panel`]), then the exp branch of [`h_pair`] for the nodes beyond the
-/// series: bitwise the node-by-node `h_pair` sum, in the same order.
+/// panels sized for σ (module docs). Per panel, x and h of every node at once in vector lanes
+/// ([`panel`]: the series, and the exp form where a node needs it), then the weighted sums in
+/// node order: bitwise the node-by-node `h_pair` sum.
 fn window_pair(d2: f64, c0: f64, c1: f64, sigma: f64) -> (f64, f64) {
     let hs = 0.5 * (c1 - c0) / sigma;
     let last = &RULES[RULES.len() - 1];
@@ -426,13 +491,8 @@ fn window_pair(d2: f64, c0: f64, c1: f64, sigma: f64) -> (f64, f64) {
         );
         let (mut sum1, mut sum2) = (0.0, 0.0);
         for (k, &(_, wgt)) in rule.nodes.iter().enumerate() {
-            let (h1, h2) = if x[k] < H_SERIES_MAX {
-                (h2x[k], hx[k])
-            } else {
-                h_pair(x[k])
-            };
-            sum1 += wgt * h1;
-            sum2 += wgt * h2;
+            sum1 += wgt * h2x[k];
+            sum2 += wgt * hx[k];
         }
         acc1 += hp * sum1;
         acc2 += hp * sum2;
@@ -636,15 +696,7 @@ fn window_lanes(
             h2x[l] = h * (1.0 - 0.5 * x0 * h);
             hx[l] = h;
         }
-        // `h_pair`'s branch: the series only below H_SERIES_MAX (NaN takes the exp branch).
-        let series = |v: f64| v < H_SERIES_MAX;
-        if !x.iter().all(|&v| series(v)) {
-            for l in 0..8 {
-                if !series(x[l]) {
-                    (h2x[l], hx[l]) = h_pair(x[l]);
-                }
-            }
-        }
+        exp_branch_lanes(&x, &mut h2x, &mut hx);
         for l in 0..8 {
             s1[l] += wgt * h2x[l];
             s2[l] += wgt * hx[l];
@@ -961,6 +1013,29 @@ mod tests {
             );
         }
         assert!(rules_seen.iter().all(|&s| s), "{rules_seen:?}");
+    }
+
+    /// The lanes' exp agrees with libm's to 5·10⁻¹⁶ relative (2 ulp) over [0, 700] (every reduction
+    /// interval, both ends of each), and saturates beyond.
+    #[test]
+    fn exp_neg_matches_libm() {
+        let mut worst = 0.0f64;
+        for i in 0..=200_000 {
+            let x = 700.0 * i as f64 / 200_000.0;
+            for x in [x, (x + 1e-9).min(EXP_NEG_MAX), (x - 1e-9).max(0.0)] {
+                let (got, want) = (exp_neg(x), (-x).exp());
+                worst = worst.max((got / want - 1.0).abs());
+            }
+        }
+        for k in 0..1010 {
+            let x = (k as f64 + 0.5) * std::f64::consts::LN_2; // reduction boundaries
+            for x in [x * (1.0 - 1e-15), x * (1.0 + 1e-15)] {
+                worst = worst.max((exp_neg(x) / (-x).exp() - 1.0).abs());
+            }
+        }
+        assert!(worst < 5e-16, "max relative error {worst:e}");
+        assert_eq!(exp_neg(0.0), 1.0);
+        assert_eq!(exp_neg(1e6), exp_neg(EXP_NEG_MAX));
     }
 
     /// The series of h agrees with expm1 below H_SERIES_MAX, and h(2x) from h(x) with h(2x).
