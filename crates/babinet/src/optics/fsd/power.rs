@@ -416,8 +416,35 @@ fn exp_branch_lanes(x: &[f64; 8], h2x: &mut [f64; 8], hx: &mut [f64; 8]) {
     }
 }
 
-/// [`panel_lanes`] in AVX-512 or AVX2 registers where the CPU has them (bitwise the same: the
-/// same operations per lane in any width).
+/// `$kernel(args…)` compiled for AVX-512F or AVX2 where the CPU has them, else as it is: the
+/// kernels run the same IEEE operations per lane in any width, so the result is bitwise the
+/// same on every x86-64 CPU (and the portable build elsewhere).
+macro_rules! in_widest_lanes {
+    ($kernel:ident($($arg:ident: $ty:ty),*) -> $ret:ty) => {{
+        #[cfg(target_arch = "x86_64")]
+        {
+            #[target_feature(enable = "avx512f")]
+            unsafe fn wide($($arg: $ty),*) -> $ret {
+                $kernel($($arg),*)
+            }
+            #[target_feature(enable = "avx2")]
+            unsafe fn mid($($arg: $ty),*) -> $ret {
+                $kernel($($arg),*)
+            }
+            if std::arch::is_x86_feature_detected!("avx512f") {
+                // SAFETY: the CPU has AVX-512F (checked just above).
+                return unsafe { wide($($arg),*) };
+            }
+            if std::arch::is_x86_feature_detected!("avx2") {
+                // SAFETY: the CPU has AVX2 (checked just above).
+                return unsafe { mid($($arg),*) };
+            }
+        }
+        $kernel($($arg),*)
+    }};
+}
+
+/// [`panel_lanes`] in the widest lanes the CPU has.
 fn panel(
     t: &[f64; MAX_NODES],
     n: usize,
@@ -426,41 +453,14 @@ fn panel(
     h2x: &mut [f64; MAX_NODES],
     hx: &mut [f64; MAX_NODES],
 ) {
-    #[cfg(target_arch = "x86_64")]
-    {
-        type Out<'a> = &'a mut [f64; MAX_NODES];
-        #[target_feature(enable = "avx512f")]
-        unsafe fn wide(
-            t: &[f64; MAX_NODES],
-            n: usize,
-            a: (f64, f64, f64, f64),
-            x: Out,
-            h2x: Out,
-            hx: Out,
-        ) {
-            panel_lanes(t, n, a, x, h2x, hx)
-        }
-        #[target_feature(enable = "avx2")]
-        unsafe fn mid(
-            t: &[f64; MAX_NODES],
-            n: usize,
-            a: (f64, f64, f64, f64),
-            x: Out,
-            h2x: Out,
-            hx: Out,
-        ) {
-            panel_lanes(t, n, a, x, h2x, hx)
-        }
-        if std::arch::is_x86_feature_detected!("avx512f") {
-            // SAFETY: the CPU has AVX-512F (checked just above).
-            return unsafe { wide(t, n, a, x, h2x, hx) };
-        }
-        if std::arch::is_x86_feature_detected!("avx2") {
-            // SAFETY: the CPU has AVX2 (checked just above).
-            return unsafe { mid(t, n, a, x, h2x, hx) };
-        }
-    }
-    panel_lanes(t, n, a, x, h2x, hx)
+    in_widest_lanes!(panel_lanes(
+        t: &[f64; MAX_NODES],
+        n: usize,
+        a: (f64, f64, f64, f64),
+        x: &mut [f64; MAX_NODES],
+        h2x: &mut [f64; MAX_NODES],
+        hx: &mut [f64; MAX_NODES]
+    ) -> ())
 }
 
 /// (∫ h(r²/σ²), ∫ h(r²/2σ²)) dw over [c0, c1] (scene units), r² = d2 + w², by Gauss–Legendre
@@ -705,7 +705,7 @@ fn window_lanes(
     (s1, s2)
 }
 
-/// [`window_lanes`] in AVX-512 or AVX2 registers where the CPU has them (bitwise the same).
+/// [`window_lanes`] in the widest lanes the CPU has.
 fn windows(
     rule: &Rule,
     inv_2s2: f64,
@@ -713,27 +713,13 @@ fn windows(
     c: &[f64; 8],
     hp: &[f64; 8],
 ) -> ([f64; 8], [f64; 8]) {
-    #[cfg(target_arch = "x86_64")]
-    {
-        type L<'a> = &'a [f64; 8];
-        #[target_feature(enable = "avx512f")]
-        unsafe fn wide(r: &Rule, s: f64, d2: L, c: L, hp: L) -> ([f64; 8], [f64; 8]) {
-            window_lanes(r, s, d2, c, hp)
-        }
-        #[target_feature(enable = "avx2")]
-        unsafe fn mid(r: &Rule, s: f64, d2: L, c: L, hp: L) -> ([f64; 8], [f64; 8]) {
-            window_lanes(r, s, d2, c, hp)
-        }
-        if std::arch::is_x86_feature_detected!("avx512f") {
-            // SAFETY: the CPU has AVX-512F (checked just above).
-            return unsafe { wide(rule, inv_2s2, d2, c, hp) };
-        }
-        if std::arch::is_x86_feature_detected!("avx2") {
-            // SAFETY: the CPU has AVX2 (checked just above).
-            return unsafe { mid(rule, inv_2s2, d2, c, hp) };
-        }
-    }
-    window_lanes(rule, inv_2s2, d2, c, hp)
+    in_widest_lanes!(window_lanes(
+        rule: &Rule,
+        inv_2s2: f64,
+        d2: &[f64; 8],
+        c: &[f64; 8],
+        hp: &[f64; 8]
+    ) -> ([f64; 8], [f64; 8]))
 }
 
 /// ∫_{p}^{q} dw/(a² + w²) for a > 0 and p ≤ q on one side of 0 or with a² ≥ TAIL_X.
@@ -926,13 +912,8 @@ mod tests {
     #[test]
     fn batched_pairs_equal_single_pairs() {
         let sigma = 25.0;
-        let mut state = 11u64;
-        let mut uniform = || {
-            state = state
-                .wrapping_mul(6_364_136_223_846_793_005)
-                .wrapping_add(1_442_695_040_888_963_407);
-            (state >> 11) as f64 / (1u64 << 53) as f64
-        };
+        let mut stream = crate::rng::SampleStream::new(11, 0, 0);
+        let mut uniform = || stream.next_f64();
         let mut batch = BeamPairs::default();
         for round in 0..40 {
             let n = 1 + round * 3 % 29;
