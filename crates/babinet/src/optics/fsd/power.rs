@@ -318,6 +318,20 @@ fn exp_neg(x: f64) -> f64 {
     e * f64::from_bits((1023 - (kr.to_bits() & 0xFFFF_FFFF)) << 52)
 }
 
+/// (h(2x), h(x)) for 0 ≤ x < [`H_SERIES_MAX`] from the series of h by Estrin's scheme (depth 4
+/// instead of Horner's 15 dependent steps, which were ~40 % of `window_pair` on the Fig. 8 hit)
+/// and h(2x) = h(x)·(1 − x·h(x)/2).
+#[inline(always)]
+fn h_pair_series(x: f64) -> (f64, f64) {
+    let c = &H_SERIES;
+    let (x2, x4) = (x * x, (x * x) * (x * x));
+    let p = |i: usize| c[i] + c[i + 1] * x;
+    let q = |i: usize| p(i) + p(i + 2) * x2;
+    let o = |i: usize| q(i) + q(i + 4) * x4;
+    let h = o(0) + o(8) * (x4 * x4);
+    (h * (1.0 - 0.5 * x * h), h)
+}
+
 /// (h(2x), h(x)) for x ≥ [`H_SERIES_MAX`] from one exp (e^{−2x} = (e^{−x})²) and one division.
 #[inline(always)]
 fn h_pair_exp(x: f64) -> (f64, f64) {
@@ -333,13 +347,7 @@ fn h_pair_exp(x: f64) -> (f64, f64) {
 #[cfg(test)]
 fn h_pair(x: f64) -> (f64, f64) {
     if x < H_SERIES_MAX {
-        let c = &H_SERIES;
-        let (x2, x4) = (x * x, (x * x) * (x * x));
-        let p = |i: usize| c[i] + c[i + 1] * x;
-        let q = |i: usize| p(i) + p(i + 2) * x2;
-        let o = |i: usize| q(i) + q(i + 4) * x4;
-        let h = o(0) + o(8) * (x4 * x4);
-        (h * (1.0 - 0.5 * x * h), h)
+        h_pair_series(x)
     } else {
         h_pair_exp(x)
     }
@@ -370,7 +378,6 @@ fn panel_lanes(
     h2x: &mut [f64; MAX_NODES],
     hx: &mut [f64; MAX_NODES],
 ) {
-    let k = &H_SERIES;
     let groups = t
         .chunks_exact(8)
         .zip(x.chunks_exact_mut(8))
@@ -388,13 +395,7 @@ fn panel_lanes(
             let w = c + hp * t[l];
             let x0 = (d2 + w * w) * inv_2s2;
             x[l] = x0;
-            let (x2, x4) = (x0 * x0, (x0 * x0) * (x0 * x0));
-            let p = |i: usize| k[i] + k[i + 1] * x0;
-            let q = |i: usize| p(i) + p(i + 2) * x2;
-            let o = |i: usize| q(i) + q(i + 4) * x4;
-            let h = o(0) + o(8) * (x4 * x4);
-            h2x[l] = h * (1.0 - 0.5 * x0 * h);
-            hx[l] = h;
+            (h2x[l], hx[l]) = h_pair_series(x0);
         }
         exp_branch_lanes(x, h2x, hx);
     }
@@ -680,7 +681,6 @@ fn window_lanes(
     c: &[f64; 8],
     hp: &[f64; 8],
 ) -> ([f64; 8], [f64; 8]) {
-    let k = &H_SERIES;
     let (mut s1, mut s2) = ([0.0f64; 8], [0.0f64; 8]);
     for &(t, wgt) in rule.nodes {
         let (mut x, mut h2x, mut hx) = ([0.0f64; 8], [0.0f64; 8], [0.0f64; 8]);
@@ -688,13 +688,7 @@ fn window_lanes(
             let w = c[l] + hp[l] * t;
             let x0 = (d2[l] + w * w) * inv_2s2;
             x[l] = x0;
-            let (x2, x4) = (x0 * x0, (x0 * x0) * (x0 * x0));
-            let p = |i: usize| k[i] + k[i + 1] * x0;
-            let q = |i: usize| p(i) + p(i + 2) * x2;
-            let o = |i: usize| q(i) + q(i + 4) * x4;
-            let h = o(0) + o(8) * (x4 * x4);
-            h2x[l] = h * (1.0 - 0.5 * x0 * h);
-            hx[l] = h;
+            (h2x[l], hx[l]) = h_pair_series(x0);
         }
         exp_branch_lanes(&x, &mut h2x, &mut hx);
         for l in 0..8 {
