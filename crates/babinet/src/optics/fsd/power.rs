@@ -464,17 +464,24 @@ fn panel(
     ) -> ())
 }
 
+/// The rule of a window [c0, c1] (scene units) and its number of panels: one panel of the
+/// cheapest rule whose half-width covers it (in units of σ), or panels of the last rule.
+#[inline]
+fn panels_for(c0: f64, c1: f64, sigma: f64) -> (&'static Rule, usize) {
+    let hs = 0.5 * (c1 - c0) / sigma;
+    let last = &RULES[RULES.len() - 1];
+    match RULES.iter().find(|r| r.half_width >= hs) {
+        Some(r) => (r, 1),
+        None => (last, (hs / last.half_width).ceil() as usize),
+    }
+}
+
 /// (∫ h(r²/σ²), ∫ h(r²/2σ²)) dw over [c0, c1] (scene units), r² = d2 + w², by Gauss–Legendre
 /// panels sized for σ (module docs). Per panel, x and h of every node at once in vector lanes
 /// ([`panel`]: the series, and the exp form where a node needs it), then the weighted sums in
 /// node order: bitwise the node-by-node `h_pair` sum.
 fn window_pair(d2: f64, c0: f64, c1: f64, sigma: f64) -> (f64, f64) {
-    let hs = 0.5 * (c1 - c0) / sigma;
-    let last = &RULES[RULES.len() - 1];
-    let (rule, panels) = match RULES.iter().find(|r| r.half_width >= hs) {
-        Some(r) => (r, 1),
-        None => (last, (hs / last.half_width).ceil() as usize),
-    };
+    let (rule, panels) = panels_for(c0, c1, sigma);
     let hp = 0.5 * (c1 - c0) / panels as f64;
     let inv_2s2 = 0.5 / (sigma * sigma);
     let n = rule.nodes.len();
@@ -945,12 +952,7 @@ mod tests {
     #[test]
     fn window_lanes_equal_node_by_node_sum() {
         let node_by_node = |d2: f64, c0: f64, c1: f64, sigma: f64| {
-            let hs = 0.5 * (c1 - c0) / sigma;
-            let last = &RULES[RULES.len() - 1];
-            let (rule, panels) = match RULES.iter().find(|r| r.half_width >= hs) {
-                Some(r) => (r, 1),
-                None => (last, (hs / last.half_width).ceil() as usize),
-            };
+            let (rule, panels) = panels_for(c0, c1, sigma);
             let hp = 0.5 * (c1 - c0) / panels as f64;
             let inv_2s2 = 0.5 / (sigma * sigma);
             let (mut acc1, mut acc2) = (0.0, 0.0);
