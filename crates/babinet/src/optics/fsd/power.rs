@@ -417,51 +417,41 @@ fn exp_branch_lanes(x: &[f64; 8], h2x: &mut [f64; 8], hx: &mut [f64; 8]) {
     }
 }
 
-/// `$kernel(args…)` compiled for AVX-512F or AVX2 where the CPU has them, else as it is: the
-/// kernels run the same IEEE operations per lane in any width, so the result is bitwise the
-/// same on every x86-64 CPU (and the portable build elsewhere).
+/// Defines `fn $name(args…) -> $ret` that runs `$kernel(args…)` compiled for AVX-512F or AVX2
+/// where the CPU has them, else as it is: the kernels run the same IEEE operations per lane in
+/// any width, so the result is bitwise the same on every x86-64 CPU (and the portable build
+/// elsewhere).
 macro_rules! in_widest_lanes {
-    ($kernel:ident($($arg:ident: $ty:ty),*) -> $ret:ty) => {{
-        #[cfg(target_arch = "x86_64")]
-        {
-            #[target_feature(enable = "avx512f")]
-            unsafe fn wide($($arg: $ty),*) -> $ret {
-                $kernel($($arg),*)
+    ($(#[$m:meta])* fn $name:ident($($arg:ident: $ty:ty),*) -> $ret:ty = $kernel:ident;) => {
+        $(#[$m])*
+        fn $name($($arg: $ty),*) -> $ret {
+            #[cfg(target_arch = "x86_64")]
+            {
+                #[target_feature(enable = "avx512f")]
+                unsafe fn wide($($arg: $ty),*) -> $ret {
+                    $kernel($($arg),*)
+                }
+                #[target_feature(enable = "avx2")]
+                unsafe fn mid($($arg: $ty),*) -> $ret {
+                    $kernel($($arg),*)
+                }
+                if std::arch::is_x86_feature_detected!("avx512f") {
+                    // SAFETY: the CPU has AVX-512F (checked just above).
+                    return unsafe { wide($($arg),*) };
+                }
+                if std::arch::is_x86_feature_detected!("avx2") {
+                    // SAFETY: the CPU has AVX2 (checked just above).
+                    return unsafe { mid($($arg),*) };
+                }
             }
-            #[target_feature(enable = "avx2")]
-            unsafe fn mid($($arg: $ty),*) -> $ret {
-                $kernel($($arg),*)
-            }
-            if std::arch::is_x86_feature_detected!("avx512f") {
-                // SAFETY: the CPU has AVX-512F (checked just above).
-                return unsafe { wide($($arg),*) };
-            }
-            if std::arch::is_x86_feature_detected!("avx2") {
-                // SAFETY: the CPU has AVX2 (checked just above).
-                return unsafe { mid($($arg),*) };
-            }
+            $kernel($($arg),*)
         }
-        $kernel($($arg),*)
-    }};
+    };
 }
 
-/// [`panel_lanes`] in the widest lanes the CPU has.
-fn panel(
-    t: &[f64; MAX_NODES],
-    n: usize,
-    a: (f64, f64, f64, f64),
-    x: &mut [f64; MAX_NODES],
-    h2x: &mut [f64; MAX_NODES],
-    hx: &mut [f64; MAX_NODES],
-) {
-    in_widest_lanes!(panel_lanes(
-        t: &[f64; MAX_NODES],
-        n: usize,
-        a: (f64, f64, f64, f64),
-        x: &mut [f64; MAX_NODES],
-        h2x: &mut [f64; MAX_NODES],
-        hx: &mut [f64; MAX_NODES]
-    ) -> ())
+in_widest_lanes! {
+    /// [`panel_lanes`] in the widest lanes the CPU has.
+    fn panel(t: &[f64; MAX_NODES], n: usize, a: (f64, f64, f64, f64), x: &mut [f64; MAX_NODES], h2x: &mut [f64; MAX_NODES], hx: &mut [f64; MAX_NODES]) -> () = panel_lanes;
 }
 
 /// The rule of a window [c0, c1] (scene units) and its number of panels: one panel of the
@@ -706,21 +696,9 @@ fn window_lanes(
     (s1, s2)
 }
 
-/// [`window_lanes`] in the widest lanes the CPU has.
-fn windows(
-    rule: &Rule,
-    inv_2s2: f64,
-    d2: &[f64; 8],
-    c: &[f64; 8],
-    hp: &[f64; 8],
-) -> ([f64; 8], [f64; 8]) {
-    in_widest_lanes!(window_lanes(
-        rule: &Rule,
-        inv_2s2: f64,
-        d2: &[f64; 8],
-        c: &[f64; 8],
-        hp: &[f64; 8]
-    ) -> ([f64; 8], [f64; 8]))
+in_widest_lanes! {
+    /// [`window_lanes`] in the widest lanes the CPU has.
+    fn windows(rule: &Rule, inv_2s2: f64, d2: &[f64; 8], c: &[f64; 8], hp: &[f64; 8]) -> ([f64; 8], [f64; 8]) = window_lanes;
 }
 
 /// ∫_{p}^{q} dw/(a² + w²) for a > 0 and p ≤ q on one side of 0 or with a² ≥ TAIL_X.
