@@ -8,7 +8,7 @@
 //! E[FSD sample weight] and s = 1 − a, so diffracted + material share = intercepted power for a
 //! white material (the paper only requires the material albedo to be low enough, §6). a is not
 //! known in closed form (∫ŵ has no closed form for a polygon), so s is replaced by the unbiased
-//! estimate ŝ = 1 − â with â the weight of one independent FSD sample: E[ŝ·X] = s·E[X] for any
+//! estimate ŝ = 1 − â with â the weight of one independent FSD sample: E\[ŝ·X\] = s·E\[X\] for any
 //! X independent of â. ŝ can be negative when â > 1 (rare: weights are ≈ a with the paper's
 //! importance sampling); it is never clamped, which would bias.
 

@@ -161,7 +161,7 @@ pub struct DiffractingEdges {
 #[path = "diffracting_edges_wide.rs"]
 mod wide;
 
-/// Entries up to which queries scan [`FlatGroup`]s instead of the tree.
+/// Entries up to which queries scan `FlatGroup`s instead of the tree.
 pub const FLAT_ENTRIES: usize = 64;
 /// Absolute slack of the f32 lanes' |n̂·ẑ| tests: f32 unit vectors and a 3-term f32 dot product
 /// err by ≤ 4·2⁻²⁴ ≈ 2.4·10⁻⁷ relative to |n̂||ẑ| = 1.

@@ -1,6 +1,6 @@
 //! CIE 1931 2° colour-matching functions and illuminant D65 as functions of wavelength (metres),
 //! and spectrum → XYZ integration in the film convention of Mitsuba 3's spectral mode:
-//! XYZ = (∫ L(λ) [x̄, ȳ, z̄](λ) dλ + Σ_lines w_i [x̄, ȳ, z̄](λ_i)) / ∫ȳ dλ, with λ in nm.
+//! XYZ = (∫ L(λ) \[x̄, ȳ, z̄\](λ) dλ + Σ_lines w_i \[x̄, ȳ, z̄\](λ_i)) / ∫ȳ dλ, with λ in nm.
 
 use super::tables::cie1931::CIE1931_XYZ;
 pub use super::tables::cie1931::{CIE_LAMBDA_MAX_NM, CIE_LAMBDA_MIN_NM, CIE_STEP_NM};
@@ -123,7 +123,7 @@ pub fn reflectance_to_xyz_d65(reflectance: &Spectrum) -> [f64; 3] {
     xyz
 }
 
-/// Per-node weights D65(λ_i)·[x̄, ȳ, z̄](λ_i)·Δλ_i / ∫D65 ȳ dλ on the 1 nm grid: Σ w_i[1] = 1.
+/// Per-node weights D65(λ_i)·\[x̄, ȳ, z̄\](λ_i)·Δλ_i / ∫D65 ȳ dλ on the 1 nm grid: Σ w_i\[1\] = 1.
 pub fn d65_weights() -> &'static [[f64; 3]; CIE_SAMPLES] {
     use std::sync::OnceLock;
     static WEIGHTS: OnceLock<[[f64; 3]; CIE_SAMPLES]> = OnceLock::new();

@@ -1,6 +1,6 @@
 //! Spectra and wavelengths. Internally every wavelength is in **metres** (f64); tables indexed in
 //! nanometres convert at the boundary. Spectral densities (emission) are **per nanometre**, as in
-//! Mitsuba 3, and film XYZ = ∫ L(λ) [x̄, ȳ, z̄](λ) dλ / ∫ȳ dλ with λ in nm (see [`cie`]). One
+//! Mitsuba 3, and film XYZ = ∫ L(λ) \[x̄, ȳ, z̄\](λ) dλ / ∫ȳ dλ with λ in nm (see [`cie`]). One
 //! wavelength is carried per path.
 //!
 //! Submodules: [`cie`] (CIE 1931 observer, D65), [`srgb`], [`uplift`] (Jakob–Hanika RGB → spectrum),

@@ -15,8 +15,8 @@
 //! Lines outside 360–830 nm are invisible to an RGB film and get no samples. With no (visible)
 //! emission the density is s alone.
 //!
-//! The film weight is [x̄, ȳ, z̄](λ) / (P · p(λ) · ∫ȳ) for the continuous branch and
-//! [x̄, ȳ, z̄](λⱼ) / (Pⱼ · ∫ȳ) for a line, so that weight × `eval_emission(λ, measure)` is an
+//! The film weight is \[x̄, ȳ, z̄\](λ) / (P · p(λ) · ∫ȳ) for the continuous branch and
+//! \[x̄, ȳ, z̄\](λⱼ) / (Pⱼ · ∫ȳ) for a line, so that weight × `eval_emission(λ, measure)` is an
 //! unbiased estimate of the film XYZ ∫ L [x̄, ȳ, z̄] dλ / ∫ȳ (Mitsuba 3's convention). Sampling is
 //! a binary search in a CDF (O(log n)); building costs one evaluation per emitter and grid node.
 

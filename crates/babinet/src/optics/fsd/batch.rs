@@ -7,7 +7,7 @@
 //! the columns.
 //!
 //! Determinism: every lane performs the same IEEE operations (Rust never contracts a·b + c
-//! into an FMA), the lane groups are summed in one fixed order ([`EdgeBatch::finish`]), and the
+//! into an FMA), the lane groups are summed in one fixed order (`EdgeBatch::finish`), and the
 //! SSE2, AVX2 and AVX-512 builds of the same code (chosen at run time) execute the identical
 //! operation sequence per lane, so the result is a pure function of the edges and ξ — bitwise
 //! the same on any x86_64 CPU and for any thread count. It differs from the scalar

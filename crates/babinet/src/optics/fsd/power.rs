@@ -36,7 +36,7 @@
 //!   and the n-point rule errs by at most H·(64/15)·M ρ^{−2(n−1)}/(ρ² − 1) (Trefethen,
 //!   "Approximation Theory and Approximation Practice", Thm 19.3, whose I_n is the (n+1)-point
 //!   rule; the half-widths used to follow ρ^{−2n}, which let the 3-point rule err by 10⁻¹¹).
-//!   [`RULES`] lists, per n, the largest H for which the best ρ gives ≤ 10⁻¹³·H (checked by
+//!   `RULES` lists, per n, the largest H for which the best ρ gives ≤ 10⁻¹³·H (checked by
 //!   `rule_half_widths_meet_bound`, and against a fine reference by `rules_meet_bound_on_h`);
 //!   a window is one panel of the smallest rule that covers it, or panels of the 32-point rule.
 //!   Since h ≥ h(30) = 1/30 on the window, each I(A, B) has relative error ≤ 4·10⁻¹² plus
@@ -49,6 +49,13 @@
 //! x = 1/2 the series of h replaces expm1. On that window h(r²/σ²) ≥ h(60) = 1/60 and its panels
 //! meet the bound (smaller panels only lower it, since M grows with H), so the relative error
 //! stays ≤ 4·10⁻¹²; the two tails subtend the same angle, so one arctangent serves both.
+//!
+//! **In vector lanes.** [`super::Aperture::build`] integrates all its boundary runs through
+//! [`BeamPairs`]: windows that fit one panel are evaluated eight edges at a time, one edge per
+//! lane; longer ones with a whole panel's nodes in the lanes. h's series and its exp form
+//! (a branch-free e^{−x}, 2 ulp of libm) run the same IEEE operations in every lane width as in
+//! the scalar `h_pair`, and each window's sums keep the node order, so every path gives
+//! bitwise the edge-by-edge result (the tests compare them).
 
 use glam::DVec2;
 

@@ -4,10 +4,10 @@
 //! conventions (transform order, shape frames, defaults, spectral-mode colour rules); the
 //! accepted elements, babinet's extensions and deliberate differences are listed in
 //! `docs/scene-format.md`. Loading is strict: unknown plugins, tags and parameters are errors, and
-//! every error is an [`Error::Parse`](crate::Error::Parse) naming file, line, column and element.
+//! every error is an [`Error::Parse`] naming file, line, column and element.
 //!
-//! Pipeline: [`document`] reads the XML (includes, `<default>`, `$name`), [`loader`] walks the
-//! tree and instantiates objects through the [`registry`] of plugin constructors.
+//! Pipeline: `document` reads the XML (includes, `<default>`, `$name`), `loader` walks the
+//! tree and instantiates objects through the `registry` of plugin constructors.
 
 mod bsdfs;
 mod document;
