@@ -41,32 +41,48 @@ fn slit_scene() -> Scene {
 /// Never an exit point: marks the fallback.
 const FALLBACK: DVec3 = DVec3::new(1e9, 1e9, 1e9);
 
-#[test]
-fn exit_points_follow_the_beam_over_the_opening() {
-    let scene = slit_scene();
+/// A sheet z = 0 spanning ±HALF with the rectangular hole [x0, x1] × [y0, y1] (four strips).
+fn holed_scene(x0: f64, x1: f64, y0: f64, y1: f64) -> Scene {
+    let p = |x: f64, y: f64| Vec3::new(x as f32, y as f32, 0.0);
+    let quad = |xa: f64, xb: f64, ya: f64, yb: f64| TriangleMesh {
+        positions: vec![p(xa, ya), p(xb, ya), p(xb, yb), p(xa, yb)],
+        indices: vec![[0, 1, 2], [0, 2, 3]],
+        ..Default::default()
+    };
+    let mut b = SceneBuilder::new();
+    b.add_mesh("left", quad(-HALF, x0, -HALF, HALF), Bsdf::default(), None);
+    b.add_mesh("right", quad(x1, HALF, -HALF, HALF), Bsdf::default(), None);
+    b.add_mesh("bottom", quad(x0, x1, -HALF, y0), Bsdf::default(), None);
+    b.add_mesh("top", quad(x0, x1, y1, HALF), Bsdf::default(), None);
+    Scene::new(b.build()).unwrap()
+}
+
+/// χ² test of the exit points of the event for light along −z at `origin` (on the sheet)
+/// against exp(−|q − origin|²/σ²) over the opening [x0, x1] × [y0, y1] within the search radius
+/// (`nx` × `ny` cells and one for everything else, where nothing is expected).
+fn exit_points_follow_the_beam(
+    scene: &Scene,
+    origin: DVec3,
+    [x0, x1, y0, y1]: [f64; 4],
+    (nx, ny): (usize, usize),
+) {
     let settings = FsdSettings::default();
     let sigma = settings.beam_sigma_wavelengths * LAMBDA;
     let radius = settings.search_radius_sigmas * sigma;
     let mut scratch = FsdRegionScratch::new();
     let mut rng = SampleStream::new(7, 0, 0);
-    // Light along −z onto the left sheet at the origin, 2λ from the slit.
     let event = FsdEvent::at(
-        &scene,
+        scene,
         &settings,
         LAMBDA,
-        DVec3::ZERO,
+        origin,
         DVec3::NEG_Z,
         &mut scratch,
         &mut rng,
     )
-    .expect("the slit is within reach");
-    // Cells: 8 across the slit × 12 along it (|y| ≤ radius), and one for everything else.
-    let (nx, ny) = (8usize, 12usize);
+    .expect("the opening is within reach");
     let cell = |p: DVec3| -> usize {
-        let (u, v) = (
-            (p.x - SLIT_A) / (SLIT_B - SLIT_A),
-            (p.y + radius) / (2.0 * radius),
-        );
+        let (u, v) = ((p.x - x0) / (x1 - x0), (p.y - y0) / (y1 - y0));
         if p.z.abs() > 1e-9 || !(0.0..1.0).contains(&u) || !(0.0..1.0).contains(&v) {
             return nx * ny;
         }
@@ -77,11 +93,11 @@ fn exit_points_follow_the_beam_over_the_opening() {
     let mut rays = 0;
     for i in 0..n {
         let mut r = SampleStream::new(11, 1, i);
-        let c = event.exit_point(&scene, &mut scratch, &mut r, FALLBACK, &mut rays);
+        let c = event.exit_point(scene, &mut scratch, &mut r, FALLBACK, &mut rays);
         observed[cell(c)] += 1.0;
     }
-    // Reference: exp(−(x² + y²)/σ²) over the slit ∩ {x² + y² ≤ radius²}, midpoint rule on a
-    // 40 × 40 grid per cell (the density is smooth: error ≪ the χ² resolution).
+    // Reference: the density over each cell ∩ {|q| ≤ radius}, midpoint rule on a 40 × 40 grid
+    // per cell (the density is smooth: error ≪ the χ² resolution).
     let sub = 40;
     let mut expected = vec![0.0; nx * ny + 1];
     for j in 0..ny {
@@ -89,13 +105,11 @@ fn exit_points_follow_the_beam_over_the_opening() {
             let mut acc = 0.0;
             for b in 0..sub {
                 for a in 0..sub {
-                    let x = SLIT_A
-                        + (SLIT_B - SLIT_A) * (i as f64 + (a as f64 + 0.5) / sub as f64)
-                            / nx as f64;
-                    let y = -radius
-                        + 2.0 * radius * (j as f64 + (b as f64 + 0.5) / sub as f64) / ny as f64;
-                    if x * x + y * y <= radius * radius {
-                        acc += (-(x * x + y * y) / (sigma * sigma)).exp();
+                    let x = x0 + (x1 - x0) * (i as f64 + (a as f64 + 0.5) / sub as f64) / nx as f64;
+                    let y = y0 + (y1 - y0) * (j as f64 + (b as f64 + 0.5) / sub as f64) / ny as f64;
+                    let r2 = (x - origin.x).powi(2) + (y - origin.y).powi(2);
+                    if r2 <= radius * radius {
+                        acc += (-r2 / (sigma * sigma)).exp();
                     }
                 }
             }
@@ -106,15 +120,42 @@ fn exit_points_follow_the_beam_over_the_opening() {
     for e in expected.iter_mut() {
         *e *= n as f64 / total;
     }
-    // Nothing expected off the slit: the sampler proposes from the slit's box here, so a
-    // fallback (all 256 proposals rejected) has probability ≈ 10⁻³⁸.
+    // Nothing expected off the opening: the sampler proposes from its box here, so a fallback
+    // (all 256 proposals rejected) is astronomically rare.
     expected[nx * ny] = 0.0;
     let (stat, dof, zero_hits) = pearson_pooled(&observed, &expected, 5.0);
     let p = chi2_survival(dof as f64, stat);
-    assert_eq!(zero_hits, 0.0, "exit points off the slit (fallbacks)");
+    assert_eq!(zero_hits, 0.0, "exit points off the opening (fallbacks)");
     assert!(p > 1e-3, "χ² = {stat:.1} on {dof} dof (p = {p:.2e})");
     // Each accepted point costs one ray: rejections on the sheet are decided without one.
     assert_eq!(rays, n);
+}
+
+#[test]
+fn exit_points_follow_the_beam_over_the_opening() {
+    // A slit 2λ from the hit: its box is narrow across (uniform, thinned) and spans the whole
+    // search disc along it (normal, restricted).
+    let radius = FsdSettings::default().search_radius_sigmas
+        * FsdSettings::default().beam_sigma_wavelengths
+        * LAMBDA;
+    exit_points_follow_the_beam(
+        &slit_scene(),
+        DVec3::ZERO,
+        [SLIT_A, SLIT_B, -radius, radius],
+        (8, 12),
+    );
+}
+
+#[test]
+fn exit_points_follow_the_beam_over_a_wide_opening() {
+    // A square hole 80λ wide, 5λ from the hit: its box is long in both axes (normal, restricted,
+    // in both), the corners of the box beyond the search disc.
+    exit_points_follow_the_beam(
+        &holed_scene(-30.0, 50.0, -40.0, 40.0),
+        DVec3::new(-35.0, 0.0, 0.0),
+        [-30.0, 50.0, -40.0, 40.0],
+        (10, 10),
+    );
 }
 
 #[test]

@@ -18,6 +18,68 @@ use crate::scene::{fsd_last_opening, fsd_opening_covered, FsdRegionScratch, Scen
 use glam::{DVec2, DVec3};
 use std::cell::OnceCell;
 
+/// One axis [lo, hi] of the exit point's box proposal, for the density ∝ exp(−x²/σ²) there:
+/// uniform proposals thinned to it relative to its largest value on the interval (mass per
+/// accepted point: the length times that value), or the normal law of that density (std σ/√2)
+/// restricted to the interval by rejection (mass σ√π, its integral over ℝ) — whichever is less.
+#[derive(Debug, Clone, Copy, PartialEq)]
+enum BoxAxis {
+    Uniform,
+    Normal,
+}
+
+impl BoxAxis {
+    fn new(lo: f64, hi: f64, sigma: f64) -> BoxAxis {
+        let near = 0.0f64.clamp(lo, hi);
+        let peak = (-(near * near) / (sigma * sigma)).exp();
+        if (hi - lo) * peak <= sigma * std::f64::consts::PI.sqrt() {
+            BoxAxis::Uniform
+        } else {
+            BoxAxis::Normal
+        }
+    }
+
+    /// One proposal on [lo, hi]: the accepted coordinate, or `None` when rejected. `spare`
+    /// keeps the polar method's second deviate for the next normal proposal.
+    fn draw(
+        self,
+        lo: f64,
+        hi: f64,
+        sigma: f64,
+        inv_s2: f64,
+        rng: &mut SampleStream,
+        spare: &mut Option<f64>,
+    ) -> Option<f64> {
+        match self {
+            BoxAxis::Uniform => {
+                let near = 0.0f64.clamp(lo, hi);
+                let x = lo + (hi - lo) * rng.next_f64();
+                (rng.next_f64() < (-(x * x - near * near) * inv_s2).exp()).then_some(x)
+            }
+            BoxAxis::Normal => {
+                let n = match spare.take() {
+                    Some(n) => n,
+                    None => {
+                        // Polar method (Marsaglia 1964): two independent standard normals from a
+                        // point uniform in the unit disc (π/4 of the square; 16 misses in a row:
+                        // 2·10⁻¹¹, then this proposal is rejected).
+                        let (u, s) = (0..16).find_map(|_| {
+                            let u = rng.next_2d() * 2.0 - DVec2::ONE;
+                            let s = u.length_squared();
+                            (s > 0.0 && s < 1.0).then_some((u, s))
+                        })?;
+                        let f = (-2.0 * s.ln() / s).sqrt();
+                        *spare = Some(u.y * f);
+                        u.x * f
+                    }
+                };
+                let x = n * sigma * std::f64::consts::FRAC_1_SQRT_2;
+                (lo..=hi).contains(&x).then_some(x)
+            }
+        }
+    }
+}
+
 /// How an integrator applies free-space diffraction.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct FsdSettings {
@@ -151,8 +213,9 @@ impl FsdEvent {
     /// until q is in the opening the construction's obstacle leaves on the screen (𝒜⊥) and the line
     /// through O + q along ẑ crosses no geometry within the search radius, so the diffracted
     /// ray leaves through the aperture and cannot re-hit the diffracting mesh. Proposals come
-    /// from the opening's box where one is proven and cheaper (`scene::fsd_opening`), else
-    /// from the whole beam; the 2-D test rejects most without a ray. Falls back to `fallback`
+    /// from the beam restricted to the opening's box where one is proven (`scene::fsd_opening`;
+    /// per axis uniform and thinned, or normal and restricted: [`BoxAxis`]), else from the whole
+    /// beam; the 2-D test rejects most without a ray. Falls back to `fallback`
     /// after [`EXIT_POINT_TRIALS`] proposals or [`EXIT_POINT_RAYS`] rays, and at once where the
     /// region covers the whole disc.
     ///
@@ -176,30 +239,51 @@ impl FsdEvent {
         // s = u² + v² uniform on [0, 1), so r = σ·√(−ln(1 − s)) has the radial density
         // ∝ r·exp(−r²/σ²) by inversion — no sine or cosine. r ≤ reach ⇔ s ≤ 1 − e^{−reach²/σ²}.
         let s_max = -(-reach * reach * inv_s2).exp_m1();
-        // Expected proposals per accepted point ∝ the proposal's mass: the whole beam's
-        // πσ²·s_max against the box's area times its largest intensity (uniform proposals
-        // thinned to exp(−|q|²/σ²) relative to that).
+        // From the opening's box where there is one: the beam restricted to it factorises, so
+        // each axis proposes from whichever law puts less mass per accepted point (`BoxAxis`),
+        // which is never more than the whole beam's (σ√π per axis). Both axes uniform: one
+        // joint thinning.
         let boxed = match opening {
             Some((lo, hi)) if lo.x > hi.x || lo.y > hi.y => return fallback,
-            Some((lo, hi)) => {
-                let d2 = DVec2::ZERO.clamp(lo, hi).length_squared();
-                let g_max = (-d2 * inv_s2).exp();
-                let area = (hi - lo).x * (hi - lo).y;
-                (g_max * area < std::f64::consts::PI * sigma * sigma * s_max)
-                    .then_some((lo, hi, d2))
-            }
+            Some((lo, hi)) => Some((
+                lo,
+                hi,
+                DVec2::ZERO.clamp(lo, hi).length_squared(),
+                [
+                    BoxAxis::new(lo.x, hi.x, sigma),
+                    BoxAxis::new(lo.y, hi.y, sigma),
+                ],
+            )),
             None => None,
         };
         let mut cast = 0;
         let mut last = 0; // the triangle that covered the previous proposal: usually again
+        let mut spare = None; // the polar method's second normal deviate
         for _ in 0..EXIT_POINT_TRIALS {
-            let q = if let Some((lo, hi, d2)) = boxed {
-                let q = lo + (hi - lo) * rng.next_2d();
-                let r2 = q.length_squared();
-                if r2 > reach * reach || rng.next_f64() >= (-(r2 - d2) * inv_s2).exp() {
-                    continue;
+            let q = if let Some((lo, hi, d2, axes)) = boxed {
+                if axes == [BoxAxis::Uniform; 2] {
+                    let q = lo + (hi - lo) * rng.next_2d();
+                    let r2 = q.length_squared();
+                    if r2 > reach * reach || rng.next_f64() >= (-(r2 - d2) * inv_s2).exp() {
+                        continue;
+                    }
+                    q
+                } else {
+                    let mut draw = |a: usize, lo: f64, hi: f64| {
+                        axes[a].draw(lo, hi, sigma, inv_s2, rng, &mut spare)
+                    };
+                    let Some(x) = draw(0, lo.x, hi.x) else {
+                        continue;
+                    };
+                    let Some(y) = draw(1, lo.y, hi.y) else {
+                        continue;
+                    };
+                    let q = DVec2::new(x, y);
+                    if q.length_squared() > reach * reach {
+                        continue;
+                    }
+                    q
                 }
-                q
             } else {
                 // A point of the unit disc (π/4 of the square; 16 misses in a row: 2·10⁻¹¹).
                 let Some((u, s)) = (0..16).find_map(|_| {

@@ -298,6 +298,11 @@ impl ApertureScratch {
         self.topology && same_candidates(&self.last, triangles)
     }
 
+    /// Whether the last build completed its topology (of the candidates it was given).
+    pub(crate) fn topology_complete(&self) -> bool {
+        self.topology
+    }
+
     /// The obstacle Ā of the last [`Aperture::build_with`] on its screen: the corners of every
     /// front-facing triangle (welded, non-degenerate). Valid until the next build with this
     /// scratch, whatever that build returned (it is complete before any early return).
@@ -525,9 +530,17 @@ fn push_boundary_edge(
         (t1, phi1, c1) = (t0, phi0, c0);
     }
     if !fold {
+        // One edge vector for all uniform pieces (e/n, not each piece's b − a, which differ in
+        // their last bits): the pieces' sampling lobes are then bitwise one shape, and
+        // `FsdLobe::new` merges their terms of the mixture density (one table lookup per
+        // straight side instead of one per piece). The sampler and its pdf both use this vector.
+        let shared = e / n as f64;
         for v in stack.iter().rev() {
             if v.phi[0] >= AMPLITUDE_CUTOFF || v.phi[1] >= AMPLITUDE_CUTOFF {
-                proposal.push(piece(v.t[0], v.t[1], v.phi[0], v.phi[1]));
+                proposal.push(DiffractingEdge {
+                    edge: shared,
+                    ..piece(v.t[0], v.t[1], v.phi[0], v.phi[1])
+                });
             }
         }
     }

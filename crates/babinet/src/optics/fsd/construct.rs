@@ -21,6 +21,11 @@ pub struct FsdScratch {
     /// `last` is the one the latest construction used.
     apertures: [ApertureScratch; 2],
     last: usize,
+    /// Which gathering of `candidates` each aperture's topology was last built from (counted
+    /// by `gathered`; `None`: not since): where it is the current one, the topology holds these
+    /// candidates without comparing them vertex by vertex.
+    built_from: [Option<u64>; 2],
+    gathered: u64,
 }
 
 impl FsdScratch {
@@ -52,6 +57,7 @@ pub fn construct_at_hit(
     scratch
         .candidates
         .extend(scratch.ids.iter().map(|&i| triangle(i)));
+    scratch.gathered += 1;
     construct_from_candidates(frame, params, scratch)
 }
 
@@ -66,13 +72,24 @@ pub fn construct_from_candidates(
     // pre-check here repeated the projection and a sort of every hit that goes on to build.
     // Consecutive hits on one region (a render's light at a screen) keep its topology.
     // The scratch that holds these candidates' topology, else the one used less recently.
-    let mut holds = scratch.apertures[scratch.last].holds(&scratch.candidates);
+    let holds_current = |scratch: &FsdScratch, i: usize| {
+        if scratch.built_from[i] == Some(scratch.gathered) {
+            scratch.apertures[i].topology_complete()
+        } else {
+            scratch.apertures[i].holds(&scratch.candidates)
+        }
+    };
+    let mut holds = holds_current(scratch, scratch.last);
     if !holds {
         scratch.last = 1 - scratch.last;
-        holds = scratch.apertures[scratch.last].holds(&scratch.candidates);
+        holds = holds_current(scratch, scratch.last);
     }
     let aperture = &mut scratch.apertures[scratch.last];
-    Aperture::build_keeping(frame, params, &scratch.candidates, aperture, holds).map(FsdLobe::new)
+    let lobe = Aperture::build_keeping(frame, params, &scratch.candidates, aperture, holds)
+        .map(FsdLobe::new);
+    // Whether kept or rebuilt, that topology is now these candidates' (if it completed).
+    scratch.built_from[scratch.last] = Some(scratch.gathered);
+    lobe
 }
 
 #[cfg(test)]

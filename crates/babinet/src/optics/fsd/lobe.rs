@@ -99,9 +99,10 @@ pub struct FsdLobe {
     edge_power_sum: f64,
     /// The evaluation edges as a struct of arrays for the vectorised field sum (batch.rs).
     batch: EdgeBatch,
-    /// Per proposal edge with a component, what [`FsdLobe::pdf_sines`] needs: ζ = (ξ·z_x, ξ·z_y)
-    /// and each lobe's weight in the density (selection probability × Jacobian (k e)² ÷ mass
-    /// inside the horizon; 0 without that component).
+    /// Per run of consecutive proposal edges with components and one lobe shape (bitwise equal
+    /// Ξ_j: the uniform pieces of a straight side), what [`FsdLobe::pdf_sines`] needs: ζ =
+    /// (ξ·z_x, ξ·z_y) and each lobe's weight in the density (Σ over the run of selection
+    /// probability × Jacobian (k e)² ÷ mass inside the horizon; 0 without that component).
     pdf_edges: Vec<PdfEdge>,
     /// The construction's selection weights, kept only to recycle their vector.
     weights: Vec<f64>,
@@ -110,7 +111,7 @@ pub struct FsdLobe {
     log_radial: (f64, f64),
 }
 
-/// One proposal edge's terms of the mixture density (see `FsdLobe::pdf_edges`).
+/// One lobe shape's terms of the mixture density (see `FsdLobe::pdf_edges`).
 #[derive(Debug, Clone, Copy)]
 struct PdfEdge {
     /// k·e_j and k·e_j·m̂_j: ζ = k (ξ·e, e ξ·m̂) (FSD Eq. 38's map Ξ_j⁻ᵀ).
@@ -291,20 +292,28 @@ impl FsdLobe {
         let batch = EdgeBatch::new_in(k, &aperture.edges, std::mem::take(&mut buffers.batch));
         let mut pdf_edges = std::mem::take(&mut buffers.pdf_edges);
         pdf_edges.clear();
+        // Consecutive edges of one lobe shape (the uniform pieces of a straight side share their
+        // edge vector, aperture.rs) share one term: their weights add.
         let (mut last, mut s) = (u32::MAX, 0.0);
         for (c, comp) in components.iter().enumerate() {
             if comp.edge != last {
                 last = comp.edge;
                 let e = &aperture.proposal_edges[comp.edge as usize];
                 s = k * comp.length;
-                pdf_edges.push(PdfEdge {
-                    zeta_x: e.edge * k,
-                    zeta_y: e.normal * s,
-                    weight: [0.0; 2],
-                });
+                let (zeta_x, zeta_y) = (e.edge * k, e.normal * s);
+                let same = pdf_edges
+                    .last()
+                    .is_some_and(|p: &PdfEdge| p.zeta_x == zeta_x && p.zeta_y == zeta_y);
+                if !same {
+                    pdf_edges.push(PdfEdge {
+                        zeta_x,
+                        zeta_y,
+                        weight: [0.0; 2],
+                    });
+                }
             }
             if let Some(pe) = pdf_edges.last_mut() {
-                pe.weight[comp.lobe as usize] =
+                pe.weight[comp.lobe as usize] +=
                     selection.pmf(c + 2) * s * s * comp.inv_horizon_fraction;
             }
         }
