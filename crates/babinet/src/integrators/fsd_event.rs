@@ -214,7 +214,7 @@ impl FsdEvent {
     /// through O + q along ẑ crosses no geometry within the search radius, so the diffracted
     /// ray leaves through the aperture and cannot re-hit the diffracting mesh. Proposals come
     /// from the beam restricted to the opening's box where one is proven (`scene::fsd_opening`;
-    /// per axis uniform and thinned, or normal and restricted: [`BoxAxis`]), else from the whole
+    /// per axis uniform and thinned, or normal and restricted: `BoxAxis`), else from the whole
     /// beam; the 2-D test rejects most without a ray. Falls back to `fallback`
     /// after [`EXIT_POINT_TRIALS`] proposals or [`EXIT_POINT_RAYS`] rays, and at once where the
     /// region covers the whole disc.
