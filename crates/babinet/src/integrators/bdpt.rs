@@ -1206,18 +1206,23 @@ impl BidirIntegrator {
             return 0.0;
         }
         // Material at z for light arriving along w_yz: ŝ·f_mat, with z's FSD event for that
-        // direction (ŝ, and the light side's selection probability of the material).
-        let event_z = Self::fsd_event(scene, self.fsd(), sp.lambda, z.p, w_yz, scratch, rng);
+        // direction (ŝ, and the light side's selection probability of the material) — built
+        // last, where both kernels are nonzero (a thin sheet's point lit from the side the
+        // camera does not see, next to its slits, would build a lobe for nothing).
         let to_prev = (z_prev - z.p).normalize();
         let wo_z = z.frame.to_local(to_prev);
         let wi_z = z.frame.to_local(-w_yz);
         let f_z = z_bsdf.eval(sp.lambda, wo_z, wi_z);
-        let f_z = event_z.as_ref().map_or(f_z, |e| e.material_term(f_z));
         if f_z == 0.0 {
             return 0.0;
         }
         let k_y = Self::light_end_kernel(scene, sp, y, y_prev, w_yz, false);
         if k_y == 0.0 || (!eager && blocked(&mut scratch.rays)) {
+            return 0.0;
+        }
+        let event_z = Self::fsd_event(scene, self.fsd(), sp.lambda, z.p, w_yz, scratch, rng);
+        let f_z = event_z.as_ref().map_or(f_z, |e| e.material_term(f_z));
+        if f_z == 0.0 {
             return 0.0;
         }
         let c = y.beta * k_y * f_z / r2 * z.beta;
