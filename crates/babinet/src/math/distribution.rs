@@ -37,11 +37,17 @@ impl Distribution1D {
         if acc <= 0.0 {
             return None;
         }
-        for c in cdf.iter_mut() {
-            *c /= acc;
-        }
+        // One division: normalised by the reciprocal (≤ 1 ulp from dividing each, and the same
+        // for the cdf and the pmf), unless that overflows (a subnormal total).
+        let inv = 1.0 / acc;
         pmf.clear();
-        pmf.extend(weights.iter().map(|w| w / acc));
+        if inv.is_finite() {
+            cdf.iter_mut().for_each(|c| *c *= inv);
+            pmf.extend(weights.iter().map(|w| w * inv));
+        } else {
+            cdf.iter_mut().for_each(|c| *c /= acc);
+            pmf.extend(weights.iter().map(|w| w / acc));
+        }
         *cdf.last_mut().unwrap() = 1.0;
         Some(Distribution1D {
             cdf,

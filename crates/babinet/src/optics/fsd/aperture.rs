@@ -39,6 +39,9 @@ const MAX_BISECTIONS: u32 = 10;
 const CURVATURE_BOUND_MARGIN: f64 = 1e-9;
 /// Relative margin of the line-distance pre-test of `push_boundary_edge` over its rounding.
 const LINE_REACH_MARGIN: f64 = 1e-6;
+/// Relative margin on reach² below which an edge's end is surely within reach, whatever the
+/// rounding (~10⁻¹⁶) of the exact segment distance (`segment_beyond_reach`).
+const END_INSIDE_MARGIN: f64 = 1e-9;
 /// Sub-edges whose beam amplitude is below this at both ends are dropped (intensity < 10⁻¹²
 /// of the beam's peak: invisible next to any edge within the beam).
 pub const AMPLITUDE_CUTOFF: f64 = 1e-6;
@@ -397,6 +400,17 @@ fn beyond_line_reach(qa: DVec2, e: DVec2, len2: f64, reach: f64) -> bool {
     c * c > r * r * len2
 }
 
+/// `segment_distance_to_origin(qa, qb) > reach`, without its division and square root where an
+/// end is well within reach (then the segment is, and the exact test agrees: its rounding is
+/// ~10⁻¹⁶ relative, the margin 10⁻⁹) — most edges of an aperture inside the beam.
+#[inline]
+fn segment_beyond_reach(qa: DVec2, qb: DVec2, reach: f64) -> bool {
+    let inside2 = reach * reach * (1.0 - END_INSIDE_MARGIN);
+    qa.length_squared() > inside2
+        && qb.length_squared() > inside2
+        && segment_distance_to_origin(qa, qb) > reach
+}
+
 /// Appends the tessellated sub-edges of a boundary edge (qa→qb of triangle `t`, third vertex qc;
 /// welded ids `ends`).
 #[allow(clippy::too_many_arguments)]
@@ -417,10 +431,7 @@ fn push_boundary_edge(
     let e = qb - qa;
     let len2 = e.length_squared();
     let reach = EDGE_REACH_SIGMAS * params.beam_sigma;
-    if len2 == 0.0
-        || beyond_line_reach(qa, e, len2, reach)
-        || segment_distance_to_origin(qa, qb) > reach
-    {
+    if len2 == 0.0 || beyond_line_reach(qa, e, len2, reach) || segment_beyond_reach(qa, qb, reach) {
         return;
     }
     let len = len2.sqrt(); // = e.length()
@@ -940,7 +951,7 @@ fn finish(
         let len2 = (qb - qa).length_squared();
         len2 != 0.0
             && !beyond_line_reach(qa, qb - qa, len2, reach)
-            && segment_distance_to_origin(qa, qb) <= reach
+            && !segment_beyond_reach(qa, qb, reach)
     };
     if !boundary.iter().any(|&tl| in_reach(tl)) {
         return None;

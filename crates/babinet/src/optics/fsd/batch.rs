@@ -15,7 +15,6 @@
 
 use super::complex::Complex;
 use super::edge_field::{DiffractingEdge, SERIES_HALF_X};
-use std::f64::consts::PI;
 
 /// Edges per lane group (4 × f64 = one AVX2 register, two SSE2 registers, half an AVX-512 one).
 pub const LANES: usize = 4;
@@ -34,6 +33,8 @@ const PIO2_1: f64 = 1.570_796_326_734_125_6e0;
 const PIO2_2: f64 = 6.077_100_506_303_966e-11;
 const PIO2_3: f64 = 2.022_266_248_711_166_5e-21;
 const TWO_OVER_PI: f64 = std::f64::consts::FRAC_2_PI;
+/// 1/(2π), the k e²/(2π) prefactor of the edge field (FSD Eq. 23) as a product.
+const INV_TWO_PI: f64 = 0.5 * std::f64::consts::FRAC_1_PI;
 
 /// fdlibm k_sin.c: sin r ≈ r + r³(S1 + r²(S2 + … )) on |r| ≤ π/4, error < 2⁻⁵⁸ relative.
 const S1: f64 = -1.666_666_666_666_663_2e-1;
@@ -589,7 +590,7 @@ impl EdgeBatch {
             for (j, e) in edges.iter().enumerate() {
                 let len = e.length();
                 let ke2 = k * e.edge.length_squared();
-                let w = ke2 / (2.0 * PI);
+                let w = ke2 * INV_TWO_PI;
                 let row = [
                     k * e.edge.x,
                     k * e.edge.y,
@@ -920,6 +921,7 @@ fn edge_term_v<V: Lane>(xi: [f64; 2], omc: f64, gw: f64, inv_k: f64, e: [V; COLU
 mod tests {
     use super::*;
     use glam::DVec2;
+    use std::f64::consts::PI;
 
     #[test]
     fn poly_sincos_matches_libm() {

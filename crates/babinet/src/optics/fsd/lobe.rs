@@ -42,8 +42,8 @@ pub const DEFENSIVE_LOG_RADIAL: f64 = 0.08;
 /// loses the beam's, |ξ| ≲ √3/(kσ); for e < σ the edge lobe misses the region between, where a
 /// curve of short edges (a polygonal circle) puts most of its pattern. The log-radial component
 /// (density ∝ 1/|ξ|² above 1/(kσ)) covers it; an edge of length σ keeps all its weight.
-fn short_edge_transfer(length: f64, sigma: f64) -> f64 {
-    (1.0 - length / sigma).clamp(0.0, 1.0)
+fn short_edge_transfer(length: f64, inv_sigma: f64) -> f64 {
+    (1.0 - length * inv_sigma).clamp(0.0, 1.0)
 }
 
 /// Key of the fixed Cranley–Patterson rotations of [`FsdLobe::powers`].
@@ -216,7 +216,7 @@ impl FsdLobe {
         let k = aperture.params.wavenumber();
         let t = tables();
         let (j1, j2) = (t.linear.total(), t.mean.total());
-        let sigma = aperture.params.beam_sigma;
+        let inv_sigma = 1.0 / aperture.params.beam_sigma;
         let mut buffers: Buffers = take(&LOBE_POOL);
         let mut components = std::mem::take(&mut buffers.components);
         components.clear();
@@ -226,7 +226,7 @@ impl FsdLobe {
         weights.clear();
         weights.extend([DEFENSIVE_UNIFORM, DEFENSIVE_LOG_RADIAL]);
         let mut edge_power_sum = 0.0;
-        let (mut last_horizon, mut fractions) = (f64::NAN, [0.0; 2]);
+        let (mut last_horizon, mut fractions, mut inverses) = (f64::NAN, [0.0; 2], [0.0; 2]);
         // The proposal uses the uniformly tessellated boundary (no folds: fold pairs cancel near
         // the axis and the defensive components cover them).
         for (j, e) in aperture.proposal_edges.iter().enumerate() {
@@ -247,13 +247,14 @@ impl FsdLobe {
             // The pieces of a uniformly tessellated edge share one length: look up once.
             if horizon != last_horizon {
                 (last_horizon, fractions) = (horizon, t.mass_fractions_within(horizon));
+                inverses = fractions.map(|f| 1.0 / f);
             }
             for (lobe, (&pw, &frac)) in p.iter().zip(&fractions).enumerate() {
                 if pw > 0.0 && frac > 0.0 {
                     components.push(Component {
                         edge: j as u32,
                         lobe: lobe as u8,
-                        inv_horizon_fraction: 1.0 / frac,
+                        inv_horizon_fraction: inverses[lobe],
                         length,
                     });
                     // Select ∝ the power of the lobe inside the horizon.
@@ -261,13 +262,13 @@ impl FsdLobe {
                 }
             }
         }
-        // An edge's components are consecutive: its transfer share (a sqrt and a division) is
-        // computed once per edge and pass, not per component.
+        // An edge's components are consecutive: its transfer share is computed once per edge and
+        // pass, not per component.
         let (mut last, mut share) = (u32::MAX, 0.0);
         let mut transfer = |c: &Component| {
             if c.edge != last {
                 last = c.edge;
-                share = short_edge_transfer(c.length, sigma);
+                share = short_edge_transfer(c.length, inv_sigma);
             }
             share
         };

@@ -67,6 +67,12 @@ pub struct LobeTable {
     phi_guess: Vec<u8>,
     /// (cos, sin) of the cell boundaries l·Δϕ, l = 0..=N_PHI.
     phi_rays: Vec<[f64; 2]>,
+    /// Per row 1/(ρ_{i+1}² − ρ_i²), and 1/radial_cdf[N_RHO]: the mass fractions within a radius
+    /// (every sampling component's truncation, both in `sample` and in the pdf's normaliser)
+    /// multiply instead of dividing — two dependent divisions were most of `FsdLobe::new`'s
+    /// lookups.
+    inv_row_area: Vec<f64>,
+    inv_total: f64,
 }
 
 /// Bin of u = 1 + ρ/c in the row lookup: exponent and top [`ROW_BIN_BITS`] mantissa bits of u
@@ -123,7 +129,13 @@ impl LobeTable {
                 [c, s]
             })
             .collect();
+        let inv_row_area = (0..N_RHO)
+            .map(|i| 1.0 / (rho[i + 1] * rho[i + 1] - rho[i] * rho[i]))
+            .collect();
+        let inv_total = 1.0 / radial_cdf[N_RHO];
         let mut t = LobeTable {
+            inv_row_area,
+            inv_total,
             rho,
             radial_cdf,
             phi_cdf,
@@ -219,15 +231,15 @@ impl LobeTable {
     /// The fraction f of row i's area with |ζ| < r (the mass is uniform in area within a row).
     #[inline]
     fn area_fraction_in_row(&self, i: usize, r: f64) -> f64 {
-        let (r0, r1) = (self.rho[i], self.rho[i + 1]);
-        (r * r - r0 * r0) / (r1 * r1 - r0 * r0)
+        let r0 = self.rho[i];
+        (r * r - r0 * r0) * self.inv_row_area[i]
     }
 
     /// [`Self::mass_fraction_in_row`] from row i's area fraction f.
     #[inline]
     fn mass_fraction_at(&self, i: usize, f: f64) -> f64 {
         let row = self.radial_cdf[i + 1] - self.radial_cdf[i];
-        (self.radial_cdf[i] + f * row) / self.radial_cdf[N_RHO]
+        (self.radial_cdf[i] + f * row) * self.inv_total
     }
 
     /// Density per unit area of the ζ-plane of the untruncated table (integrates to 1).
