@@ -220,8 +220,8 @@ fn depth_gradient(t: &ScreenTriangle) -> DVec2 {
     let d2 = t.q[2] - t.q[0];
     let det = d1.perp_dot(d2);
     let (z1, z2) = (t.z[1] - t.z[0], t.z[2] - t.z[0]);
-    // Solve [d1ᵀ; d2ᵀ] g = (z1, z2) by Cramer's rule.
-    DVec2::new(z1 * d2.y - z2 * d1.y, d1.x * z2 - d2.x * z1) / det
+    // Solve [d1ᵀ; d2ᵀ] g = (z1, z2) by Cramer's rule (one division per triangle).
+    DVec2::new(z1 * d2.y - z2 * d1.y, d1.x * z2 - d2.x * z1) * (1.0 / det)
 }
 
 /// A front-facing triangle of the aperture: projected, welded, with its depth gradient.
@@ -377,13 +377,13 @@ impl VertexBeam {
 
     /// φ(q) at welded vertex `id`.
     #[inline]
-    fn at(&mut self, params: &ApertureParams, id: u32, q: DVec2) -> f64 {
+    fn at(&mut self, constants: &EdgeConstants, id: u32, q: DVec2) -> f64 {
         let e = &mut self.entries[id as usize];
         if e.0 == self.stamp && e.1.x.to_bits() == q.x.to_bits() && e.1.y.to_bits() == q.y.to_bits()
         {
             return e.2;
         }
-        let phi = params.beam(q);
+        let phi = constants.beam(q);
         *e = (self.stamp, q, phi);
         phi
     }
@@ -411,11 +411,48 @@ fn segment_beyond_reach(qa: DVec2, qb: DVec2, reach: f64) -> bool {
         && segment_distance_to_origin(qa, qb) > reach
 }
 
+/// What every boundary edge of one construction shares, computed once per `finish` (each was a
+/// division per edge, several on the chain to its first piece).
+#[derive(Debug, Clone, Copy)]
+struct EdgeConstants {
+    /// Longest uniform piece: the configured length, capped by the sampling tables' reach
+    /// (TABLE_RHO_MAX/k = 318λ).
+    max_len: f64,
+    sigma2: f64,
+    /// 1/σ⁴ (curvatures are only compared) and 1/(2σ²) (the beam's exponent).
+    inv_sigma4: f64,
+    inv_2s2: f64,
+    /// The analytic curvature bound's unit, (1 + margin)/σ².
+    unit_bound: f64,
+}
+
+impl EdgeConstants {
+    fn new(params: &ApertureParams) -> Self {
+        let sigma2 = params.beam_sigma * params.beam_sigma;
+        EdgeConstants {
+            max_len: params
+                .max_edge_length
+                .min(TABLE_RHO_MAX / params.wavenumber()),
+            sigma2,
+            inv_sigma4: 1.0 / (sigma2 * sigma2),
+            inv_2s2: 0.5 / sigma2,
+            unit_bound: (1.0 + CURVATURE_BOUND_MARGIN) / sigma2,
+        }
+    }
+
+    /// φ(q) = exp(−|q|²/2σ²) (within an ulp or two of [`ApertureParams::beam`]).
+    #[inline]
+    fn beam(&self, q: DVec2) -> f64 {
+        (-q.length_squared() * self.inv_2s2).exp()
+    }
+}
+
 /// Appends the tessellated sub-edges of a boundary edge (qa→qb of triangle `t`, third vertex qc;
 /// welded ids `ends`).
 #[allow(clippy::too_many_arguments)]
 fn push_boundary_edge(
     params: &ApertureParams,
+    constants: &EdgeConstants,
     t: &ScreenTriangle,
     i: usize,
     ends: [u32; 2],
@@ -435,22 +472,25 @@ fn push_boundary_edge(
         return;
     }
     let len = len2.sqrt(); // = e.length()
-    let mut normal = e.perp() / len;
+    let inv_len = 1.0 / len;
+    let mut normal = e.perp() * inv_len;
     if normal.dot(t.q[ic] - qa) > 0.0 {
         normal = -normal; // out of the obstacle: away from the triangle's own interior.
     }
     // The sampling tables cover edges up to TABLE_RHO_MAX/k (318λ): never tessellate coarser.
-    let max_len = params
-        .max_edge_length
-        .min(TABLE_RHO_MAX / params.wavenumber());
+    let EdgeConstants {
+        max_len,
+        sigma2,
+        inv_sigma4,
+        unit_bound,
+        ..
+    } = *constants;
     let n = (len / max_len).ceil().max(1.0) as usize;
-    let dir = e / len;
-    let sigma2 = params.beam_sigma * params.beam_sigma;
+    let dir = e * inv_len;
     // One exp and one curvature per tessellation point: both are carried with the interval
     // ends (the bisection used to re-evaluate the beam five times per interval, and the
     // curvature at both ends of every interval).
     // |∂²φ/∂t²| along the edge: φ(q)·|(ê·q)² − σ²|/σ⁴.
-    let inv_sigma4 = 1.0 / (sigma2 * sigma2); // no division per point (only compared)
 
     // Along the line at distance d from O, |∂²φ/∂t²| = φ(d)·e^{−s²/2σ²}|s² − σ²|/σ⁴ ≤ φ(d)/σ²
     // (s = ê·q; the maximum is at the foot s = 0). A piece whose PL error bound h²/8 stays
@@ -458,17 +498,16 @@ fn push_boundary_edge(
     // midpoint beam is not evaluated: the same decisions (rounding is monotonic and the bound
     // carries a margin far above the few ulps of the sampled values), one exp per edge instead
     // of one per final piece — none where φ(d) ≤ 1 already rules out every split (short edges).
-    let unit_bound = (1.0 + CURVATURE_BOUND_MARGIN) / sigma2;
     let h0 = len / n as f64;
     let curvature_bound = if h0 * h0 / 8.0 * unit_bound <= params.pl_tolerance {
         unit_bound
     } else {
         let d = qa.perp_dot(dir);
-        (-d * d / (2.0 * sigma2)).exp() * unit_bound
+        (-d * d * constants.inv_2s2).exp() * unit_bound
     };
     let point = |t: f64| {
         let q = qa + e * t;
-        let phi = params.beam(q);
+        let phi = constants.beam(q);
         (
             phi,
             phi * ((dir.dot(q)).powi(2) - sigma2).abs() * inv_sigma4,
@@ -512,7 +551,7 @@ fn push_boundary_edge(
     // The edge's own corners from the vertex cache: the beam at qb itself (not at qa + e·1,
     // which may round differently), at qa bitwise as point(0).
     let mut corner = |id: u32, q: DVec2| {
-        let phi = vertex_beam.at(params, id, q);
+        let phi = vertex_beam.at(constants, id, q);
         (
             phi,
             phi * ((dir.dot(q)).powi(2) - sigma2).abs() * inv_sigma4,
@@ -974,6 +1013,7 @@ fn finish(
     proposal_edges.clear();
     // Boundary edges, then fold sides — unless no boundary edge is in reach (folds alone do not
     // diffract).
+    let constants = EdgeConstants::new(&params);
     for (uses, fold) in [(&*boundary, false), (&*folds, true)] {
         if fold && edges.is_empty() {
             return None;
@@ -983,6 +1023,7 @@ fn finish(
             let l = (tl & 3) as usize;
             push_boundary_edge(
                 &params,
+                &constants,
                 &f.st,
                 l,
                 [f.ids[l], f.ids[(l + 1) % 3]],
