@@ -144,6 +144,16 @@ pub fn opening_box(
 /// The part of segment [a, b] inside the square |x|, |y| ≤ r (Liang–Barsky).
 fn clip_to_square(a: DVec2, b: DVec2, r: f64) -> Option<(DVec2, DVec2)> {
     let d = b - a;
+    // Without the four divisions where the answer is plain (most transitions of a region: the
+    // aperture's own sides inside, the region's far rim beyond one side): what the clip
+    // computes there, t₀ = 0 and t₁ = 1, or nothing.
+    let (lo, hi) = (a.min(b), a.max(b));
+    if lo.x >= -r && lo.y >= -r && hi.x <= r && hi.y <= r {
+        return Some((a + d * 0.0, a + d * 1.0));
+    }
+    if hi.x < -r || hi.y < -r || lo.x > r || lo.y > r {
+        return None;
+    }
     let (mut t0, mut t1) = (0.0f64, 1.0f64);
     for (p, q) in [
         (-d.x, a.x + r),
