@@ -18,6 +18,16 @@ use crate::scene::{fsd_last_opening, fsd_opening_covered, FsdRegionScratch, Scen
 use glam::{DVec2, DVec3};
 use std::cell::OnceCell;
 
+/// A point u uniform in the open unit disc minus its centre and s = |u|², by rejection from the
+/// square (π/4 accepted; `None` after 16 misses in a row, probability 2·10⁻¹¹).
+fn unit_disc_point(rng: &mut SampleStream) -> Option<(DVec2, f64)> {
+    (0..16).find_map(|_| {
+        let u = rng.next_2d() * 2.0 - DVec2::ONE;
+        let s = u.length_squared();
+        (s > 0.0 && s < 1.0).then_some((u, s))
+    })
+}
+
 /// One axis [lo, hi] of the exit point's box proposal, for the density ∝ exp(−x²/σ²) there:
 /// uniform proposals thinned to it relative to its largest value on the interval (mass per
 /// accepted point: the length times that value), or the normal law of that density (std σ/√2)
@@ -61,13 +71,8 @@ impl BoxAxis {
                     Some(n) => n,
                     None => {
                         // Polar method (Marsaglia 1964): two independent standard normals from a
-                        // point uniform in the unit disc (π/4 of the square; 16 misses in a row:
-                        // 2·10⁻¹¹, then this proposal is rejected).
-                        let (u, s) = (0..16).find_map(|_| {
-                            let u = rng.next_2d() * 2.0 - DVec2::ONE;
-                            let s = u.length_squared();
-                            (s > 0.0 && s < 1.0).then_some((u, s))
-                        })?;
+                        // point uniform in the unit disc (else this proposal is rejected).
+                        let (u, s) = unit_disc_point(rng)?;
                         let f = (-2.0 * s.ln() / s).sqrt();
                         *spare = Some(u.y * f);
                         u.x * f
@@ -285,12 +290,7 @@ impl FsdEvent {
                     q
                 }
             } else {
-                // A point of the unit disc (π/4 of the square; 16 misses in a row: 2·10⁻¹¹).
-                let Some((u, s)) = (0..16).find_map(|_| {
-                    let u = rng.next_2d() * 2.0 - DVec2::ONE;
-                    let s = u.length_squared();
-                    (s > 0.0 && s < 1.0).then_some((u, s))
-                }) else {
+                let Some((u, s)) = unit_disc_point(rng) else {
                     continue;
                 };
                 if s > s_max {
