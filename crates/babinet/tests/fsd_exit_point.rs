@@ -3,6 +3,7 @@
 //!
 //! - its distribution over a slit is the beam intensity exp(−|q|²/σ²) restricted to the opening
 //!   within the search radius, by a χ² test against a brute-force quadrature of that density;
+//! - over a slit oblique to the screen's axes, the same, from a box along the slit;
 //! - at the real hits of the Fig. 8 double slit (2–3 % of the beam in the slits) it rarely falls
 //!   back to the hit point (the sampler that cast a ray per proposal fell back half the time).
 
@@ -11,7 +12,9 @@ use babinet::integrators::{FsdEvent, FsdSettings};
 use babinet::math::chi2::{chi2_survival, pearson_pooled};
 use babinet::optics::bsdf::Bsdf;
 use babinet::rng::SampleStream;
-use babinet::scene::{mitsuba, FsdRegionScratch, Scene, SceneBuilder};
+use babinet::scene::{
+    fsd_last_opening, mitsuba, FsdBoxAxes, FsdRegionScratch, Scene, SceneBuilder,
+};
 use glam::{DVec3, Vec3};
 use std::path::Path;
 
@@ -59,13 +62,17 @@ fn holed_scene(x0: f64, x1: f64, y0: f64, y1: f64) -> Scene {
 
 /// χ² test of the exit points of the event for light along −z at `origin` (on the sheet)
 /// against exp(−|q − origin|²/σ²) over the opening [x0, x1] × [y0, y1] within the search radius
-/// (`nx` × `ny` cells and one for everything else, where nothing is expected).
+/// (`nx` × `ny` cells and one for everything else, where nothing is expected), in the sheet's
+/// axes turned by `angle` about the world origin (u = x cos + y sin, v = −x sin + y cos).
 fn exit_points_follow_the_beam(
     scene: &Scene,
     origin: DVec3,
     [x0, x1, y0, y1]: [f64; 4],
     (nx, ny): (usize, usize),
+    angle: f64,
 ) {
+    let (sin, cos) = angle.sin_cos();
+    let turn = |x: f64, y: f64| (x * cos + y * sin, y * cos - x * sin);
     let settings = FsdSettings::default();
     let sigma = settings.beam_sigma_wavelengths * LAMBDA;
     let radius = settings.search_radius_sigmas * sigma;
@@ -82,7 +89,8 @@ fn exit_points_follow_the_beam(
     )
     .expect("the opening is within reach");
     let cell = |p: DVec3| -> usize {
-        let (u, v) = ((p.x - x0) / (x1 - x0), (p.y - y0) / (y1 - y0));
+        let (pu, pv) = turn(p.x, p.y);
+        let (u, v) = ((pu - x0) / (x1 - x0), (pv - y0) / (y1 - y0));
         if p.z.abs() > 1e-9 || !(0.0..1.0).contains(&u) || !(0.0..1.0).contains(&v) {
             return nx * ny;
         }
@@ -107,7 +115,8 @@ fn exit_points_follow_the_beam(
                 for a in 0..sub {
                     let x = x0 + (x1 - x0) * (i as f64 + (a as f64 + 0.5) / sub as f64) / nx as f64;
                     let y = y0 + (y1 - y0) * (j as f64 + (b as f64 + 0.5) / sub as f64) / ny as f64;
-                    let r2 = (x - origin.x).powi(2) + (y - origin.y).powi(2);
+                    let (ou, ov) = turn(origin.x, origin.y);
+                    let r2 = (x - ou).powi(2) + (y - ov).powi(2);
                     if r2 <= radius * radius {
                         acc += (-r2 / (sigma * sigma)).exp();
                     }
@@ -143,6 +152,7 @@ fn exit_points_follow_the_beam_over_the_opening() {
         DVec3::ZERO,
         [SLIT_A, SLIT_B, -radius, radius],
         (8, 12),
+        0.0,
     );
 }
 
@@ -155,6 +165,62 @@ fn exit_points_follow_the_beam_over_a_wide_opening() {
         DVec3::new(-35.0, 0.0, 0.0),
         [-30.0, 50.0, -40.0, 40.0],
         (10, 10),
+        0.0,
+    );
+}
+
+/// The slit scene turned by `angle` about the z axis (the sheet's own u, v axes).
+fn turned_slit_scene(angle: f64) -> Scene {
+    let (sin, cos) = angle.sin_cos();
+    let mesh = |x0: f64, x1: f64| {
+        let mut m = rect(x0, x1);
+        for p in &mut m.positions {
+            let (u, v) = (p.x as f64, p.y as f64);
+            *p = Vec3::new((u * cos - v * sin) as f32, (u * sin + v * cos) as f32, 0.0);
+        }
+        m
+    };
+    let mut b = SceneBuilder::new();
+    b.add_mesh("left", mesh(-HALF, SLIT_A), Bsdf::default(), None);
+    b.add_mesh("right", mesh(SLIT_B, HALF), Bsdf::default(), None);
+    Scene::new(b.build()).unwrap()
+}
+
+#[test]
+fn exit_points_follow_the_beam_over_an_oblique_slit() {
+    // The slit of the first test turned by 30° on the sheet: the screen-aligned box of its
+    // sides is nearly the whole search square, where most proposals land on the sheet; the box
+    // along the slit is as tight as the aligned slit's, and the law must not change with it.
+    let angle = 30f64.to_radians();
+    let scene = turned_slit_scene(angle);
+    let settings = FsdSettings::default();
+    let radius = settings.search_radius_sigmas * settings.beam_sigma_wavelengths * LAMBDA;
+    let mut scratch = FsdRegionScratch::new();
+    let mut rng = SampleStream::new(7, 0, 0);
+    FsdEvent::at(
+        &scene,
+        &settings,
+        LAMBDA,
+        DVec3::ZERO,
+        DVec3::NEG_Z,
+        &mut scratch,
+        &mut rng,
+    )
+    .expect("the slit is within reach");
+    let (_, boxed, axes) = fsd_last_opening(&mut scratch, radius);
+    let (lo, hi) = boxed.expect("a box");
+    assert_ne!(axes, FsdBoxAxes::SCREEN, "the box along the slit");
+    let across = (hi - lo).min_element();
+    assert!(
+        (across - (SLIT_B - SLIT_A)).abs() < 1e-3,
+        "box {lo} {hi} (axes {axes:?}) is not the slit's width across"
+    );
+    exit_points_follow_the_beam(
+        &scene,
+        DVec3::ZERO,
+        [SLIT_A, SLIT_B, -radius, radius],
+        (8, 12),
+        angle,
     );
 }
 

@@ -14,7 +14,7 @@
 
 use crate::optics::fsd::{ApertureParams, FsdLobe, ScreenFrame};
 use crate::rng::SampleStream;
-use crate::scene::{fsd_last_opening, fsd_opening_covered, FsdRegionScratch, Scene};
+use crate::scene::{fsd_last_opening, fsd_opening_covered, FsdBoxAxes, FsdRegionScratch, Scene};
 use glam::{DVec2, DVec3};
 use std::cell::OnceCell;
 
@@ -237,7 +237,7 @@ impl FsdEvent {
         let frame = &self.lobe.aperture().frame;
         let sigma = self.lobe.aperture().params.beam_sigma;
         let reach = self.radius;
-        let (obstacle, opening) = fsd_last_opening(scratch, reach);
+        let (obstacle, opening, axes) = fsd_last_opening(scratch, reach);
         let inv_s2 = 1.0 / (sigma * sigma);
         // Polar method (Marsaglia 1964) for the 2-D normal law of std σ/√2 per axis: a point
         // (u, v) uniform in the unit disc gives a uniform direction (u, v)/√s and an independent
@@ -309,6 +309,12 @@ impl FsdEvent {
                 last = i;
                 continue;
             }
+            // Box coordinates (the screen's, or along an oblique opening) back to the screen.
+            let q = if axes == FsdBoxAxes::SCREEN {
+                q
+            } else {
+                axes.to_screen(q)
+            };
             let c = frame.origin + frame.x * q.x + frame.y * q.y;
             *rays += 1;
             if !scene.occluded(c - frame.z * reach, frame.z, 2.0 * reach) {

@@ -62,16 +62,57 @@ impl ScreenObstacle {
     }
 }
 
+/// A rotation of the screen's axes about O: box coordinates (u, v) = (c·x + s·y, −s·x + c·y)
+/// of screen point (x, y). The beam is isotropic, so the exit point's law has the same form in
+/// any such frame; a box aligned with an oblique opening (a gap between a screen and a wall
+/// seen at an angle) holds far less covered area than the screen-aligned one.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct BoxAxes {
+    pub cos: f64,
+    pub sin: f64,
+}
+
+impl BoxAxes {
+    /// The screen's own axes.
+    pub const SCREEN: BoxAxes = BoxAxes { cos: 1.0, sin: 0.0 };
+
+    /// Box coordinates of screen point `q`.
+    #[inline]
+    pub fn to_box(self, q: DVec2) -> DVec2 {
+        DVec2::new(
+            self.cos * q.x + self.sin * q.y,
+            self.cos * q.y - self.sin * q.x,
+        )
+    }
+
+    /// Screen point of box coordinates `p`.
+    #[inline]
+    pub fn to_screen(self, p: DVec2) -> DVec2 {
+        DVec2::new(
+            self.cos * p.x - self.sin * p.y,
+            self.sin * p.x + self.cos * p.y,
+        )
+    }
+}
+
+/// Smallest |sin 2θ| of the longest transition's angle θ to the screen axes for which a box
+/// along it is tried (≈ 3°: boxes of openings within a few degrees of an axis are nearly tight).
+const OBLIQUE_SIN_2THETA: f64 = 0.1;
+/// A box along the longest transition replaces the screen-aligned one where its area is at
+/// most this fraction of that one's.
+const ROTATED_AREA_GAIN: f64 = 0.5;
+
 /// The obstacle of the construction the last [`super::Scene::fsd_lobe`] call with `scratch`
-/// built (on that lobe's screen), and the box of its opening within `radius` ([`opening_box`]).
-/// With a box, the obstacle holds only the triangles that meet it: a point outside the box is
-/// covered, one inside is covered exactly when one of those covers it. Valid until the next
-/// `fsd_lobe` call with the same scratch.
+/// built (on that lobe's screen), and the box of its opening within `radius` ([`opening_box`]),
+/// both in box coordinates (`BoxAxes`: the screen's axes, or axes along the opening's longest
+/// side where that box is much smaller). With a box, the obstacle holds only the triangles that
+/// meet it: a point outside the box is covered, one inside is covered exactly when one of those
+/// covers it. Valid until the next `fsd_lobe` call with the same scratch.
 #[allow(clippy::type_complexity)]
 pub fn last_opening(
     scratch: &mut FsdRegionScratch,
     radius: f64,
-) -> (&[ScreenObstacle], Option<(DVec2, DVec2)>) {
+) -> (&[ScreenObstacle], Option<(DVec2, DVec2)>, BoxAxes) {
     let (aperture, out) = scratch.aperture_and_obstacle();
     out.clear();
     out.extend(
@@ -79,13 +120,66 @@ pub fn last_opening(
             .obstacle_triangles()
             .filter_map(ScreenObstacle::new),
     );
-    let boxed = opening_box(out, radius, aperture.obstacle_transitions());
+    let disc = radius * (1.0 + BOX_SLACK);
+    let mut axes = BoxAxes::SCREEN;
+    let mut boxed = opening_box(out, radius, aperture.obstacle_transitions());
+    // The longest transition entering the disc: if it is oblique, the box along it.
+    let longest = aperture
+        .obstacle_transitions()
+        .filter(|&(a, b)| meets_disc(a, b, disc))
+        .map(|(a, b)| b - a)
+        .fold(DVec2::ZERO, |m, d| {
+            if d.length_squared() > m.length_squared() {
+                d
+            } else {
+                m
+            }
+        });
+    let l2 = longest.length_squared();
+    let area = |b: Option<(DVec2, DVec2)>| {
+        b.map_or(4.0 * radius * radius, |(lo, hi)| {
+            let d = (hi - lo).max(DVec2::ZERO);
+            d.x * d.y
+        })
+    };
+    let oblique = l2 > 0.0
+        && (2.0 * longest.x * longest.y).abs() > OBLIQUE_SIN_2THETA * l2
+        && boxed.is_none_or(|(lo, hi)| lo.x <= hi.x && lo.y <= hi.y);
+    if oblique {
+        let inv = 1.0 / l2.sqrt();
+        let turned = BoxAxes {
+            cos: longest.x * inv,
+            sin: longest.y * inv,
+        };
+        let rotated: Vec<ScreenObstacle> = aperture
+            .obstacle_triangles()
+            .filter_map(|q| ScreenObstacle::new(q.map(|p| turned.to_box(p))))
+            .collect();
+        let turned_box = opening_box(
+            &rotated,
+            radius,
+            aperture
+                .obstacle_transitions()
+                .map(|(a, b)| (turned.to_box(a), turned.to_box(b))),
+        );
+        if area(turned_box) <= ROTATED_AREA_GAIN * area(boxed) {
+            *out = rotated;
+            (axes, boxed) = (turned, turned_box);
+        }
+    }
+    // A box no wider than its rounding slack (the opening's sides coincide on the screen: a
+    // screen's rim seen exactly along a wall) holds no area to sample: covered.
+    if let Some((lo, hi)) = boxed {
+        if (hi - lo).min_element() <= NULL_WIDTH * radius {
+            boxed = Some((DVec2::splat(radius), DVec2::splat(-radius)));
+        }
+    }
     // Every uncovered point of the disc is in the box, so only triangles meeting it can decide
     // a proposal there; callers reject proposals outside it (covered) without a test.
     if let Some((lo, hi)) = boxed {
         out.retain(|t| t.lo.x <= hi.x && t.hi.x >= lo.x && t.lo.y <= hi.y && t.hi.y >= lo.y);
     }
-    (out, boxed)
+    (out, boxed, axes)
 }
 
 /// The index of a triangle of `obstacle` that covers screen point `q`, trying triangle `first`
@@ -100,6 +194,9 @@ pub fn covered(obstacle: &[ScreenObstacle], first: usize, q: DVec2) -> Option<us
 
 /// Relative widening of the opening box (rounding of the clipped edge ends).
 const BOX_SLACK: f64 = 1e-9;
+/// Box width (relative to the radius) at or below which the opening is taken as empty: a few
+/// times the two sides' slack, 10⁻⁸ of the radius (≈ 10⁻⁶ λ at the default 75λ radius).
+const NULL_WIDTH: f64 = 10.0 * BOX_SLACK;
 
 /// A box (lo, hi) on the screen, inside the square |qₓ|, |q_y| ≤ `radius`, that holds every
 /// point of the disc |q| ≤ `radius` that no triangle of `obstacle` covers, given every segment
@@ -111,7 +208,14 @@ pub fn opening_box(
     transitions: impl Iterator<Item = (DVec2, DVec2)>,
 ) -> Option<(DVec2, DVec2)> {
     let (mut lo, mut hi) = (DVec2::splat(f64::INFINITY), DVec2::splat(f64::NEG_INFINITY));
+    let disc = radius * (1.0 + BOX_SLACK);
     for (a, b) in transitions {
+        // A transition that does not enter the disc partitions nothing of it (the square's
+        // corners beyond the disc are not sampled): a region whose edges lie beyond the disc
+        // but within the edges' reach (5.26σ) is covered or open throughout.
+        if !meets_disc(a, b, disc) {
+            continue;
+        }
         if let Some((p, q)) = clip_to_square(a, b, radius) {
             (lo, hi) = (lo.min(p).min(q), hi.max(p).max(q));
         }
@@ -139,6 +243,20 @@ pub fn opening_box(
         hint = covered(obstacle, hint, p)?;
     }
     Some((lo, hi))
+}
+
+/// Does segment [a, b] come within `r` of the origin? Squared, without a division: an end
+/// inside, or the foot of the origin on the segment and the line within r (|a × d|² ≤ r²|d|²,
+/// 0 ≤ −a·d ≤ |d|²). Callers pass r with a relative margin over the rounding (≲ 10⁻¹⁵).
+#[inline]
+fn meets_disc(a: DVec2, b: DVec2, r: f64) -> bool {
+    let r2 = r * r;
+    if a.length_squared() <= r2 || b.length_squared() <= r2 {
+        return true;
+    }
+    let d = b - a;
+    let (c, t, l2) = (a.perp_dot(d), -a.dot(d), d.length_squared());
+    t >= 0.0 && t <= l2 && c * c <= r2 * l2
 }
 
 /// The part of segment [a, b] inside the square |x|, |y| ≤ r (Liang–Barsky).

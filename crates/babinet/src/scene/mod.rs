@@ -91,7 +91,7 @@ pub use diffracting_edges::DiffractingEdges;
 mod fsd_opening;
 pub use fsd_opening::{
     covered as fsd_opening_covered, last_opening as fsd_last_opening,
-    opening_box as fsd_opening_box, ScreenObstacle,
+    opening_box as fsd_opening_box, BoxAxes as FsdBoxAxes, ScreenObstacle,
 };
 mod fsd_region;
 pub use fsd_region::{FsdEarlyExit, FsdRegionScratch};

@@ -26,6 +26,9 @@ pub struct WeldScratch {
     /// Per point, the next representative of its bucket (`u32::MAX`: none; only
     /// representatives are linked).
     next: Vec<u32>,
+    /// Open-addressing table over exact positions (hash of the bits): the first point at each
+    /// distinct position (`u32::MAX`: empty slot).
+    exact: Vec<u32>,
 }
 
 /// The sweep direction (1, √2, √3)/√6 (unit length to rounding).
@@ -40,6 +43,13 @@ const SWEEP: DVec3 = DVec3::new(
 fn bucket_hash(b: i64) -> u64 {
     let h = (b as u64).wrapping_mul(0x9E37_79B9_7F4A_7C15);
     (h ^ (h >> 29)).wrapping_mul(0x9E37_79B9_7F4A_7C15)
+}
+
+/// Hash of a position's bits (multiplicative; the top bits are used).
+#[inline]
+fn bits_hash(p: DVec3) -> u64 {
+    let h = p.x.to_bits() ^ p.y.to_bits().rotate_left(21) ^ p.z.to_bits().rotate_left(42);
+    (h ^ (h >> 31)).wrapping_mul(0x9E37_79B9_7F4A_7C15)
 }
 
 #[inline]
@@ -124,35 +134,46 @@ pub fn weld_into(points: &[DVec3], tolerance: f64, s: &mut WeldScratch, out: &mu
         }
         h
     };
+    s.exact.clear();
+    s.exact.resize(1 << bits, NONE);
     let t2 = tolerance * tolerance;
-    for (i, &p) in points.iter().enumerate() {
-        let b = bucket_of(p);
-        let own = slot(&s.head, &s.bucket, b);
-        // A bitwise copy of a representative welds to it: a lower representative within the
-        // tolerance of this position would have claimed the copy's original, and a later one
-        // within it could not be a representative.
-        let (mut best, mut exact) = (NONE, false);
-        let mut r = s.head[own];
-        while r != NONE {
-            let q = points[r as usize];
-            if same_bits(q, p) {
-                (best, exact) = (r, true);
+    'points: for (i, &p) in points.iter().enumerate() {
+        // A bitwise copy of an earlier point welds as that point did (shared mesh vertices:
+        // most points), found in one probe of the exact table: the representatives added since
+        // are all later than its representative, so the lowest within the tolerance is the same.
+        let mut e = (bits_hash(p) >> (64 - bits)) as usize;
+        loop {
+            let k = s.exact[e];
+            if k == NONE {
                 break;
             }
-            if r < best && q.distance_squared(p) <= t2 {
-                best = r;
+            if same_bits(points[k as usize], p) {
+                let r = out[k as usize];
+                out.push(r);
+                continue 'points;
             }
-            r = s.next[r as usize];
+            e = (e + 1) & mask;
         }
-        if !exact {
-            for nb in [b.wrapping_sub(1), b.wrapping_add(1)] {
-                let mut r = s.head[slot(&s.head, &s.bucket, nb)];
-                while r != NONE {
-                    if r < best && points[r as usize].distance_squared(p) <= t2 {
-                        best = r;
-                    }
-                    r = s.next[r as usize];
+        s.exact[e] = i as u32;
+        // A new position: the lowest earlier representative within the tolerance, from this
+        // bucket and its two neighbours (no bitwise copy among them: it would have been found).
+        let b = bucket_of(p);
+        let own = slot(&s.head, &s.bucket, b);
+        let mut best = NONE;
+        for (k, nb) in [b, b.wrapping_sub(1), b.wrapping_add(1)]
+            .into_iter()
+            .enumerate()
+        {
+            let mut r = s.head[if k == 0 {
+                own
+            } else {
+                slot(&s.head, &s.bucket, nb)
+            }];
+            while r != NONE {
+                if r < best && points[r as usize].distance_squared(p) <= t2 {
+                    best = r;
                 }
+                r = s.next[r as usize];
             }
         }
         if best == NONE {
