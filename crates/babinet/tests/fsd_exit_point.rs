@@ -4,6 +4,7 @@
 //! - its distribution over a slit is the beam intensity exp(−|q|²/σ²) restricted to the opening
 //!   within the search radius, by a χ² test against a brute-force quadrature of that density;
 //! - over a slit oblique to the screen's axes, the same, from a box along the slit;
+//! - over two slits around a bar, the same (the far slit's share of the beam 4× weaker);
 //! - at the real hits of the Fig. 8 double slit (2–3 % of the beam in the slits) it rarely falls
 //!   back to the hit point (the sampler that cast a ray per proposal fell back half the time).
 
@@ -63,13 +64,15 @@ fn holed_scene(x0: f64, x1: f64, y0: f64, y1: f64) -> Scene {
 /// χ² test of the exit points of the event for light along −z at `origin` (on the sheet)
 /// against exp(−|q − origin|²/σ²) over the opening [x0, x1] × [y0, y1] within the search radius
 /// (`nx` × `ny` cells and one for everything else, where nothing is expected), in the sheet's
-/// axes turned by `angle` about the world origin (u = x cos + y sin, v = −x sin + y cos).
+/// axes turned by `angle` about the world origin (u = x cos + y sin, v = −x sin + y cos), less
+/// the covered band u ∈ `bar` (cells there expect nothing).
 fn exit_points_follow_the_beam(
     scene: &Scene,
     origin: DVec3,
     [x0, x1, y0, y1]: [f64; 4],
     (nx, ny): (usize, usize),
     angle: f64,
+    bar: (f64, f64),
 ) {
     let (sin, cos) = angle.sin_cos();
     let turn = |x: f64, y: f64| (x * cos + y * sin, y * cos - x * sin);
@@ -117,7 +120,7 @@ fn exit_points_follow_the_beam(
                     let y = y0 + (y1 - y0) * (j as f64 + (b as f64 + 0.5) / sub as f64) / ny as f64;
                     let (ou, ov) = turn(origin.x, origin.y);
                     let r2 = (x - ou).powi(2) + (y - ov).powi(2);
-                    if r2 <= radius * radius {
+                    if r2 <= radius * radius && !(bar.0..bar.1).contains(&x) {
                         acc += (-r2 / (sigma * sigma)).exp();
                     }
                 }
@@ -153,6 +156,7 @@ fn exit_points_follow_the_beam_over_the_opening() {
         [SLIT_A, SLIT_B, -radius, radius],
         (8, 12),
         0.0,
+        (0.0, 0.0),
     );
 }
 
@@ -166,6 +170,7 @@ fn exit_points_follow_the_beam_over_a_wide_opening() {
         [-30.0, 50.0, -40.0, 40.0],
         (10, 10),
         0.0,
+        (0.0, 0.0),
     );
 }
 
@@ -221,6 +226,30 @@ fn exit_points_follow_the_beam_over_an_oblique_slit() {
         [SLIT_A, SLIT_B, -radius, radius],
         (8, 12),
         angle,
+        (0.0, 0.0),
+    );
+}
+
+#[test]
+fn exit_points_follow_the_beam_over_two_slits() {
+    // Slits x ∈ [−10, −6] and [30, 34] around a bar the light hits: one box holds both, and
+    // the far slit's beam is 4× weaker than the near one's; cells on the bar expect nothing.
+    let mut b = SceneBuilder::new();
+    b.add_mesh("left", rect(-HALF, -10.0), Bsdf::default(), None);
+    b.add_mesh("bar", rect(-6.0, 30.0), Bsdf::default(), None);
+    b.add_mesh("right", rect(34.0, HALF), Bsdf::default(), None);
+    let scene = Scene::new(b.build()).unwrap();
+    let radius = FsdSettings::default().search_radius_sigmas
+        * FsdSettings::default().beam_sigma_wavelengths
+        * LAMBDA;
+    // Cells of 1λ across x ∈ [−10, 34]: the slits' sides fall on cell borders.
+    exit_points_follow_the_beam(
+        &scene,
+        DVec3::ZERO,
+        [-10.0, 34.0, -radius, radius],
+        (44, 12),
+        0.0,
+        (-6.0, 30.0),
     );
 }
 
