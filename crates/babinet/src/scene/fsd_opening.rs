@@ -15,7 +15,10 @@
 //! nonzero (the construction's own bookkeeping for P_Ā; across the others the triangles on both
 //! sides cancel); B bounds those where they enter the square |qₓ|, |q_y| ≤ R, so each of the (at
 //! most four, convex) parts of the disc outside B is crossed by none of them and is covered
-//! throughout or not at all — one test each decides. Proposals then come from B alone.
+//! throughout or not at all — one test each decides. Proposals then come from B alone. Only
+//! transitions that enter the disc count (the square's corners beyond it are never sampled),
+//! and where the longest of them is oblique to the screen's axes the box is also built in axes
+//! along it ([`BoxAxes`]; the beam is isotropic) and kept where it is much smaller.
 
 use super::fsd_region::FsdRegionScratch;
 use glam::DVec2;
