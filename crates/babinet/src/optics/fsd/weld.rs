@@ -7,8 +7,9 @@
 //! wall a grid of quads: an axis would put whole rows at one coordinate) falls in a bucket of
 //! twice the tolerance's reach; representatives are linked per bucket in a small
 //! open-addressing table, and a point looks only at the representatives of its own bucket and
-//! its two neighbours. A bitwise duplicate of a representative (shared mesh vertices: most
-//! points) stops at its own bucket. History: a hash grid with the std hasher cost 27 SipHash
+//! its two neighbours. A bitwise copy of an earlier point (shared mesh vertices: two thirds of
+//! the points) is found first, in one probe of a table over exact positions, and welds as that
+//! point did (−17 % of the weld's instructions in a 64-triangle build). History: a hash grid with the std hasher cost 27 SipHash
 //! look-ups per vertex (~80 % of a construction); a lexicographic sort of 32-byte keys ~15 %;
 //! bitwise groups then a sorted sweep of 128-bit keys 13 % of a 64-triangle build (the sort
 //! alone a third of it).
