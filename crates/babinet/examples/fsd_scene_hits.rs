@@ -7,9 +7,13 @@
 //! (benches/fsd.rs) hold the targets; this is for perf sessions:
 //!
 //! ```text
-//! cargo run --release -p babinet --example fsd_scene_hits [SCENE.xml] [N]
+//! cargo run --release -p babinet --example fsd_scene_hits [SCENE.xml] [N] [THRASH_KB]
 //! perf record --call-graph dwarf target/release/examples/fsd_scene_hits
 //! ```
+//!
+//! With `THRASH_KB` > 0, a buffer of that size is swept (one write per cache line) before every
+//! hit, outside the timing: the cache state a render leaves between two lobes (its other work
+//! touches far less than the L2, so 32–256 KB, which evicts L1, is the render-like setting).
 
 use babinet::optics::fsd::{ApertureParams, ScreenFrame};
 use babinet::scene::{mitsuba, FsdRegionScratch, Scene};
@@ -27,6 +31,11 @@ fn main() {
         .next()
         .unwrap_or_else(|| "scenes/fsd/fig8-double-slit.xml".into());
     let n: usize = args.next().map_or(20_000, |s| s.parse().expect("N"));
+    let thrash_words = args
+        .next()
+        .map_or(0, |s| s.parse::<usize>().expect("THRASH_KB"))
+        * 1024
+        / 8;
     let scene = match mitsuba::load_scene(path.as_ref(), &[]).and_then(Scene::new) {
         Ok(s) => s,
         Err(e) => {
@@ -57,15 +66,33 @@ fn main() {
     let frame = |p: DVec3| ScreenFrame::new(p, DVec3::X, DVec3::Y);
     // Warm up: the sampling tables and the diffracting-edge index are built on first use.
     let _ = scene.fsd_lobe(frame(points[0]), params, radius, &mut scratch);
-    let start = Instant::now();
+    let mut junk = vec![1u64; thrash_words];
+    let mut sink = 0u64;
+    let mut elapsed = 0.0;
     let (mut built, mut edges) = (0usize, 0usize);
+    let whole = Instant::now();
     for &p in &points {
+        // With a sweep, each hit is timed alone (two clock reads, ~50 ns, included).
+        let start = (thrash_words > 0).then(|| {
+            for w in junk.iter_mut().step_by(8) {
+                *w = w.wrapping_add(sink);
+                sink = sink.wrapping_add(*w);
+            }
+            Instant::now()
+        });
         if let Some(lobe) = scene.fsd_lobe(frame(p), params, radius, &mut scratch) {
             built += 1;
             edges += lobe.aperture().edges.len();
         }
+        if let Some(s) = start {
+            elapsed += s.elapsed().as_secs_f64();
+        }
     }
-    let per_hit = start.elapsed().as_secs_f64() / n as f64;
+    if thrash_words == 0 {
+        elapsed = whole.elapsed().as_secs_f64();
+    }
+    std::hint::black_box(sink);
+    let per_hit = elapsed / n as f64;
     println!(
         "fsd_lobe: {:.2} µs per hit over {n} hits, {built} built, {:.1} evaluation edges on average",
         per_hit * 1e6,
