@@ -7,6 +7,7 @@
 //! ```text
 //! cargo run --release -p babinet --example fsd_construct_ab            # the table
 //! perf record target/release/examples/fsd_construct_ab hole64          # one case, for perf
+//! valgrind --tool=callgrind target/release/examples/fsd_construct_ab slit64 3000  # whole lobes
 //! ```
 
 use babinet::optics::fsd::aperture::ApertureScratch;
@@ -71,8 +72,11 @@ fn main() {
         println!("{name}: cold {cold:.2} warm {warm:.2} | build_with {build:.2} lobe_new {lobe:.2} µs; {} edges", ap.edges.len());
     }
 }
-/// 300 000 warm builds of one case (`hole64` or else the 64-triangle slit), for a profiler.
+/// Warm builds of one case (`hole64` or else the 64-triangle slit), for a profiler: 300 000
+/// `Aperture::build_with`, or with a count as the second argument that many whole
+/// constructions (`FsdLobe::new` too; a few thousand for callgrind).
 fn only(name: &str) {
+    let lobes: Option<usize> = std::env::args().nth(2).map(|s| s.parse().expect("count"));
     let frame = ScreenFrame::new(DVec3::ZERO, DVec3::NEG_Z, DVec3::Y);
     let params = ApertureParams::new(1.0);
     let tris = if name == "hole64" {
@@ -81,6 +85,15 @@ fn only(name: &str) {
         slit(16)
     };
     let mut sc = ApertureScratch::default();
+    if let Some(n) = lobes {
+        let _ = tables::tables();
+        for _ in 0..n {
+            black_box(FsdLobe::new(
+                Aperture::build_with(frame, params, black_box(&tris), &mut sc).unwrap(),
+            ));
+        }
+        return;
+    }
     for _ in 0..300000 {
         black_box(Aperture::build_with(
             frame,

@@ -568,8 +568,8 @@ impl EdgeBatch {
     /// [`EdgeBatch::new`] in the storage of `data` (any length: it is overwritten).
     pub fn new_in(k: f64, edges: &[DiffractingEdge], mut data: Vec<f64>) -> Self {
         let n = edges.len().div_ceil(LANES) * LANES;
-        // Inert padding: all columns 0 make every term of the edge exactly 0.
-        data.clear();
+        // Every value is written below (the edges' rows, then the padding), so a recycled
+        // buffer is only resized — not zeroed first, which was a 5–10 kB memset per lobe.
         data.resize(COLUMNS * n, 0.0);
         // Bounds for the range check of the phases: max |v_j| + e_j/2, max |∇z|, max |z(v_j)|,
         // max k e_j. Maxima of lengths from their squares and k·max e_j (sqrt and the rounding
@@ -591,7 +591,7 @@ impl EdgeBatch {
                 let len = e.length();
                 let ke2 = k * e.edge.length_squared();
                 let w = ke2 * INV_TWO_PI;
-                let row = [
+                let row: [f64; COLUMNS] = [
                     k * e.edge.x,
                     k * e.edge.y,
                     k * len * e.normal.x,
@@ -626,6 +626,10 @@ impl EdgeBatch {
                 if len > max_length {
                     max_length = len;
                 }
+            }
+            // Inert padding: all columns 0 make every term of the edge exactly 0.
+            for col in cols.iter_mut() {
+                col[edges.len()..].fill(0.0);
             }
         }
         let (max_gradient, max_k_length) = (max_gradient2.sqrt(), k * max_length);

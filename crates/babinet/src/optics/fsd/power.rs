@@ -41,6 +41,17 @@
 //!   a window is one panel of the smallest rule that covers it, or panels of the 32-point rule.
 //!   Since h ≥ h(30) = 1/30 on the window, each I(A, B) has relative error ≤ 4·10⁻¹² plus
 //!   rounding; over a boundary the absolute error is ≤ 4·10⁻¹²·Σ|I_e|.
+//! - **An edge that spans the whole window** (the side of a long slit, a wall's border crossing
+//!   the beam) needs no quadrature: over all w, ∫ h(d² + w²) dw = ∫₀¹ e^{−d²t} √(π/t) dt =
+//!   π·erf(|d|)/|d|, and the parts beyond ±half are tails, where h is 1/x as above, so the window
+//!   is (in units of s) π·erf(|d|)/|d| − 2·atan(|d|/half)/|d| — two erfs (libm's, < 1 ulp) and
+//!   one arctangent for both integrals of [`origin_triangle_beam_pair`], instead of two 32-point
+//!   panels. The difference loses digits as the window shrinks (both terms → π); from
+//!   half-windows of 2σ its rounding (a few ulps of π) and the tails' 1/x error (9.4·10⁻¹⁴ of
+//!   ≤ 2·atan(|d|/half)) stay below 1.5·10⁻¹² of the window part |d|/2·∫ h ≥ |d|·half/60σ²,
+//!   inside the windows' 4·10⁻¹² bound (against compensated Simpson quadrature it is within
+//!   2·10⁻¹⁴: `full_windows_match_quadrature`). It is used where the window needs more than one
+//!   panel (half > 4.99σ, |d| < 5.9σ); shorter windows are cheaper in the lanes below.
 //!
 //! **Both integrals of one edge at once** ([`origin_triangle_beam_pair`], what
 //! [`super::Aperture::build`] uses): s = σ and s = √2σ share the nodes of one set of panels,
@@ -573,7 +584,7 @@ fn pair_parts(a: DVec2, b: DVec2, sigma: f64) -> (PairParts, Option<(f64, f64, f
     let (d2, ad) = (d * d, d.abs());
     // The window of s = √2σ: r²/(2σ²) < TAIL_X.
     let r2_tail = 2.0 * TAIL_X * s2;
-    let (mut tail, mut window) = (0.0, None);
+    let (mut tail, mut window, mut win) = (0.0, None, (0.0, 0.0));
     if d2 >= r2_tail {
         tail = angle(ad, w0, w1);
     } else {
@@ -583,7 +594,12 @@ fn pair_parts(a: DVec2, b: DVec2, sigma: f64) -> (PairParts, Option<(f64, f64, f
         }
         let (c0, c1) = (w0.max(-half), w1.min(half));
         if c1 > c0 {
-            window = Some((d2, c0, c1));
+            // Longer than one panel (rare) and the whole window: the closed form.
+            if c1 - c0 > 2.0 * FULL_WINDOW_MIN_SIGMAS * sigma && c0 == -half && c1 == half {
+                win = full_window_pair(ad, half, sigma);
+            } else {
+                window = Some((d2, c0, c1));
+            }
         }
         if w1 > half {
             tail += angle(ad, w0.max(half), w1);
@@ -594,9 +610,35 @@ fn pair_parts(a: DVec2, b: DVec2, sigma: f64) -> (PairParts, Option<(f64, f64, f
         d,
         s2,
         st: d.signum() * tail,
-        win: (0.0, 0.0),
+        win,
     };
     (parts, window)
+}
+
+/// Shortest half-window (in σ) integrated by [`full_window_pair`]'s closed form rather than by
+/// quadrature: the longest that one panel covers (the 32-point rule's). Shorter windows cost
+/// less in the vector lanes of [`BeamPairs`] (one edge per lane) than two erfs and an
+/// arctangent, and the closed form's difference π·erf − 2·atan loses digits as the window
+/// shrinks (module docs: accurate from 2σ).
+const FULL_WINDOW_MIN_SIGMAS: f64 = RULES[RULES.len() - 1].half_width;
+
+/// The window integrals (∫ h(r²/σ²) dw, ∫ h(r²/2σ²) dw) over the whole window
+/// [−`half`, `half`] (scene units, r² = d² + w², `ad` = |d| > 0) in closed form: the line's
+/// integral over all w, s·π·erf(|d|/s)/(|d|/s), less its two tails beyond ±half in the 1/x form
+/// the tails of every edge use, s²·atan(|d|/half)/|d| each (module docs). Not inlined: it is
+/// rare beside `pair_parts`'s other paths, and inline it cost them ~20 instructions per call.
+#[inline(never)]
+fn full_window_pair(ad: f64, half: f64, sigma: f64) -> (f64, f64) {
+    let tails = 2.0 * (ad / half).atan();
+    let s2 = sigma * sigma;
+    let inv_ad = 1.0 / ad;
+    (
+        s2 * inv_ad * (std::f64::consts::PI * libm::erf(ad / sigma) - tails),
+        2.0 * s2
+            * inv_ad
+            * (std::f64::consts::PI * libm::erf(ad * (std::f64::consts::FRAC_1_SQRT_2 / sigma))
+                - tails),
+    )
 }
 
 /// A one-panel window waiting for [`BeamPairs::resolve`]: its pair's index, d², the panel's
@@ -1058,6 +1100,86 @@ mod tests {
             );
             assert_eq!(origin_triangle_beam_pair(b, a, sigma), (-p, -q));
         }
+    }
+
+    /// The closed form of windows spanned by an edge against compensated Simpson quadrature of
+    /// h over the same window (4·10⁵ intervals: truncation ~10⁻¹⁸, Kahan-summed), from lines
+    /// through O to the shortest window it takes (one panel's, 4.99σ) and on to half = 2σ, and
+    /// beyond, where the Gauss–Legendre panels take over: the closed form within 10⁻¹³ of the window part (its bound is
+    /// 1.5·10⁻¹²; 2·10⁻¹⁴ is what it does, at the shortest window), and whole edges within the
+    /// documented 4·10⁻¹² of the quadrature path.
+    #[test]
+    fn full_windows_match_quadrature() {
+        let sigma = 25.0;
+        let simpson = |d2: f64, half: f64, s: f64| {
+            let n = 400_000;
+            let (mut acc, mut comp) = (0.0f64, 0.0f64);
+            for i in 0..=n {
+                let w = -half + 2.0 * half * i as f64 / n as f64;
+                let c = if i == 0 || i == n {
+                    1.0
+                } else if i % 2 == 1 {
+                    4.0
+                } else {
+                    2.0
+                };
+                let y = c * h((d2 + w * w) / (s * s)) - comp;
+                let t = acc + y;
+                comp = (t - acc) - y;
+                acc = t;
+            }
+            acc * 2.0 * half / (3.0 * n as f64)
+        };
+        let r2_tail = 2.0 * TAIL_X * sigma * sigma;
+        let d_max = (r2_tail - (FULL_WINDOW_MIN_SIGMAS * sigma).powi(2)).sqrt() / sigma;
+        let mut closed_cases = 0;
+        for d_sigmas in [
+            1e-9, 1e-3, 0.1, 0.5, 1.0, 2.0, 3.0, 4.5, d_max, 6.0, 7.0, 7.48, 7.7,
+        ] {
+            let d = d_sigmas * sigma;
+            let half = (r2_tail - d * d).sqrt();
+            let want = (
+                simpson(d * d, half, sigma),
+                simpson(d * d, half, std::f64::consts::SQRT_2 * sigma),
+            );
+            // The closed form itself, also on windows it is not used for (down to half = 2σ).
+            if half >= 2.0 * sigma {
+                closed_cases += 1;
+                let got = full_window_pair(d, half, sigma);
+                for (g, w) in [(got.0, want.0), (got.1, want.1)] {
+                    assert!(
+                        (g - w).abs() <= 1e-13 * w,
+                        "d = {d_sigmas}σ: {g} vs {w} ({:e})",
+                        (g / w - 1.0).abs()
+                    );
+                }
+            }
+            // Whole edges across the window, turned: the pair (closed form or panels) against
+            // the quadrature of `origin_triangle_gaussian` and the Simpson reference.
+            for (k, turn) in [0.0, 0.7, 2.9].into_iter().enumerate() {
+                let r = DVec2::from_angle(turn);
+                let (a, b) = (
+                    r.rotate(DVec2::new(d, -9.0 * sigma - 40.0 * k as f64)),
+                    r.rotate(DVec2::new(d, 8.5 * sigma + 300.0 * k as f64)),
+                );
+                let (p, q) = origin_triangle_beam_pair(a, b, sigma);
+                let root2 = std::f64::consts::SQRT_2 * sigma;
+                for (got, s) in [(p, sigma), (q, root2)] {
+                    let quad = origin_triangle_gaussian(a, b, s);
+                    assert!(
+                        (got - quad).abs() <= 4e-12 * quad.abs() + 1e-14 * sigma * sigma,
+                        "d = {d_sigmas}σ turn {turn}: {got} vs {quad}"
+                    );
+                    let simpson_edge = reference(a, b, s);
+                    assert!(
+                        (got - simpson_edge).abs() <= 1e-10 * simpson_edge.abs() + 1e-13 * s * s,
+                        "d = {d_sigmas}σ turn {turn}: {got} vs Simpson {simpson_edge}"
+                    );
+                }
+            }
+        }
+        assert_eq!(closed_cases, 12);
+        assert!((5.8..5.95).contains(&d_max), "{d_max}");
     }
 
     /// Closed forms: a line at distance d, infinite both ways, gives (s²/2)π erf(d/s); a square
