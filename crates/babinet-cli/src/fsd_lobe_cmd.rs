@@ -104,8 +104,11 @@ pub fn run(a: FsdLobeArgs) -> Result<()> {
     std::fs::write(&json_path, summary_json(&a, &probe))
         .with_context(|| format!("writing {}", json_path.display()))?;
     if let Some(m) = a.samples {
-        let rows: Vec<f64> = probe.samples.iter().flatten().copied().collect();
-        write_npy_f64(&with_suffix(&a.out, ".samples.npy"), &[m, 5], &rows)?;
+        write_npy_f64(
+            &with_suffix(&a.out, ".samples.npy"),
+            &[m, 5],
+            probe.samples.as_flattened(),
+        )?;
     }
     Ok(())
 }
@@ -119,6 +122,7 @@ fn option_name(e: babinet::Error) -> String {
         ("invalid search radius", "--search-radius"),
         ("invalid extent", "--extent"),
         ("invalid resolution", "--resolution"),
+        ("invalid sample count", "--samples"),
         ("invalid up", "--up"),
         ("invalid direction", "--direction"),
         ("invalid wavelength", "--wavelength"),

@@ -135,6 +135,34 @@ fn bad_define_is_an_error() {
     assert!(stderr(&o).contains("NAME=VALUE"));
 }
 
+/// Render options that would silently write a black image (0 samples) or spend the run
+/// spawning threads are errors before any work.
+#[test]
+fn bad_render_options_are_errors() {
+    let out = tmp("bad-options");
+    for (opt, value, expect) in [
+        ("--spp", "0", "invalid spp: must be at least 1"),
+        (
+            "--threads",
+            "100000",
+            "invalid threads: 100000 is more than 4096",
+        ),
+    ] {
+        let o = babinet()
+            .args(["render", demo().to_str().unwrap(), "-o"])
+            .arg(&out)
+            .args([opt, value, "-D", "resx=8", "-D", "resy=8"])
+            .output()
+            .unwrap();
+        assert_eq!(o.status.code(), Some(1), "{opt} {value}: {}", stderr(&o));
+        assert!(stderr(&o).contains(expect), "{}", stderr(&o));
+        assert!(
+            !out.join("cornell-box.png").exists(),
+            "{opt}: wrote an image"
+        );
+    }
+}
+
 #[test]
 fn ctrl_c_writes_what_it_has() {
     let out = tmp("sigint");

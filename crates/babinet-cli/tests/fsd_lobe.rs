@@ -218,8 +218,32 @@ fn bad_arguments_fail_with_a_message() {
     let out = dir.join("x");
     let o = out.to_str().unwrap();
     // (origin, up, wavelength, extra options, expected message)
-    let cases: [(&str, &str, &str, &[&str], &str); 5] = [
+    // Grids and sample sets too large for any machine (8·10¹⁸ and 4·10¹⁸ bytes: beyond even a
+    // 57-bit address space) are errors naming the option and the memory — not an allocation
+    // abort (exit 134); a grid whose cell count overflows likewise.
+    let cases: [(&str, &str, &str, &[&str], &str); 8] = [
         ("0,0,0", "0,1,0", "-500nm", &[], "positive"),
+        (
+            "0,0,0",
+            "0,1,0",
+            "500nm",
+            &["--resolution", "1000000000"],
+            "--resolution: a 1000000000×1000000000 grid would need 8000.0 PB",
+        ),
+        (
+            "0,0,0",
+            "0,1,0",
+            "500nm",
+            &["--resolution", "100000000000"],
+            "more than 2⁶⁴ bytes",
+        ),
+        (
+            "0,0,0",
+            "0,1,0",
+            "500nm",
+            &["--samples", "100000000000000000"],
+            "--samples: 100000000000000000 samples would need",
+        ),
         ("0,0,0", "0,1,0", "500parsec", &[], "unit"),
         (
             "0,0,0",
@@ -248,7 +272,12 @@ fn bad_arguments_fail_with_a_message() {
         args.extend_from_slice(extra);
         let r = run(&args);
         let e = String::from_utf8_lossy(&r.stderr);
-        assert!(!r.status.success() && e.contains(expect), "{args:?}: {e}");
+        assert!(
+            // 1: a babinet error; 2: clap's usage error. Never an abort (134) or a signal.
+            matches!(r.status.code(), Some(1 | 2)) && e.contains(expect),
+            "{args:?}: {:?} {e}",
+            r.status
+        );
     }
     let r = run(&[
         "no/such.ply",

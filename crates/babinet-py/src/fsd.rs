@@ -63,17 +63,16 @@ pub fn fsd_probe_mesh<'py>(
             wavelength(wavelength_value)?,
         )
     };
-    let probe = convert(
+    let mut probe = convert(
         py,
         py.detach(|| catch(|| fsd_probe(meshio::load_mesh(&mesh_path)?, &settings))),
     )?;
     let d = PyDict::new(py);
     let n = resolution;
-    d.set_item(
-        "lobe",
-        PyArray1::from_vec(py, probe.grid.clone()).reshape([n, n])?,
-    )?;
-    let rows: Vec<f64> = probe.samples.iter().flatten().copied().collect();
+    // Moved into NumPy, not copied (a large grid would need its memory twice).
+    let grid = std::mem::take(&mut probe.grid);
+    d.set_item("lobe", PyArray1::from_vec(py, grid).reshape([n, n])?)?;
+    let rows = std::mem::take(&mut probe.samples).into_flattened();
     d.set_item(
         "samples",
         PyArray1::from_vec(py, rows).reshape([samples, 5])?,

@@ -69,3 +69,42 @@ impl Error {
 }
 
 pub type Result<T, E = Error> = std::result::Result<T, E>;
+
+/// A buffer of `count` copies of `value` (`None`: a count that overflowed), or
+/// [`Error::Invalid`] naming `what`, the `size` asked for and the memory it would take where the
+/// allocator refuses it — so a film or grid too large for the machine (`-D res=65536`,
+/// `--resolution 1000000`) is an error, not an abort.
+pub fn try_filled<T: Clone>(
+    what: &str,
+    size: &str,
+    count: Option<usize>,
+    value: T,
+) -> Result<Vec<T>> {
+    let bytes = count.and_then(|n| n.checked_mul(std::mem::size_of::<T>()));
+    let mut v = Vec::new();
+    match (count, bytes) {
+        (Some(n), Some(_)) if v.try_reserve_exact(n).is_ok() => {
+            v.resize(n, value);
+            Ok(v)
+        }
+        _ => Err(Error::invalid(
+            what,
+            format!(
+                "{size} would need {} of memory, more than can be allocated",
+                bytes.map_or_else(|| "more than 2⁶⁴ bytes".to_string(), human_bytes)
+            ),
+        )),
+    }
+}
+
+/// `bytes` as "12.3 GB" (decimal units).
+fn human_bytes(bytes: usize) -> String {
+    let b = bytes as f64;
+    match b {
+        b if b >= 1e15 => format!("{:.1} PB", b / 1e15),
+        b if b >= 1e12 => format!("{:.1} TB", b / 1e12),
+        b if b >= 1e9 => format!("{:.1} GB", b / 1e9),
+        b if b >= 1e6 => format!("{:.1} MB", b / 1e6),
+        _ => format!("{bytes} bytes"),
+    }
+}

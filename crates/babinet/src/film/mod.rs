@@ -1,6 +1,7 @@
 //! Films: per-pixel sums of weighted samples in f64, with per-pixel sample counts so a render
 //! interrupted mid-pass still averages correctly.
 
+use crate::error::{try_filled, Result};
 use crate::spectrum::{xyz_to_linear_srgb, SensorResponse};
 
 #[derive(Debug, Clone, PartialEq)]
@@ -14,15 +15,23 @@ pub struct Film {
 }
 
 impl Film {
+    /// A zeroed film. Panics if it cannot be allocated; renders use [`Film::try_new`].
     pub fn new(width: u32, height: u32, response: SensorResponse) -> Self {
-        let n = width as usize * height as usize;
-        Film {
+        Self::try_new(width, height, response).expect("film allocation")
+    }
+
+    /// A zeroed film, or an error naming its size where the memory cannot be allocated.
+    pub fn try_new(width: u32, height: u32, response: SensorResponse) -> Result<Self> {
+        let c = Self::channels_for(response);
+        let size = format!("{width}×{height} pixels × {c} channel(s)");
+        let n = (width as usize).checked_mul(height as usize);
+        Ok(Film {
             width,
             height,
             response,
-            sums: vec![0.0; n * Self::channels_for(response)],
-            counts: vec![0; n],
-        }
+            sums: try_filled("film", &size, n.and_then(|n| n.checked_mul(c)), 0.0)?,
+            counts: try_filled("film", &size, n, 0)?,
+        })
     }
 
     fn channels_for(response: SensorResponse) -> usize {
@@ -114,5 +123,48 @@ impl Film {
     /// Smallest per-pixel sample count.
     pub fn min_samples(&self) -> u32 {
         self.counts.iter().copied().min().unwrap_or(0)
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// A film no machine can hold is an error naming its size (2⁵² pixels: 10¹⁷ bytes of sums,
+    /// beyond even a 57-bit address space), not an allocation abort; a pixel count overflowing
+    /// `usize` (32-bit targets) is the same error.
+    #[test]
+    fn impossible_films_are_errors() {
+        let side = 1 << 26;
+        let err = Film::try_new(side, side, SensorResponse::Rgb)
+            .unwrap_err()
+            .to_string();
+        assert!(
+            err.contains("film: 67108864×67108864 pixels × 3 channel(s)"),
+            "{err}"
+        );
+        assert!(
+            err.contains("PB") || err.contains("TB") || err.contains("2⁶⁴"),
+            "{err}"
+        );
+        // Through the scene's film description: the error names where the film was declared.
+        let desc = crate::sensors::FilmDesc {
+            width: side,
+            height: side,
+            response: SensorResponse::Rgb,
+            source: crate::error::Location {
+                file: "scene.xml".into(),
+                line: 19,
+                column: 9,
+                element: "<film type=\"hdrfilm\">".into(),
+            },
+        };
+        let err = desc.allocate(side, side).unwrap_err().to_string();
+        assert!(
+            err.starts_with("scene.xml:19:9 in <film type=\"hdrfilm\">: invalid film: 67108864×"),
+            "{err}"
+        );
+        let ok = Film::try_new(3, 2, SensorResponse::Rgb).unwrap();
+        assert_eq!((ok.pixel_count(), ok.sums().len()), (6, 18));
     }
 }

@@ -22,10 +22,18 @@ fn header(descr: &str, shape: &[usize]) -> Vec<u8> {
     out
 }
 
-fn write(path: &Path, head: Vec<u8>, body: Vec<u8>) -> Result<()> {
-    let mut f = std::fs::File::create(path).map_err(|e| Error::io(path, e))?;
-    f.write_all(&head)
-        .and_then(|_| f.write_all(&body))
+/// Writes the header and then the values' little-endian bytes through a buffer (no copy of the
+/// data: a large grid costs no second allocation of its size).
+fn write<const N: usize>(
+    path: &Path,
+    head: Vec<u8>,
+    values: impl Iterator<Item = [u8; N]>,
+) -> Result<()> {
+    let f = std::fs::File::create(path).map_err(|e| Error::io(path, e))?;
+    let mut w = std::io::BufWriter::new(f);
+    w.write_all(&head)
+        .and_then(|_| values.into_iter().try_for_each(|b| w.write_all(&b)))
+        .and_then(|_| w.flush())
         .map_err(|e| Error::io(path, e))
 }
 
@@ -34,7 +42,7 @@ pub fn write_npy_f64(path: &Path, shape: &[usize], data: &[f64]) -> Result<()> {
     write(
         path,
         header("<f8", shape),
-        data.iter().flat_map(|v| v.to_le_bytes()).collect(),
+        data.iter().map(|v| v.to_le_bytes()),
     )
 }
 
@@ -43,7 +51,7 @@ pub fn write_npy_f32(path: &Path, shape: &[usize], data: &[f32]) -> Result<()> {
     write(
         path,
         header("<f4", shape),
-        data.iter().flat_map(|v| v.to_le_bytes()).collect(),
+        data.iter().map(|v| v.to_le_bytes()),
     )
 }
 

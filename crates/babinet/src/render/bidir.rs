@@ -10,7 +10,6 @@
 
 use super::{stratified_wavelength_u, ProgressFn, RenderOutput, RenderStats, TARGET_PASSES};
 use crate::error::{Error, Result};
-use crate::film::Film;
 use crate::integrators::bdpt::{BidirIntegrator, BidirScratch, Splat};
 use crate::rng::SampleStream;
 use crate::scene::Scene;
@@ -42,7 +41,7 @@ pub(super) fn render_bidirectional(
     let emission: Vec<_> = scene.emitters.iter().map(|e| e.spectrum()).collect();
     let wavelengths = WavelengthSampler::new(desc.film.response, &emission)?;
     let (width, height) = sensor.resolution();
-    let mut film = Film::new(width, height, desc.film.response);
+    let mut film = desc.film.allocate(width, height)?;
     let channels = film.channels();
     let threads = if options.threads == 0 {
         rayon::current_num_threads().max(1)

@@ -50,6 +50,30 @@ pub struct RenderOptions {
     pub first_sample: u64,
 }
 
+/// Most worker threads a render accepts: far above any node's cores (oversubscription is
+/// allowed), far below what makes spawning the pool itself the job (10⁵ threads took minutes).
+pub const MAX_THREADS: usize = 4096;
+
+impl RenderOptions {
+    /// `spp` ≥ 1 where given (0 samples would write an all-black image as if rendered) and at
+    /// most [`MAX_THREADS`] threads.
+    pub fn validate(&self) -> Result<()> {
+        if self.spp == Some(0) {
+            return Err(Error::invalid("spp", "must be at least 1"));
+        }
+        if self.threads > MAX_THREADS {
+            return Err(Error::invalid(
+                "threads",
+                format!(
+                    "{} is more than {MAX_THREADS} (0 uses every core)",
+                    self.threads
+                ),
+            ));
+        }
+        Ok(())
+    }
+}
+
 #[derive(Debug, Clone, Copy, Default, PartialEq)]
 pub struct RenderStats {
     /// Seconds spent on the samples.
@@ -121,6 +145,7 @@ pub fn render(
             format!("index {sensor}, the scene has {}", scene.sensors.len()),
         )
     })?;
+    options.validate()?;
     let sensor_model = Sensor::new(desc, scene)?;
     check_emission_at_film_wavelength(scene, desc.film.response)?;
     match scene.integrator.kind {
@@ -197,7 +222,7 @@ fn render_pixels(
     let seed = options.seed.unwrap_or(desc.sampler.seed);
     let emission: Vec<_> = scene.emitters.iter().map(|e| e.spectrum()).collect();
     let wavelengths = WavelengthSampler::new(desc.film.response, &emission)?;
-    let mut film = Film::new(width, height, desc.film.response);
+    let mut film = desc.film.allocate(width, height)?;
     let channels = film.channels();
     let threads = if options.threads == 0 {
         rayon::current_num_threads().max(1)

@@ -83,6 +83,7 @@ impl SceneBuilder {
                 width,
                 height,
                 response,
+                source: Location::default(),
             },
             sampler,
             measure,

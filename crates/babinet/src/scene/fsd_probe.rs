@@ -3,7 +3,7 @@
 //! implementation serves the CLI and Python, so both give the same numbers.
 
 use super::{FsdRegionScratch, Scene, SceneBuilder};
-use crate::error::{Error, Result};
+use crate::error::{try_filled, Error, Result};
 use crate::geometry::TriangleMesh;
 use crate::optics::bsdf::Bsdf;
 use crate::optics::fsd::{ApertureParams, FsdLobe, FsdPowers, ScreenFrame};
@@ -126,22 +126,23 @@ pub fn fsd_probe(mesh: TriangleMesh, settings: &FsdProbeSettings) -> Result<FsdP
     let search_radius = settings.search_radius_sigmas * params.beam_sigma;
     let lobe = scene.fsd_lobe(frame, params, search_radius, &mut FsdRegionScratch::new());
     let n = settings.resolution;
-    let grid = lobe.as_ref().map_or_else(
-        || vec![0.0; n * n],
-        |l| l.intensity_grid(settings.extent, n),
-    );
+    // Both buffers up front, before any evaluation: one too large for the machine is an error
+    // naming the option, not an allocation abort after the work.
+    let size = format!("a {n}×{n} grid");
+    let mut grid = try_filled("resolution", &size, n.checked_mul(n), 0.0)?;
+    let size = format!("{} samples", settings.samples);
+    let mut samples = try_filled("sample count", &size, Some(settings.samples), [0.0; 5])?;
+    if let Some(l) = &lobe {
+        l.intensity_grid_into(settings.extent, n, &mut grid);
+    }
     let powers = lobe.as_ref().map(|l| l.powers(POWER_QUADRATURE_RESOLUTION));
-    let samples = (0..settings.samples)
-        .map(|i| {
-            let mut rng = SampleStream::new(settings.seed, 0, i as u64);
-            let u = [rng.next_f64(), rng.next_f64(), rng.next_f64()];
-            lobe.as_ref()
-                .and_then(|l| l.sample(u))
-                .map_or([0.0; 5], |s| {
-                    [s.direction.x, s.direction.y, s.direction.z, s.pdf, s.weight]
-                })
-        })
-        .collect();
+    for (i, row) in samples.iter_mut().enumerate() {
+        let mut rng = SampleStream::new(settings.seed, 0, i as u64);
+        let u = [rng.next_f64(), rng.next_f64(), rng.next_f64()];
+        if let Some(s) = lobe.as_ref().and_then(|l| l.sample(u)) {
+            *row = [s.direction.x, s.direction.y, s.direction.z, s.pdf, s.weight];
+        }
+    }
     Ok(FsdProbe {
         frame,
         params,

@@ -1,5 +1,6 @@
 //! Sensor descriptions as loaded from a scene file.
 
+use crate::error::Location;
 use crate::geometry::Transform;
 use crate::spectrum::SensorResponse;
 
@@ -29,6 +30,23 @@ pub struct FilmDesc {
     pub width: u32,
     pub height: u32,
     pub response: SensorResponse,
+    /// Where the film was declared (its `<film>` element, else the sensor's; empty for films
+    /// built in code): errors about the film — one too large to allocate — name it.
+    pub source: Location,
+}
+
+impl FilmDesc {
+    /// The zeroed film of a render at `width`×`height`; where it cannot be allocated, an error
+    /// naming where it was declared and the memory it needs.
+    pub fn allocate(&self, width: u32, height: u32) -> crate::error::Result<crate::film::Film> {
+        crate::film::Film::try_new(width, height, self.response).map_err(|e| {
+            if self.source.file.as_os_str().is_empty() {
+                e
+            } else {
+                crate::error::Error::parse(self.source.clone(), e.to_string())
+            }
+        })
+    }
 }
 
 #[derive(Debug, Clone, Copy, PartialEq)]

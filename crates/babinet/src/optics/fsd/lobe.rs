@@ -381,18 +381,24 @@ impl FsdLobe {
 
     /// Evaluates ŵ(ξ)/P_Ā on the N×N grid ξ = −T + (i+½)·2T/N, row-major with rows along y.
     pub fn intensity_grid(&self, extent: f64, n: usize) -> Vec<f64> {
+        let mut out = vec![0.0; n * n];
+        self.intensity_grid_into(extent, n, &mut out);
+        out
+    }
+
+    /// [`FsdLobe::intensity_grid`] into `out` (n² values, row-major).
+    pub fn intensity_grid_into(&self, extent: f64, n: usize, out: &mut [f64]) {
+        assert_eq!(out.len(), n * n, "grid buffer");
         let h = 2.0 * extent / n as f64;
-        let mut out = Vec::with_capacity(n * n);
-        for iy in 0..n {
-            for ix in 0..n {
+        for (iy, row) in out.chunks_exact_mut(n).enumerate() {
+            for (ix, v) in row.iter_mut().enumerate() {
                 let xi = DVec2::new(
                     -extent + (ix as f64 + 0.5) * h,
                     -extent + (iy as f64 + 0.5) * h,
                 );
-                out.push(self.normalised_intensity(xi));
+                *v = self.normalised_intensity(xi);
             }
         }
-        out
     }
 
     /// BSDF value f(ω) = ŵ(ξ)/P_Ā for a world direction ω (the direction of incidence is

@@ -134,6 +134,7 @@ impl<'a> Loader<'a> {
                 width: default.0,
                 height: default.1,
                 response: SensorResponse::Rgb,
+                source: props.el.location(),
             });
         };
         let el = inline(child.el, child.via)?;
@@ -333,6 +334,7 @@ pub(crate) fn hdrfilm<'a>(_: &mut Loader<'a>, p: &mut Props<'a>) -> Result<FilmD
         width,
         height,
         response,
+        source: p.el.location(),
     })
 }
 
