@@ -77,7 +77,7 @@ const CASES: &[Case] = &[
     case("x24_bad_integer.xml", 3, "<integer name=\"max_depth\" value=\"1.5\">", "'1.5' is not an integer"),
     case("x25_spectrum_decreasing.xml", 3, "<spectrum name=\"reflectance\"", "wavelengths must increase strictly"),
     case("x26_text_content.xml", 3, "<shape type=\"sphere\">", "unexpected text 'radius 1'"),
-    case("x27_singular_scale.xml", 4, "<scale value=\"0\">", "singular scale"),
+    case("x27_singular_scale.xml", 4, "<scale value=\"0\">", "scale (0e0, 0e0, 0e0) has no usable inverse"),
     case("x28_degenerate_lookat.xml", 4, "<lookat origin=\"1,1,1\"", "origin and target coincide"),
     case("x29_twosided_three.xml", 2, "<bsdf type=\"twosided\">", "one or two nested BSDFs, found 3"),
     case("x30_matrix_15.xml", 4, "<matrix value=", "needs 16 (or 9) values, found 15"),

@@ -29,7 +29,13 @@ fn parse_op(op: &Element) -> Result<Transform> {
         "translate" => Ok(Transform::translate(xyz(op, 0.0)?)),
         "scale" => {
             let s = xyz(op, 1.0)?;
-            Transform::scale(s).ok_or_else(|| op.err(format!("singular scale {s}")))
+            Transform::scale(s).ok_or_else(|| {
+                op.err(format!(
+                    "scale ({:e}, {:e}, {:e}) has no usable inverse: a factor is zero or their \
+                     product overflows or underflows f64",
+                    s.x, s.y, s.z
+                ))
+            })
         }
         "rotate" => {
             let angle = op.ok(values::float(op.required("angle")?))?;
@@ -49,7 +55,9 @@ fn parse_op(op: &Element) -> Result<Transform> {
                 ]),
                 n => return Err(op.err(format!("<matrix> needs 16 (or 9) values, found {n}"))),
             };
-            Transform::from_matrix(m).ok_or_else(|| op.err("singular matrix"))
+            Transform::from_matrix(m).ok_or_else(|| {
+                op.err("singular matrix (or its determinant overflows or underflows f64)")
+            })
         }
         "lookat" => {
             op.check_attrs(&["origin", "target", "up"], &["origin", "target"])?;
