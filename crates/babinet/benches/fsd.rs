@@ -289,10 +289,10 @@ fn bench_early_exit(c: &mut Criterion) {
         let t0 = Instant::now();
         scene.adjacency(0);
         let t_adjacency = t0.elapsed();
-        let (adjacency, open) = (scene.adjacency(0), scene.is_open(0));
+        let (adjacency, sides) = (scene.adjacency(0), scene.two_sided_triangles(0));
         let mesh = &scene.shapes[0].mesh;
         let t_index = median_time(5, || {
-            black_box(DiffractingEdges::build(&[(mesh, adjacency, open)]));
+            black_box(DiffractingEdges::build(&[(mesh, adjacency, sides)]));
         });
         let s = scene.diffracting_edges().stats();
         eprintln!(

@@ -231,3 +231,76 @@ fn closed_box_diffracts_only_near_its_edges() {
         .expect("edge");
     assert!(near_edge.aperture().diffracting_edge_count() > 0);
 }
+
+/// Sidedness is decided per connected component, not per mesh: a closed cube and an open plate
+/// in one mesh file diffract exactly as two meshes do — the cube culls its back faces, the plate
+/// stays two-sided. (Per mesh, the plate's border made the whole file "open", the cube
+/// two-sided, and its back faces doubled the obstacle: checked below against the same cube's
+/// triangles built two-sided.)
+#[test]
+fn closed_solid_and_open_sheet_in_one_mesh_diffract_as_separate_meshes() {
+    let mut cube = babinet::geometry::shapes::cube();
+    for p in &mut cube.positions {
+        *p *= 500.0;
+    }
+    // The plate 4000λ away along x: beyond every search region near the cube.
+    let plate = grid(4, (3500.0, 4500.0), (-500.0, 500.0));
+    let mut merged = TriangleMesh {
+        positions: cube.positions.clone(),
+        indices: cube.indices.clone(),
+        ..Default::default()
+    };
+    let base = merged.positions.len() as u32;
+    merged.positions.extend(&plate.positions);
+    merged
+        .indices
+        .extend(plate.indices.iter().map(|t| t.map(|i| i + base)));
+    let (one_mesh, cube_alone) = (scene_of(vec![merged]), scene_of(vec![cube.clone()]));
+    let n_cube = cube.indices.len() as u32;
+    assert!((0..n_cube).all(|t| !one_mesh.is_two_sided(0, t)));
+    assert!((n_cube..n_cube + plate.indices.len() as u32).all(|t| one_mesh.is_two_sided(0, t)));
+    let params = ApertureParams::new(LAMBDA);
+    // Near the cube's +x edge from +z: straight down (the side face edge-on), and 20° toward +x
+    // (the side face turned away: a silhouette).
+    let oblique = DVec3::new(20f64.to_radians().sin(), 0.0, -20f64.to_radians().cos());
+    for (origin, z) in [
+        (DVec3::new(480.0, 0.0, 500.0), DVec3::NEG_Z),
+        (DVec3::new(470.0, 30.0, 500.0), oblique),
+    ] {
+        let frame = ScreenFrame::new(origin, z, DVec3::Y);
+        let lobe = |scene: &Scene| {
+            scene
+                .fsd_lobe(
+                    frame,
+                    params,
+                    params.search_radius(),
+                    &mut FsdRegionScratch::new(),
+                )
+                .expect("the cube's edge diffracts")
+        };
+        let (a, b) = (lobe(&one_mesh), lobe(&cube_alone));
+        let (pa, pb) = (a.aperture().obstacle_power, b.aperture().obstacle_power);
+        assert!((pa - pb).abs() <= 1e-12 * pb, "{origin}: P_Ā {pa} vs {pb}");
+        assert_eq!(
+            a.aperture().diffracting_edge_count(),
+            b.aperture().diffracting_edge_count()
+        );
+        for xi in [
+            DVec2::new(0.1, 0.0),
+            DVec2::new(-0.2, 0.05),
+            DVec2::new(0.03, 0.3),
+        ] {
+            let (u, v) = (a.normalised_intensity(xi), b.normalised_intensity(xi));
+            assert!(
+                (u - v).abs() <= 1e-12 * v.abs().max(1e-300),
+                "{origin} {xi}: {u} vs {v}"
+            );
+        }
+        // The per-mesh rule's aperture: the cube's triangles two-sided, back faces kept.
+        let two_sided: Vec<CandidateTriangle> = (0..cube.indices.len())
+            .map(|t| CandidateTriangle::new(cube.vertices(t), true))
+            .collect();
+        let wrong = Aperture::build(frame, params, &two_sided).map_or(0.0, |w| w.obstacle_power);
+        assert!((wrong - pb).abs() > 0.1 * pb, "{origin}: {wrong} vs {pb}");
+    }
+}

@@ -155,6 +155,42 @@ impl EdgeAdjacency {
         (0..self.edges.len() as u32).filter(|&e| self.is_boundary(e))
     }
 
+    /// Per triangle: does its connected component — the triangles joined to it through shared
+    /// (welded) edges, non-manifold ones included — have a boundary edge? An open component is a
+    /// sheet, two-sided for free-space diffraction; a closed one is a solid's surface, whose back
+    /// faces FSD Alg. 1 culls. One mesh file may hold both (a closed screen and an open plate).
+    /// Union–find over the edges, O(E α(F)).
+    pub fn open_components(&self) -> Vec<bool> {
+        let n = self.tri_edges.len();
+        let mut parent: Vec<u32> = (0..n as u32).collect();
+        fn root(parent: &mut [u32], mut x: u32) -> u32 {
+            while parent[x as usize] != x {
+                let up = parent[parent[x as usize] as usize];
+                parent[x as usize] = up; // path halving
+                x = up;
+            }
+            x
+        }
+        for e in 0..self.edges.len() as u32 {
+            if let Some((&first, rest)) = self.triangles_of_edge(e).split_first() {
+                for &t in rest {
+                    let (a, b) = (root(&mut parent, first), root(&mut parent, t));
+                    if a != b {
+                        parent[a.max(b) as usize] = a.min(b);
+                    }
+                }
+            }
+        }
+        let mut open = vec![false; n];
+        for e in self.boundary_edges() {
+            let r = root(&mut parent, self.triangles_of_edge(e)[0]);
+            open[r as usize] = true;
+        }
+        (0..n as u32)
+            .map(|t| open[root(&mut parent, t) as usize])
+            .collect()
+    }
+
     /// Whether edge `e` lies on the boundary of the region `in_region` (a set of triangles): the
     /// number of region triangles using it is odd — the boundary operator of mod-2 chains, so a
     /// region's boundary is well defined on non-manifold meshes too and mesh boundaries count.
@@ -320,5 +356,47 @@ mod tests {
         assert_eq!(a.edges_of_triangle(0)[1], NO_EDGE);
         assert_eq!(a.edge_count(), 1);
         assert_eq!(a.triangles_of_edge(0), &[0]);
+    }
+
+    /// A closed cube, a square sheet beside it and a cube with one face removed, in one mesh:
+    /// only the complete cube's triangles are closed; a non-manifold fin on a closed cube (an
+    /// extra triangle on one of its edges) opens that whole component.
+    #[test]
+    fn open_components_per_connected_component() {
+        use crate::geometry::shapes::cube;
+        let mut mesh = cube();
+        let n_cube = mesh.indices.len();
+        let append = |mesh: &mut TriangleMesh, other: &TriangleMesh, offset: Vec3| {
+            let base = mesh.positions.len() as u32;
+            mesh.positions
+                .extend(other.positions.iter().map(|&p| p + offset));
+            mesh.indices
+                .extend(other.indices.iter().map(|t| t.map(|i| i + base)));
+        };
+        append(&mut mesh, &quad(false), Vec3::new(5.0, 0.0, 0.0));
+        let mut open_cube = cube();
+        open_cube.indices.truncate(n_cube - 2); // one face (two triangles) removed
+        append(&mut mesh, &open_cube, Vec3::new(0.0, 5.0, 0.0));
+        let a = EdgeAdjacency::new(&mesh);
+        let open = a.open_components();
+        assert_eq!(open.len(), mesh.indices.len());
+        assert!(open[..n_cube].iter().all(|&o| !o), "the closed cube");
+        assert!(
+            open[n_cube..].iter().all(|&o| o),
+            "the sheet and the open cube"
+        );
+        // A fin on an edge of the closed cube: that edge becomes non-manifold, the fin's two
+        // other edges are boundaries, and the cube's component with it is open.
+        let [p, q] = a.edge_vertices(a.edges_of_triangle(0)[0]);
+        let (p, q) = (
+            mesh.positions[a.welded_vertices().iter().position(|&w| w == p).unwrap()],
+            mesh.positions[a.welded_vertices().iter().position(|&w| w == q).unwrap()],
+        );
+        let base = mesh.positions.len() as u32;
+        mesh.positions
+            .extend([p, q, (p + q) * 0.5 + Vec3::new(0.0, 0.0, 3.0)]);
+        mesh.indices.push([base, base + 1, base + 2]);
+        let open = EdgeAdjacency::new(&mesh).open_components();
+        assert!(open[..n_cube].iter().all(|&o| o), "the cube with a fin");
     }
 }

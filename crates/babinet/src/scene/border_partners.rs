@@ -294,7 +294,7 @@ impl Scene {
             let s = p.shape as usize;
             let t = CandidateTriangle::new(
                 self.shapes[s].mesh.vertices(p.triangle as usize),
-                self.is_open(s),
+                self.is_two_sided(s, p.triangle),
             );
             if t.faces_beam(frame) {
                 facing += 1;
@@ -325,7 +325,7 @@ impl Scene {
                 let s = p.shape as usize;
                 CandidateTriangle::new(
                     self.shapes[s].mesh.vertices(p.triangle as usize),
-                    self.is_open(s),
+                    self.is_two_sided(s, p.triangle),
                 )
                 .faces_beam(frame)
             })

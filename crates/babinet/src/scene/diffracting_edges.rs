@@ -303,9 +303,10 @@ fn canonical_pair(n: [DVec3; 2], m: [f64; 2]) -> ([DVec3; 2], [f64; 2]) {
 }
 
 impl DiffractingEdges {
-    /// Builds the index over `shapes`: (mesh, its welded adjacency, two-sided = open sheet).
-    /// O(E log E) for E edges; allocates the index once.
-    pub fn build(shapes: &[(&TriangleMesh, &EdgeAdjacency, bool)]) -> DiffractingEdges {
+    /// Builds the index over `shapes`: (mesh, its welded adjacency, per triangle two-sided =
+    /// in an open component, [`EdgeAdjacency::open_components`]). O(E log E) for E edges;
+    /// allocates the index once.
+    pub fn build(shapes: &[(&TriangleMesh, &EdgeAdjacency, &[bool])]) -> DiffractingEdges {
         Self::build_with_seams(shapes, &BorderPartners::default())
     }
 
@@ -315,14 +316,19 @@ impl DiffractingEdges {
     /// welds the two (exact positions), and `Scene::fsd_lobe` treats the far side as a region
     /// cut, so such a seam diffracts only where the two triangles disagree on facing the beam.
     pub fn build_with_seams(
-        shapes: &[(&TriangleMesh, &EdgeAdjacency, bool)],
+        shapes: &[(&TriangleMesh, &EdgeAdjacency, &[bool])],
         seams: &BorderPartners,
     ) -> DiffractingEdges {
         let mut entries = Vec::new();
         let mut edges = Vec::new();
         let (mut flat, mut creases) = (Vec::new(), Vec::new());
         let mut stats = DiffractingEdgeStats::default();
-        for (shape, &(mesh, adjacency, two_sided)) in shapes.iter().enumerate() {
+        for (shape, &(mesh, adjacency, sidedness)) in shapes.iter().enumerate() {
+            assert_eq!(
+                sidedness.len(),
+                mesh.triangle_count(),
+                "sidedness per triangle"
+            );
             // Per triangle once: its box and (normal, margin).
             let tri: Vec<TriangleInfo> = (0..mesh.triangle_count())
                 .map(|t| {
@@ -340,6 +346,8 @@ impl DiffractingEdges {
                         continue;
                     }
                     let tris = adjacency.triangles_of_edge(e);
+                    // The triangles of one edge are in one connected component: one sidedness.
+                    let two_sided = sidedness[tris[0] as usize];
                     let (mut lo, mut hi) = tris.iter().map(|&t| tri[t as usize].0).fold(
                         (Vec3::splat(f32::INFINITY), Vec3::splat(f32::NEG_INFINITY)),
                         union,
@@ -350,7 +358,8 @@ impl DiffractingEdges {
                     };
                     // A seam: the partner mesh's triangle stands in for the missing neighbour.
                     if let (&[a], Some(p)) = (tris, seams.partner(shape, e)) {
-                        let (other, _, other_two_sided) = shapes[p.shape as usize];
+                        let (other, _, other_sidedness) = shapes[p.shape as usize];
+                        let other_two_sided = other_sidedness[p.triangle as usize];
                         if (p.shape as usize) < shape && other_two_sided == two_sided {
                             continue; // indexed from the partner's side
                         }
@@ -1122,17 +1131,17 @@ mod tests {
             .iter()
             .map(|m| EdgeAdjacency::new(m))
             .collect();
-        let idx = DiffractingEdges::build(&[
-            (&cube, &adj[0], false),
-            (&sheet, &adj[1], true),
-            (&tent, &adj[2], true),
-        ]);
+        // Sidedness per triangle from the components: the cube closed, sheet and tent open.
+        let sides: Vec<Vec<bool>> = adj.iter().map(|a| a.open_components()).collect();
+        assert!(!sides[0].iter().any(|&o| o) && sides[1..].iter().flatten().all(|&o| o));
+        let shapes = [
+            (&cube, &adj[0], sides[0].as_slice()),
+            (&sheet, &adj[1], sides[1].as_slice()),
+            (&tent, &adj[2], sides[2].as_slice()),
+        ];
+        let idx = DiffractingEdges::build(&shapes);
         assert!(!idx.flat.is_empty() && idx.entries.len() <= FLAT_ENTRIES);
-        let mut idx4 = DiffractingEdges::build(&[
-            (&cube, &adj[0], false),
-            (&sheet, &adj[1], true),
-            (&tent, &adj[2], true),
-        ]);
+        let mut idx4 = DiffractingEdges::build(&shapes);
         idx4.wide_lanes = false;
         let mut state = 7u64;
         let mut u = || {
@@ -1201,7 +1210,7 @@ mod tests {
     fn wall_pools_interior_edges_and_keeps_borders() {
         let m = grid(20, 100.0);
         let a = EdgeAdjacency::new(&m);
-        let idx = DiffractingEdges::build(&[(&m, &a, true)]);
+        let idx = DiffractingEdges::build(&[(&m, &a, &vec![true; m.triangle_count()])]);
         let s = idx.stats();
         assert_eq!(s.always_edges, 80);
         assert_eq!(s.crease_edges, 0);

@@ -268,7 +268,7 @@ impl Scene {
     fn triangle_faces_beam(&self, shape: usize, tri: u32, frame: &ScreenFrame) -> bool {
         CandidateTriangle::new(
             self.shapes[shape].mesh.vertices(tri as usize),
-            self.is_open(shape),
+            self.is_two_sided(shape, tri),
         )
         .faces_beam(frame)
     }
@@ -342,7 +342,8 @@ impl Scene {
         for &prim in region {
             let (shape, tri) = self.locate_primitive(prim);
             let mesh = &self.shapes[shape].mesh;
-            let two_sided = self.is_open(shape);
+            // A neighbour across an edge is in the same connected component: the same sidedness.
+            let two_sided = self.is_two_sided(shape, tri as u32);
             let vertices = mesh.vertices(tri);
             if !CandidateTriangle::new(vertices, two_sided).faces_beam(frame) {
                 continue;
@@ -381,7 +382,8 @@ impl Scene {
     fn fsd_candidate(&self, prim: u32, frame: &ScreenFrame, region: &[u32]) -> CandidateTriangle {
         let (shape, tri) = self.locate_primitive(prim);
         let mesh = &self.shapes[shape].mesh;
-        let two_sided = self.is_open(shape);
+        // Neighbours across its edges are in its connected component: the same sidedness.
+        let two_sided = self.is_two_sided(shape, tri as u32);
         let adjacency = self.adjacency(shape);
         let first = self.first_primitive(shape);
         let mut c = CandidateTriangle::new(mesh.vertices(tri), two_sided);

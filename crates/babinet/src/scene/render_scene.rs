@@ -26,7 +26,8 @@ const RAY_OFFSET_EXTENT_FRACTION: f64 = 1e-7;
 #[derive(Debug)]
 struct ShapeTopology {
     adjacency: EdgeAdjacency,
-    open: bool,
+    /// Per triangle: its connected component has a boundary edge (a sheet: two-sided for FSD).
+    two_sided: Vec<bool>,
 }
 
 /// A ray–surface hit with f64 surface data.
@@ -205,14 +206,29 @@ impl Scene {
 
     /// True if shape `shape` has boundary edges (an open sheet rather than a closed surface).
     pub fn is_open(&self, shape: usize) -> bool {
-        self.topology(shape).open
+        self.topology(shape).two_sided.iter().any(|&o| o)
+    }
+
+    /// Per triangle of `shape`: is it two-sided for free-space diffraction, i.e. does its
+    /// connected component have a boundary edge ([`EdgeAdjacency::open_components`])? A mesh
+    /// may hold a closed solid (back faces culled) beside an open sheet.
+    pub fn two_sided_triangles(&self, shape: usize) -> &[bool] {
+        &self.topology(shape).two_sided
+    }
+
+    /// [`Scene::two_sided_triangles`] of one triangle.
+    pub fn is_two_sided(&self, shape: usize, triangle: u32) -> bool {
+        self.topology(shape).two_sided[triangle as usize]
     }
 
     fn topology(&self, shape: usize) -> &ShapeTopology {
         self.adjacency[shape].get_or_init(|| {
             let adjacency = EdgeAdjacency::new(&self.shapes[shape].mesh);
-            let open = adjacency.boundary_edges().next().is_some();
-            ShapeTopology { adjacency, open }
+            let two_sided = adjacency.open_components();
+            ShapeTopology {
+                adjacency,
+                two_sided,
+            }
         })
     }
 
@@ -224,7 +240,7 @@ impl Scene {
             let shapes: Vec<_> = (0..self.shapes.len())
                 .map(|s| {
                     let t = self.topology(s);
-                    (&self.shapes[s].mesh, &t.adjacency, t.open)
+                    (&self.shapes[s].mesh, &t.adjacency, t.two_sided.as_slice())
                 })
                 .collect();
             DiffractingEdges::build_with_seams(&shapes, self.border_partners())
