@@ -13,7 +13,8 @@ Cost: render µs per sample (as the CLI reports them: scene loading and the one-
 lobe tables, edge index — excluded) of the double slit with FSD on and off (`-D fsd=false`), and
 of the same box with ≈ 200 k-triangle walls (fig8-double-slit-dense.xml: many triangles, few
 diffracting edges: the early exit). FSD off renders 4× the samples so both runs of a pair take
-about as long; pairs alternate on the same machine; the ratio is of the medians.
+about as long; pairs alternate on the same machine; the ratio is the median of the pairs' own
+ratios (robust to the host's drift), with the ratio of the medians beside it.
 
     python3 benches/fsd_transport.py [--res 64] [--ref-spp 1024] [--threads 2]
 
@@ -103,10 +104,12 @@ def convergence(args):
 
 def cost(args):
     # FSD off runs 4× the samples, so both runs of a pair last about as long (≈ 1 s at res 48)
-    # and see the same load; each pair alternates; the ratio is of the medians over the pairs
-    # (the minima are printed too: on a shared host a short run can catch a quiet moment).
+    # and see the same load; each pair alternates. The ratio is the median over the pairs of
+    # each pair's own ratio (two adjacent runs share the host's state, which on a shared VM
+    # drifts by ±20 % within minutes: the per-pair ratio cancels that drift, the ratio of the
+    # medians does not); the times' medians and minima are printed too.
     print("| scene | FSD on µs/sample (median, min) | FSD off µs/sample (median, min) | on / off "
-          "(medians) | rays/sample on, off | FSD lobes/sample |")
+          "(median of pairs; of medians) | rays/sample on, off | FSD lobes/sample |")
     print("|---|---|---|---|---|---|")
     for name in ["scenes/fsd/fig8-double-slit.xml", "scenes/fsd/fig8-double-slit-dense.xml"]:
         times = {"true": [], "false": []}
@@ -118,8 +121,10 @@ def cost(args):
                 info[fsd] = render.last
         on, off = info["true"], info["false"]
         med = {k: float(np.median(v)) for k, v in times.items()}
+        pairs = float(np.median(np.array(times["true"]) / np.array(times["false"])))
         print(f"| {os.path.basename(name)} | {med['true']:.1f}, {min(times['true']):.1f} | "
-              f"{med['false']:.1f}, {min(times['false']):.1f} | {med['true'] / med['false']:.2f} | "
+              f"{med['false']:.1f}, {min(times['false']):.1f} | "
+              f"{pairs:.2f}; {med['true'] / med['false']:.2f} | "
               f"{on['rays_per_sample']:.1f}, {off['rays_per_sample']:.1f} | "
               f"{on['lobes_per_sample']:.3f} |")
 

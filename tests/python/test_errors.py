@@ -127,6 +127,19 @@ def test_bad_render_arguments():
         s.render(threads=-1)
     with pytest.raises(ValueError, match="seed"):
         s.render(seed=-1)
+    with pytest.raises(ValueError, match="threads: 100000 is more than 4096"):
+        s.render(threads=100_000)
+
+
+def test_film_too_large_for_memory_is_an_error_not_an_abort():
+    # 2²⁶ × 2²⁶ RGB pixels: 10¹⁷ bytes of sums, beyond any address space.
+    s = babinet.Scene()
+    s.add_mesh(*quad(1.0), babinet.Bsdf.diffuse(0.5))
+    s.add_point_light((0, 0, 1), 1.0)
+    side = 1 << 26
+    s.add_camera((0, 0, 2), (0, 0, 0), spp=1, width=side, height=side)
+    with pytest.raises(ValueError, match=f"film: {side}×{side} pixels × 3 channel\\(s\\) would need"):
+        s.render()
 
 
 def test_loaded_scenes_are_closed(cornell_path):

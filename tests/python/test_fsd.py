@@ -76,3 +76,8 @@ def test_bad_arguments_raise(double_slit):
         babinet.fsd.lobe(double_slit, origin=(0, 0, 0), direction=(0, 0, -1), up=(0, 0, 3), wavelength="500nm")
     with pytest.raises(FileNotFoundError):
         babinet.fsd.lobe("no/such.ply", wavelength="500nm", **HIT)
+    # A grid or sample set too large for memory is an error naming it, not an abort.
+    with pytest.raises(ValueError, match="resolution: a 1000000000×1000000000 grid would need"):
+        babinet.fsd.lobe(double_slit, wavelength="500nm", resolution=10**9, **HIT)
+    with pytest.raises(ValueError, match="sample count: 100000000000000000 samples would need"):
+        babinet.fsd.sample(double_slit, wavelength="500nm", samples=10**17, **HIT)
