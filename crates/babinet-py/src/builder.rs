@@ -76,6 +76,7 @@ fn film(what: &str, width: u32, height: u32, wavelength_nm: Option<f64>) -> PyRe
         width,
         height,
         response,
+        filter: Default::default(),
         source: Default::default(),
     })
 }

@@ -220,6 +220,7 @@ fn camera_desc(to_world: Transform, fov: f64, axis: FovAxis, (w, h): (u32, u32))
             width: w,
             height: h,
             response: SensorResponse::Monochrome { wavelength: 500e-9 },
+            filter: Default::default(),
             source: Default::default(),
         },
         sampler: SamplerDesc {

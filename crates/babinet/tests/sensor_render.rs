@@ -41,6 +41,7 @@ fn plane_desc(kind: SensorKind, (w, h): (u32, u32), response: SensorResponse) ->
             width: w,
             height: h,
             response,
+            filter: Default::default(),
             source: Default::default(),
         },
         sampler: SamplerDesc {

@@ -152,6 +152,7 @@ mod tests {
             width: side,
             height: side,
             response: SensorResponse::Rgb,
+            filter: Default::default(),
             source: crate::error::Location {
                 file: "scene.xml".into(),
                 line: 19,

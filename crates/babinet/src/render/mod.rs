@@ -10,7 +10,7 @@ use crate::integrators::{PathIntegrator, PathVertex};
 use crate::rng::SampleStream;
 use crate::scene::IntegratorKind;
 use crate::scene::Scene;
-use crate::sensors::{Sensor, SensorDesc};
+use crate::sensors::{ReconstructionFilter, Sensor, SensorDesc};
 use crate::spectrum::{SensorResponse, SpectralMeasure, WavelengthSampler};
 use rayon::prelude::*;
 
@@ -150,6 +150,22 @@ pub fn render(
     check_emission_at_film_wavelength(scene, desc.film.response)?;
     match scene.integrator.kind {
         IntegratorKind::Path => {}
+        // Light tracing splats into the pixel a connection lands in, and BDPT's MIS weights take
+        // the camera's importance of a one-pixel box: a wider filter would need both.
+        _ if matches!(sensor_model, Sensor::Perspective(_))
+            && desc.film.filter != ReconstructionFilter::Box =>
+        {
+            let message = format!(
+                "<rfilter type=\"{}\"> is implemented for the path integrator; bdpt and ptracer \
+                 reconstruct camera images with a box filter (use <rfilter type=\"box\"/>)",
+                desc.film.filter.name()
+            );
+            return Err(if desc.film.source.file.as_os_str().is_empty() {
+                Error::invalid("rfilter", message)
+            } else {
+                Error::parse(desc.film.source.clone(), message)
+            });
+        }
         kind => {
             return bidir::render_bidirectional(
                 scene,
@@ -172,8 +188,8 @@ pub fn render(
             cancel,
             progress,
             &|x, y, vertex, measure, rng, rays| {
-                let jitter = rng.next_2d();
-                let ray = camera.ray(glam::DVec2::new(x as f64 + jitter.x, y as f64 + jitter.y));
+                // Filter importance sampling (sensors::filter): weight 1.
+                let ray = camera.ray(desc.film.filter.film_position(x, y, rng));
                 integrator.estimate(scene, &ray, vertex, measure, rng, rays)
             },
         ),

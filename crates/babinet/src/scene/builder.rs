@@ -83,6 +83,7 @@ impl SceneBuilder {
                 width,
                 height,
                 response,
+                filter: Default::default(),
                 source: Location::default(),
             },
             sampler,

@@ -30,6 +30,9 @@ pub struct FilmDesc {
     pub width: u32,
     pub height: u32,
     pub response: SensorResponse,
+    /// Reconstruction filter of camera images (perspective sensors; plane sensors record each
+    /// sample in its own cell of the surface's parameterisation).
+    pub filter: super::ReconstructionFilter,
     /// Where the film was declared (its `<film>` element, else the sensor's; empty for films
     /// built in code): errors about the film — one too large to allocate — name it.
     pub source: Location,

@@ -2,10 +2,12 @@
 //! and the non-imaging plane sensors (irradiance over a planar scene shape or a virtual plane).
 
 mod desc;
+pub mod filter;
 mod perspective;
 mod plane;
 
 pub use desc::{FilmDesc, FovAxis, Measure, SamplerDesc, SensorDesc, SensorKind};
+pub use filter::ReconstructionFilter;
 pub use perspective::{CameraConnection, CameraRay, PerspectiveCamera};
 pub use plane::PlaneSensor;
 

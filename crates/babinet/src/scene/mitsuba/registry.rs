@@ -11,7 +11,7 @@ use crate::error::Result;
 use crate::geometry::TriangleMesh;
 use crate::optics::bsdf::Bsdf;
 use crate::scene::IntegratorDesc;
-use crate::sensors::{FilmDesc, SamplerDesc, SensorDesc};
+use crate::sensors::{FilmDesc, ReconstructionFilter, SamplerDesc, SensorDesc};
 
 /// A constructor table for one object tag.
 pub(crate) struct PluginTable<F: 'static> {
@@ -48,8 +48,8 @@ pub(crate) type EmitterCtor =
 pub(crate) type SensorCtor = for<'a> fn(&mut Loader<'a>, &mut Props<'a>) -> Result<SensorDesc>;
 pub(crate) type FilmCtor = for<'a> fn(&mut Loader<'a>, &mut Props<'a>) -> Result<FilmDesc>;
 pub(crate) type SamplerCtor = for<'a> fn(&mut Props<'a>) -> Result<SamplerDesc>;
-/// Reconstruction filters are accepted and ignored (see `sensors::rfilter`).
-pub(crate) type FilterCtor = for<'a> fn(&mut Props<'a>) -> Result<()>;
+/// Reconstruction filters of camera films (`sensors::box_filter`, …).
+pub(crate) type FilterCtor = for<'a> fn(&mut Props<'a>) -> Result<ReconstructionFilter>;
 pub(crate) type IntegratorCtor = for<'a> fn(&mut Props<'a>) -> Result<IntegratorDesc>;
 pub(crate) type SpectrumCtor =
     for<'a> fn(&Loader<'a>, &mut Props<'a>, Role) -> Result<crate::spectrum::Spectrum>;
@@ -109,9 +109,9 @@ pub(crate) const SAMPLERS: PluginTable<SamplerCtor> = PluginTable {
 pub(crate) const FILTERS: PluginTable<FilterCtor> = PluginTable {
     tag: "rfilter",
     entries: &[
-        ("box", sensors::rfilter),
-        ("tent", sensors::rfilter),
-        ("gaussian", sensors::rfilter),
+        ("box", sensors::box_filter),
+        ("tent", sensors::tent_filter),
+        ("gaussian", sensors::gaussian_filter),
     ],
 };
 

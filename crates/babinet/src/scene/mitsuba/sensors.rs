@@ -12,7 +12,8 @@ use super::properties::Props;
 use super::registry::{FILMS, FILTERS, SAMPLERS, SENSORS};
 use crate::error::Result;
 use crate::sensors::{
-    FilmDesc, FovAxis, Measure, PlaneSensor, SamplerDesc, SensorDesc, SensorKind,
+    FilmDesc, FovAxis, Measure, PlaneSensor, ReconstructionFilter, SamplerDesc, SensorDesc,
+    SensorKind,
 };
 use crate::spectrum::units::parse_wavelength;
 use crate::spectrum::SensorResponse;
@@ -134,6 +135,7 @@ impl<'a> Loader<'a> {
                 width: default.0,
                 height: default.1,
                 response: SensorResponse::Rgb,
+                filter: ReconstructionFilter::Box,
                 source: props.el.location(),
             });
         };
@@ -322,36 +324,54 @@ pub(crate) fn hdrfilm<'a>(_: &mut Loader<'a>, p: &mut Props<'a>) -> Result<FilmD
             }
         }
     }
+    let mut filter = ReconstructionFilter::Box;
     for c in p.children("rfilter") {
         let el = inline(c.el, c.via)?;
         let ctor = FILTERS.lookup(el)?;
         el.check_attrs(&["type", "id", "name"], &[])?;
         let mut fp = Props::new(el, &Default::default())?;
-        ctor(&mut fp)?;
+        filter = ctor(&mut fp)?;
         fp.finish()?;
     }
     Ok(FilmDesc {
         width,
         height,
         response,
+        filter,
         source: p.el.location(),
     })
 }
 
-/// Reconstruction filters are accepted for compatibility and ignored: babinet splats each sample
-/// into its pixel (a box filter). Their `radius`/`stddev` parameters are accepted too.
-pub(crate) fn rfilter<'a>(p: &mut Props<'a>) -> Result<()> {
-    for name in ["radius", "stddev"] {
-        if let Some(v) = p.float(name)? {
-            if v <= 0.0 {
-                return Err(p
-                    .element(name)
-                    .unwrap_or(p.el)
-                    .err(format!("{name} {v} must be positive")));
-            }
-        }
+/// A positive, finite filter parameter (pixels) with Mitsuba's default.
+fn filter_width(p: &mut Props<'_>, name: &'static str, default: f64) -> Result<f64> {
+    let v = p.float(name)?.unwrap_or(default);
+    if v > 0.0 && v <= MAX_FILTER_RADIUS {
+        Ok(v)
+    } else {
+        Err(p.element(name).unwrap_or(p.el).err(format!(
+            "{name} {v} must be in (0, {MAX_FILTER_RADIUS}] pixels"
+        )))
     }
-    Ok(())
+}
+
+/// Largest filter parameter accepted (pixels): far beyond any useful reconstruction filter.
+const MAX_FILTER_RADIUS: f64 = 64.0;
+
+/// `<rfilter type="box">` (no parameters, one pixel, as Mitsuba's).
+pub(crate) fn box_filter<'a>(_: &mut Props<'a>) -> Result<ReconstructionFilter> {
+    Ok(ReconstructionFilter::Box)
+}
+
+/// `<rfilter type="tent">`: `radius` (default 1).
+pub(crate) fn tent_filter<'a>(p: &mut Props<'a>) -> Result<ReconstructionFilter> {
+    let radius = filter_width(p, "radius", crate::sensors::filter::DEFAULT_TENT_RADIUS)?;
+    Ok(ReconstructionFilter::Tent { radius })
+}
+
+/// `<rfilter type="gaussian">`: `stddev` (default 0.5; radius 4·stddev).
+pub(crate) fn gaussian_filter<'a>(p: &mut Props<'a>) -> Result<ReconstructionFilter> {
+    let stddev = filter_width(p, "stddev", crate::sensors::filter::DEFAULT_GAUSSIAN_STDDEV)?;
+    Ok(ReconstructionFilter::Gaussian { stddev })
 }
 
 /// `sample_count` (per pixel), `seed`.
