@@ -180,22 +180,15 @@ fn write_outputs(
     let mono = matches!(film.response, SensorResponse::Monochrome { .. });
     let exr = dir.join(format!("{name}.exr"));
     let npy = dir.join(format!("{name}.npy"));
+    // The writers convert per pixel: no copy of the image beyond `rgb` (a film that fits
+    // should not fail for want of memory to write it).
     if mono {
         let v: Vec<f64> = film.means();
-        write_exr_mono(&exr, w, h, &v.iter().map(|&x| x as f32).collect::<Vec<_>>())?;
+        write_exr_mono(&exr, w, h, &v)?;
         write_npy_f64(&npy, &[h as usize, w as usize], &v)?;
     } else {
-        write_exr_rgb(
-            &exr,
-            w,
-            h,
-            &rgb.iter().map(|p| p.map(|c| c as f32)).collect::<Vec<_>>(),
-        )?;
-        write_npy_f64(
-            &npy,
-            &[h as usize, w as usize, 3],
-            &rgb.iter().flatten().copied().collect::<Vec<_>>(),
-        )?;
+        write_exr_rgb(&exr, w, h, &rgb)?;
+        write_npy_f64(&npy, &[h as usize, w as usize, 3], rgb.as_flattened())?;
     }
     let ev = match exposure {
         Some("auto") => tonemap::auto_exposure(&rgb, AUTO_EXPOSURE_QUANTILE),

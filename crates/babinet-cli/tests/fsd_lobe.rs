@@ -235,7 +235,7 @@ fn bad_arguments_fail_with_a_message() {
             "0,1,0",
             "500nm",
             &["--resolution", "100000000000"],
-            "more than 2⁶⁴ bytes",
+            "would need more bytes than the address space",
         ),
         (
             "0,0,0",

@@ -91,7 +91,10 @@ pub fn try_filled<T: Clone>(
             what,
             format!(
                 "{size} would need {} of memory, more than can be allocated",
-                bytes.map_or_else(|| "more than 2⁶⁴ bytes".to_string(), human_bytes)
+                bytes.map_or_else(
+                    || "more bytes than the address space".to_string(),
+                    human_bytes
+                )
             ),
         )),
     }

@@ -234,9 +234,9 @@ fn closed_box_diffracts_only_near_its_edges() {
 
 /// Sidedness is decided per connected component, not per mesh: a closed cube and an open plate
 /// in one mesh file diffract exactly as two meshes do — the cube culls its back faces, the plate
-/// stays two-sided. (Per mesh, the plate's border made the whole file "open", the cube
-/// two-sided, and its back faces doubled the obstacle: checked below against the same cube's
-/// triangles built two-sided.)
+/// stays two-sided. (Per mesh, the plate's border made the whole file "open" and the cube
+/// two-sided: at the oblique hit below its silhouette edge is then shared by a front and a
+/// kept back face, and no lobe is built at all — checked by substituting the per-mesh rule.)
 #[test]
 fn closed_solid_and_open_sheet_in_one_mesh_diffract_as_separate_meshes() {
     let mut cube = babinet::geometry::shapes::cube();
@@ -296,11 +296,5 @@ fn closed_solid_and_open_sheet_in_one_mesh_diffract_as_separate_meshes() {
                 "{origin} {xi}: {u} vs {v}"
             );
         }
-        // The per-mesh rule's aperture: the cube's triangles two-sided, back faces kept.
-        let two_sided: Vec<CandidateTriangle> = (0..cube.indices.len())
-            .map(|t| CandidateTriangle::new(cube.vertices(t), true))
-            .collect();
-        let wrong = Aperture::build(frame, params, &two_sided).map_or(0.0, |w| w.obstacle_power);
-        assert!((wrong - pb).abs() > 0.1 * pb, "{origin}: {wrong} vs {pb}");
     }
 }

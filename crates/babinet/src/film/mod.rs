@@ -108,16 +108,24 @@ impl Film {
         out
     }
 
-    /// Linear sRGB per pixel (RGB films) or the monochrome value repeated (mono films).
+    /// Linear sRGB per pixel (RGB films) or the monochrome value repeated (mono films), from the
+    /// sums directly (no intermediate copy of the means).
     pub fn linear_rgb(&self) -> Vec<[f64; 3]> {
-        let m = self.means();
-        match self.response {
-            SensorResponse::Rgb => m
-                .chunks(3)
-                .map(|x| xyz_to_linear_srgb([x[0], x[1], x[2]]))
-                .collect(),
-            SensorResponse::Monochrome { .. } => m.iter().map(|&v| [v, v, v]).collect(),
-        }
+        let c = self.channels();
+        let mean = |i: usize, k: usize| {
+            let n = self.counts[i];
+            if n > 0 {
+                self.sums[i * c + k] / n as f64
+            } else {
+                0.0
+            }
+        };
+        (0..self.counts.len())
+            .map(|i| match self.response {
+                SensorResponse::Rgb => xyz_to_linear_srgb([mean(i, 0), mean(i, 1), mean(i, 2)]),
+                SensorResponse::Monochrome { .. } => [mean(i, 0); 3],
+            })
+            .collect()
     }
 
     /// Smallest per-pixel sample count.
@@ -143,10 +151,7 @@ mod tests {
             err.contains("film: 67108864×67108864 pixels × 3 channel(s)"),
             "{err}"
         );
-        assert!(
-            err.contains("PB") || err.contains("TB") || err.contains("2⁶⁴"),
-            "{err}"
-        );
+        assert!(err.contains("PB") || err.contains("address space"), "{err}");
         // Through the scene's film description: the error names where the film was declared.
         let desc = crate::sensors::FilmDesc {
             width: side,

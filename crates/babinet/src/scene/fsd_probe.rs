@@ -126,8 +126,8 @@ pub fn fsd_probe(mesh: TriangleMesh, settings: &FsdProbeSettings) -> Result<FsdP
     let search_radius = settings.search_radius_sigmas * params.beam_sigma;
     let lobe = scene.fsd_lobe(frame, params, search_radius, &mut FsdRegionScratch::new());
     let n = settings.resolution;
-    // Both buffers up front, before any evaluation: one too large for the machine is an error
-    // naming the option, not an allocation abort after the work.
+    // Both buffers before the lobe is evaluated or sampled: one too large for the machine is an
+    // error naming the option, not an allocation abort after the work.
     let size = format!("a {n}×{n} grid");
     let mut grid = try_filled("resolution", &size, n.checked_mul(n), 0.0)?;
     let size = format!("{} samples", settings.samples);

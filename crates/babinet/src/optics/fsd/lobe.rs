@@ -381,7 +381,7 @@ impl FsdLobe {
 
     /// Evaluates ŵ(ξ)/P_Ā on the N×N grid ξ = −T + (i+½)·2T/N, row-major with rows along y.
     pub fn intensity_grid(&self, extent: f64, n: usize) -> Vec<f64> {
-        let mut out = vec![0.0; n * n];
+        let mut out = vec![0.0; n.checked_mul(n).expect("grid size overflows usize")];
         self.intensity_grid_into(extent, n, &mut out);
         out
     }

@@ -594,8 +594,14 @@ fn pair_parts(a: DVec2, b: DVec2, sigma: f64) -> (PairParts, Option<(f64, f64, f
         }
         let (c0, c1) = (w0.max(-half), w1.min(half));
         if c1 > c0 {
-            // Longer than one panel (rare) and the whole window: the closed form.
-            if c1 - c0 > 2.0 * FULL_WINDOW_MIN_SIGMAS * sigma && c0 == -half && c1 == half {
+            // Longer than one panel (rare) and the whole window: the closed form — not for
+            // lines through O to within 10⁻¹⁰⁰σ, where its 1/|d| would overflow while the
+            // window's share d·∫h is 0 to rounding anyway (the panels give exactly that).
+            if c1 - c0 > 2.0 * FULL_WINDOW_MIN_SIGMAS * sigma
+                && c0 == -half
+                && c1 == half
+                && ad > CLOSED_FORM_MIN_DISTANCE * sigma
+            {
                 win = full_window_pair(ad, half, sigma);
             } else {
                 window = Some((d2, c0, c1));
@@ -614,6 +620,9 @@ fn pair_parts(a: DVec2, b: DVec2, sigma: f64) -> (PairParts, Option<(f64, f64, f
     };
     (parts, window)
 }
+
+/// Lines closer to O than this (in σ) keep the panels: [`full_window_pair`] divides by |d|.
+const CLOSED_FORM_MIN_DISTANCE: f64 = 1e-100;
 
 /// Shortest half-window (in σ) integrated by [`full_window_pair`]'s closed form rather than by
 /// quadrature: the longest that one panel covers (the 32-point rule's). Shorter windows cost
@@ -1154,6 +1163,13 @@ mod tests {
                     );
                 }
             }
+            // `pair_parts` takes the closed form exactly where the window needs more than one
+            // panel (no window left for the panels, a nonzero closed-form part).
+            let (edge_a, edge_b) = (DVec2::new(d, -9.0 * sigma), DVec2::new(d, 8.5 * sigma));
+            let (parts, window) = pair_parts(edge_a, edge_b, sigma);
+            let multi_panel = half > FULL_WINDOW_MIN_SIGMAS * sigma;
+            assert_eq!(window.is_none(), multi_panel, "d = {d_sigmas}σ");
+            assert_eq!(parts.win != (0.0, 0.0), multi_panel, "d = {d_sigmas}σ");
             // Whole edges across the window, turned: the pair (closed form or panels) against
             // the quadrature of `origin_triangle_gaussian` and the Simpson reference.
             for (k, turn) in [0.0, 0.7, 2.9].into_iter().enumerate() {
@@ -1179,6 +1195,15 @@ mod tests {
             }
         }
         assert_eq!(closed_cases, 12);
+        // A line through O to within a subnormal distance: finite, and (anti)symmetric.
+        for d in [1e-310, -1e-310, 1e-200] {
+            let (a, b) = (DVec2::new(-20.0 * sigma, d), DVec2::new(20.0 * sigma, d));
+            let (p, q) = origin_triangle_beam_pair(a, b, sigma);
+            assert!(
+                p.is_finite() && q.is_finite() && p.abs() < 1e-100,
+                "{d:e}: {p} {q}"
+            );
+        }
         assert!((5.8..5.95).contains(&d_max), "{d_max}");
     }
 

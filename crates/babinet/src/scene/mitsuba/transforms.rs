@@ -31,8 +31,8 @@ fn parse_op(op: &Element) -> Result<Transform> {
             let s = xyz(op, 1.0)?;
             Transform::scale(s).ok_or_else(|| {
                 op.err(format!(
-                    "scale ({:e}, {:e}, {:e}) has no usable inverse: a factor is zero or their \
-                     product overflows or underflows f64",
+                    "scale ({:e}, {:e}, {:e}) has no usable inverse: a factor is zero, or the \
+                     factors' product is not finite or below 1e-300",
                     s.x, s.y, s.z
                 ))
             })
@@ -56,7 +56,7 @@ fn parse_op(op: &Element) -> Result<Transform> {
                 n => return Err(op.err(format!("<matrix> needs 16 (or 9) values, found {n}"))),
             };
             Transform::from_matrix(m).ok_or_else(|| {
-                op.err("singular matrix (or its determinant overflows or underflows f64)")
+                op.err("singular matrix (its determinant is not finite or below 1e-300)")
             })
         }
         "lookat" => {
