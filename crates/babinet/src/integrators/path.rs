@@ -34,7 +34,9 @@ fn power_heuristic(pdf_a: f64, pdf_b: f64) -> f64 {
 /// What a path can do at a surface hit. Today: the surface BSDF, or — for the first hit of an
 /// irradiance camera, or a plane sensor's sample point — an ideal cosine probe (f·cos = cos θ, so
 /// the estimate is irradiance).
-/// Free-space diffraction joins here as another interaction (next issue).
+/// `path` is ray optics: free-space diffraction is the light side's interaction
+/// (`integrators::fsd_event`, used by `bdpt` and `ptracer`), since its BSDF depends on the
+/// light's incident direction.
 enum Interaction<'a> {
     Surface(&'a Bsdf),
     IrradianceProbe,
