@@ -1,6 +1,7 @@
 #!/usr/bin/env python3
-"""Copies of the FSD scenes that render with what babinet has today (a `perspective` camera and
-the `path` integrator instead of the `irradiancemeter` and `bdpt`), to check their geometry.
+"""Copies of the FSD scenes with a `perspective` camera and the `path` integrator instead of the
+`irradiancemeter` and `bdpt` (how their geometry was checked before those plugins existed; still
+the quickest way to look at a scene's geometry).
 
     python3 scenes/fsd/preview.py                 # writes scenes/fsd/preview/*.xml (git-ignored)
     cargo run -p babinet-cli --profile ci -- render scenes/fsd/preview/box-fig8-ring.xml -o out/ --spp 4
