@@ -64,6 +64,8 @@ class SceneBuilder:
         irradiance: bool,
         spp: int,
         seed: int,
+        rfilter: str = ...,
+        rfilter_width: Optional[float] = ...,
     ) -> None: ...
     def add_irradiance_plane(
         self,

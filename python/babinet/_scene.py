@@ -209,11 +209,16 @@ class Scene:
         measure: str = "radiance",
         spp: int = 16,
         seed: int = 0,
+        rfilter: str = "box",
+        rfilter_width: Optional[float] = None,
     ) -> None:
         """Perspective camera (Mitsuba's conventions; ``fov_deg`` horizontal). RGB film, or a
         monochrome one at ``wavelength_nm``. ``measure``: "radiance" (an image) or
         "irradiance" (W/m² at the first surface each pixel sees). ``spp``/``seed`` are the
-        defaults of :meth:`render`."""
+        defaults of :meth:`render`. ``rfilter``: the reconstruction filter, Mitsuba 3's "box"
+        (default), "tent" (``rfilter_width`` = radius, default 1) or "gaussian"
+        (``rfilter_width`` = stddev, default 0.5), in pixels; tent and gaussian need the path
+        integrator (docs/scene-format.md)."""
         self._check_open()
         if measure not in ("radiance", "irradiance"):
             raise ValueError(f"measure must be 'radiance' or 'irradiance', got {measure!r}")
@@ -221,11 +226,13 @@ class Scene:
         self._builder.add_perspective(  # type: ignore[union-attr]
             _vec3("origin", origin), _vec3("target", target), _vec3("up", up), float(fov_deg),
             int(width), int(height), None if wavelength_nm is None else float(wavelength_nm),
-            measure == "irradiance", int(spp), int(seed),
+            measure == "irradiance", int(spp), int(seed), str(rfilter),
+            None if rfilter_width is None else float(rfilter_width),
         )
         self._record(
             "add_camera", origin=origin, target=target, up=up, fov_deg=fov_deg, width=width,
             height=height, wavelength_nm=wavelength_nm, measure=measure, spp=spp, seed=seed,
+            rfilter=rfilter, rfilter_width=rfilter_width,
         )
 
     def add_irradiance_plane(

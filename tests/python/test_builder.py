@@ -244,3 +244,46 @@ def test_bdpt_with_fsd_diffracts_through_a_slit():
     off, _ = off_axis(False)
     assert on > 0 and off == 0
     assert stats.fsd_lobes > 0
+
+
+def _edge_scene(**camera):
+    """A camera at the origin looking along +z at an emitter covering world x ≥ 0 (the image's
+    left half), the edge through the image centre."""
+    s = babinet.Scene()
+    p = np.array([[0, -10, 1], [10, -10, 1], [10, 10, 1], [0, 10, 1]], dtype=np.float32)
+    s.add_area_light(p, np.array([[0, 2, 1], [0, 3, 2]], dtype=np.uint32), 2.0)  # facing −z
+    s.add_camera((0, 0, 0), (0, 0, 1), fov_deg=40, width=16, height=4, wavelength_nm=550,
+                 spp=2048, **camera)
+    s.set_integrator(max_depth=1)
+    return s
+
+
+def test_camera_reconstruction_filters():
+    cols = {}
+    for name, kw in [("box", {}), ("gaussian", {"rfilter": "gaussian"}),
+                     ("tent", {"rfilter": "tent", "rfilter_width": 1.5})]:
+        img = _edge_scene(**kw).render(seed=1).image
+        cols[name] = img.mean(axis=0)
+    lit = cols["box"][0]
+    assert lit > 1.0
+    # Box: a one-pixel step at the centre; Gaussian (σ = ½ px): pixel 7's centre is ½ px inside
+    # the lit side, where the normalised Gaussian's cumulative is ≈ 0.84; the tent of radius 1.5
+    # gives 1 − (1 − 0.5/1.5)²/2 = 0.78 there.
+    np.testing.assert_allclose(cols["box"][[6, 7, 8, 9]] / lit, [1, 1, 0, 0], atol=1e-12)
+    assert abs(cols["gaussian"][7] / lit - 0.84) < 0.03
+    assert abs(cols["tent"][7] / lit - 0.778) < 0.03
+    assert abs(cols["gaussian"][8] / lit - 0.16) < 0.03
+
+
+def test_camera_reconstruction_filter_errors():
+    s = babinet.Scene()
+    with pytest.raises(ValueError, match="rfilter must be 'box', 'tent' or 'gaussian'"):
+        s.add_camera((0, 0, 0), (0, 0, 1), rfilter="lanczos")
+    with pytest.raises(ValueError, match="the box filter takes no rfilter_width"):
+        s.add_camera((0, 0, 0), (0, 0, 1), rfilter_width=1.0)
+    with pytest.raises(ValueError, match="rfilter_width 0 must be in"):
+        s.add_camera((0, 0, 0), (0, 0, 1), rfilter="gaussian", rfilter_width=0.0)
+    s = _edge_scene(rfilter="gaussian")
+    s.set_integrator(max_depth=1, kind="bdpt")
+    with pytest.raises(ValueError, match="is implemented for the path integrator"):
+        s.render(spp=1)

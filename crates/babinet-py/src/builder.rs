@@ -11,7 +11,9 @@ use babinet::integrators::FsdSettings;
 use babinet::optics::bsdf::Bsdf as EngineBsdf;
 use babinet::scene::IntegratorKind;
 use babinet::scene::{IntegratorDesc, Scene as EngineScene, SceneBuilder as EngineBuilder};
-use babinet::sensors::{FilmDesc, Measure, PlaneSensor, SamplerDesc, SensorDesc, SensorKind};
+use babinet::sensors::{
+    FilmDesc, Measure, PlaneSensor, ReconstructionFilter, SamplerDesc, SensorDesc, SensorKind,
+};
 use babinet::spectrum::{SensorResponse, Spectrum as EngineSpectrum};
 use glam::{DVec3, Vec2, Vec3};
 use numpy::{PyReadonlyArray2, PyUntypedArrayMethods};
@@ -29,6 +31,7 @@ struct Perspective {
     response: SensorResponse,
     measure: Measure,
     sampler: SamplerDesc,
+    filter: ReconstructionFilter,
 }
 
 /// One builder call, kept in call order (emitter indices depend on it).
@@ -52,6 +55,37 @@ pub struct SceneBuilder {
     ops: Vec<Op>,
     integrator: IntegratorDesc,
     shapes: usize,
+}
+
+/// Mitsuba 3's reconstruction filters by name: `box` (no width), `tent` (`width` = radius,
+/// default 1), `gaussian` (`width` = stddev, default 0.5); widths in (0, 64] pixels.
+fn reconstruction_filter(name: &str, width: Option<f64>) -> PyResult<ReconstructionFilter> {
+    use babinet::sensors::filter::{DEFAULT_GAUSSIAN_STDDEV, DEFAULT_TENT_RADIUS};
+    let check = |default: f64| {
+        let w = width.unwrap_or(default);
+        if w > 0.0 && w <= 64.0 {
+            Ok(w)
+        } else {
+            Err(value_error(format!(
+                "perspective: rfilter_width {w} must be in (0, 64] pixels"
+            )))
+        }
+    };
+    match name {
+        "box" if width.is_none() => Ok(ReconstructionFilter::Box),
+        "box" => Err(value_error(
+            "perspective: the box filter takes no rfilter_width",
+        )),
+        "tent" => Ok(ReconstructionFilter::Tent {
+            radius: check(DEFAULT_TENT_RADIUS)?,
+        }),
+        "gaussian" => Ok(ReconstructionFilter::Gaussian {
+            stddev: check(DEFAULT_GAUSSIAN_STDDEV)?,
+        }),
+        other => Err(value_error(format!(
+            "perspective: rfilter must be 'box', 'tent' or 'gaussian', got '{other}'"
+        ))),
+    }
 }
 
 /// A W×H film, RGB or monochrome at `wavelength_nm`.
@@ -262,7 +296,7 @@ impl SceneBuilder {
     /// Perspective camera from `origin` toward `target` (horizontal `fov_deg`), `width`×`height`
     /// pixels; RGB film when `wavelength_nm` is None, else monochrome at that wavelength;
     /// measures radiance, or irradiance at the first surface hit when `irradiance`.
-    #[pyo3(signature = (origin, target, up, fov_deg, width, height, wavelength_nm, irradiance, spp, seed))]
+    #[pyo3(signature = (origin, target, up, fov_deg, width, height, wavelength_nm, irradiance, spp, seed, rfilter="box", rfilter_width=None))]
     #[allow(clippy::too_many_arguments)]
     fn add_perspective(
         &mut self,
@@ -276,6 +310,8 @@ impl SceneBuilder {
         irradiance: bool,
         spp: u32,
         seed: u64,
+        rfilter: &str,
+        rfilter_width: Option<f64>,
     ) -> PyResult<()> {
         let (origin, target, up) = (
             vec3("origin", origin)?,
@@ -312,6 +348,7 @@ impl SceneBuilder {
                 sample_count: spp,
                 seed,
             },
+            filter: reconstruction_filter(rfilter, rfilter_width)?,
         }));
         Ok(())
     }
@@ -464,7 +501,8 @@ impl SceneBuilder {
                     b.add_perspective(
                         p.origin, p.target, p.up, p.fov_deg, p.size, p.response, p.measure,
                         p.sampler,
-                    );
+                    )
+                    .reconstruction_filter(p.filter);
                 }
             }
         }

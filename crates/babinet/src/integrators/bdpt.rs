@@ -129,6 +129,17 @@ struct MisPath {
     rev: Vec<f64>,
     delta: Vec<bool>,
     fsd: Vec<bool>,
+    /// The sensor is a pinhole camera: BDPT does not evaluate strategy (1, 1), an emitter point
+    /// connected to the pinhole (`strategy_direct`), so no weight may count it — the camera ray
+    /// that hits the emitter, (0, 2), carries that light alone. (The light tracer evaluates it.)
+    pinhole: bool,
+}
+
+impl MisPath {
+    /// [`strategy_allowed`], and not the pinhole's unevaluated (1, 1).
+    fn allowed(&self, j: usize) -> bool {
+        strategy_allowed(&self.fsd, j) && !(self.pinhole && j == 1 && self.fsd.len() == 2)
+    }
 }
 
 /// Whether strategy j (light vertices x₀ … x_{j−1}, camera vertices x_j … x_{n−1}, connection
@@ -154,13 +165,13 @@ fn strategy_allowed(fsd: &[bool], j: usize) -> bool {
 /// [`strategy_allowed`] rules out. Strategy s itself must be allowed.
 fn mis_weight(m: &MisPath, s: usize, light_delta: bool) -> f64 {
     let n = m.fwd.len();
-    debug_assert!(strategy_allowed(&m.fsd, s));
+    debug_assert!(m.allowed(s));
     let mut sum = 1.0;
     // Camera vertices x_s … x_{n−2} moved to the light side: strategies (i + 1, n − i − 1).
     let mut r = 1.0;
     for i in s..n.saturating_sub(1) {
         r *= remap0(m.fwd[i]) / remap0(m.rev[i]);
-        if !m.delta[i] && !m.delta[i + 1] && strategy_allowed(&m.fsd, i + 1) {
+        if !m.delta[i] && !m.delta[i + 1] && m.allowed(i + 1) {
             sum += r * r;
         }
     }
@@ -175,7 +186,7 @@ fn mis_weight(m: &MisPath, s: usize, light_delta: bool) -> f64 {
         }
         r *= remap0(m.rev[i]) / remap0(m.fwd[i]);
         let delta_prev = if i > 0 { m.delta[i - 1] } else { light_delta };
-        if !m.delta[i] && !delta_prev && strategy_allowed(&m.fsd, i) {
+        if !m.delta[i] && !delta_prev && m.allowed(i) {
             sum += r * r;
         }
     }
@@ -276,6 +287,7 @@ impl BidirIntegrator {
         splats: &mut Vec<Splat>,
     ) -> f64 {
         let sp = Spectral { lambda, measure };
+        scratch.mis.pinhole = matches!(sensor, Sensor::Perspective(_)) && !self.light_only;
         let mut light = std::mem::take(&mut scratch.light);
         let mut camera = std::mem::take(&mut scratch.camera);
         light.clear();
@@ -927,9 +939,9 @@ impl BidirIntegrator {
                 return 0.0;
             };
             let bsdf = &scene.bsdfs[scene.shapes[shape].bsdf];
-            if bsdf.is_delta() {
-                return 0.0;
-            }
+            // A Dirac material has no material term for a connection, but its FSD lobe does
+            // (a conductor screen's slits): only the material label is dropped.
+            let delta_material = bsdf.is_delta();
             let event = Self::fsd_event(scene, self.fsd(), sp.lambda, z.p, -es.wi, scratch, rng);
             let prev = &camera[t - 2];
             let to_prev = (prev.p - z.p).normalize();
@@ -944,11 +956,15 @@ impl BidirIntegrator {
                     0.0
                 }
             });
-            let f = bsdf.eval(sp.lambda, wo, wi);
+            let (f, pdf) = if delta_material {
+                (0.0, 0.0)
+            } else {
+                (bsdf.eval(sp.lambda, wo, wi), bsdf.pdf(sp.lambda, wo, wi))
+            };
             (
                 event.as_ref().map_or(f, |e| e.material_term(f)),
                 f_fsd,
-                bsdf.pdf(sp.lambda, wo, wi),
+                pdf,
                 event,
             )
         };
@@ -994,6 +1010,9 @@ impl BidirIntegrator {
         m.rev.insert(0, x0_rev);
         m.delta.insert(0, false);
         m.fsd.insert(0, false);
+        // z is the connection's end: its kernel is evaluated, not a Dirac lobe (as pbrt resets
+        // both ends; a two-sided material whose camera sample took its Dirac side had it set).
+        m.delta[1] = false;
         // z generated from the light.
         m.fwd[1] = if delta_dir {
             pdf_pos * z.ng.dot(es.wi).abs()
@@ -1095,6 +1114,10 @@ impl BidirIntegrator {
         scratch: &mut BidirScratch,
     ) {
         let y = &light[s - 1];
+        // s = 1 is the emitter itself seen through the pinhole, which `hide_emitters` hides.
+        if s == 1 && self.settings.hide_emitters {
+            return;
+        }
         let Some(conn) = cam.connect(y.p) else {
             return;
         };
@@ -1127,6 +1150,14 @@ impl BidirIntegrator {
                 continue;
             }
             let mut c = y.beta * k / r2 * conn.importance;
+            if s == 1 {
+                // x₀'s throughput is 1 (its Le is the kernel): divide by the density it was
+                // drawn with, light selection × position (area lights; pbrt's beta = Le/pdf).
+                if y.pdf_fwd <= 0.0 {
+                    continue;
+                }
+                c /= y.pdf_fwd;
+            }
             if with_mis && s >= 2 {
                 let m = &mut scratch.mis;
                 Self::fill_mis(m, light, s, &camera[..1], 1);

@@ -57,6 +57,21 @@ impl SceneBuilder {
 
     /// Adds a perspective sensor looking from `origin` at `target`.
     #[allow(clippy::too_many_arguments)]
+    /// Sets the reconstruction filter of the most recently added sensor's film (see
+    /// [`crate::sensors::filter`]). Panics if no sensor was added.
+    pub fn reconstruction_filter(
+        &mut self,
+        filter: crate::sensors::ReconstructionFilter,
+    ) -> &mut Self {
+        self.desc
+            .sensors
+            .last_mut()
+            .expect("reconstruction_filter: no sensor added yet")
+            .film
+            .filter = filter;
+        self
+    }
+
     pub fn add_perspective(
         &mut self,
         origin: DVec3,
