@@ -55,8 +55,6 @@ impl SceneBuilder {
         self
     }
 
-    /// Adds a perspective sensor looking from `origin` at `target`.
-    #[allow(clippy::too_many_arguments)]
     /// Sets the reconstruction filter of the most recently added sensor's film (see
     /// [`crate::sensors::filter`]). Panics if no sensor was added.
     pub fn reconstruction_filter(
@@ -72,6 +70,8 @@ impl SceneBuilder {
         self
     }
 
+    /// Adds a perspective sensor looking from `origin` at `target`.
+    #[allow(clippy::too_many_arguments)]
     pub fn add_perspective(
         &mut self,
         origin: DVec3,
