@@ -1431,6 +1431,7 @@ mod tests {
                 rev: rev.clone(),
                 delta: vec![false; 3],
                 fsd: vec![false; 3],
+                pinhole: false,
             };
             mis_weight(&mp, s, false)
         };
@@ -1449,6 +1450,7 @@ mod tests {
             rev: vec![0.7, 1.5, 0.25, 4.0, 1.0],
             delta: vec![false; 5],
             fsd: vec![false, true, false, false, false],
+            pinhole: false,
         };
         let allowed: Vec<bool> = (0..5).map(|j| strategy_allowed(&mp.fsd, j)).collect();
         assert_eq!(allowed, [true, true, false, true, true]);
@@ -1467,6 +1469,7 @@ mod tests {
             rev: vec![0.7, 1.5, 0.25, 1.0],
             delta: vec![false; 4],
             fsd: vec![false, false, true, false],
+            pinhole: false,
         };
         assert!(!strategy_allowed(&mp.fsd, 2) && strategy_allowed(&mp.fsd, 3));
         assert!((mis_weight(&mp, 3, false) - 1.0).abs() < 1e-15);
