@@ -266,6 +266,15 @@ fn degenerate_inputs_build_and_query() {
             bvh.ball_query(Vec3::new(0.25, 0.25, 0.5), 0.6, &mut out);
             out.sort_unstable();
             assert_eq!(out, brute_ball(&tris, Vec3::new(0.25, 0.25, 0.5), 0.6));
+            // Radii whose square overflows f32 (an FSD beam of 10³⁰ m, or +∞) select every
+            // triangle of a bounded scene, without reaching the empty lanes' sentinels.
+            for radius in [1e20f32, 1e30, f32::INFINITY] {
+                out.clear();
+                bvh.ball_query(Vec3::new(0.25, 0.25, 0.5), radius, &mut out);
+                out.sort_unstable();
+                let expect = brute_ball(&tris, Vec3::new(0.25, 0.25, 0.5), 1e18);
+                assert_eq!(out, expect, "radius {radius}");
+            }
         }
     }
 }

@@ -20,6 +20,10 @@ const BOX_SLACK: f32 = 16.0 * f32::EPSILON;
 /// Absolute widening of r² for radii whose square is subnormal in f32: eight of the smallest
 /// subnormal steps cover the absolute rounding of the box distance (≤ one step per operation).
 const BOX_SLACK_ABS: f32 = 8.0 * f32::from_bits(1);
+/// Radii beyond this select the whole scene anyway (f32 geometry stays far below 10¹⁸ m) and
+/// are clamped to it, so that the squared radius stays finite in f32: an infinite r² would let
+/// the +∞ gap of empty lanes pass and reach their sentinel children.
+pub const MAX_BALL_RADIUS: f32 = 1e18;
 
 impl Bvh {
     /// Appends to `out` the id of every triangle whose closest point to `center` is at distance
@@ -44,6 +48,7 @@ impl Bvh {
         if self.nodes.is_empty() || radius.is_nan() || radius < 0.0 || !center.is_finite() {
             return false;
         }
+        let radius = radius.min(MAX_BALL_RADIUS);
         let c = center.to_array();
         let c4 = [F4::splat(c[0]), F4::splat(c[1]), F4::splat(c[2])];
         let r2 = F4::splat(radius * radius * (1.0 + BOX_SLACK) + BOX_SLACK_ABS);

@@ -35,6 +35,7 @@ mod traverse;
 pub mod triangle;
 mod wide;
 
+pub use ball::MAX_BALL_RADIUS;
 pub use build::{BIN_COUNT, MAX_LEAF_SIZE, TRAVERSAL_COST};
 pub use bvh::{Bvh, BvhStats};
 use glam::Vec3;

@@ -509,6 +509,9 @@ impl DiffractingEdges {
         if self.nodes.is_empty() || radius.is_nan() || radius < 0.0 {
             return false;
         }
+        // As the BVH's ball query: a radius beyond any scene is the whole scene, and its f32
+        // square must stay finite for the lanes' tests (padding lanes carry an infinite gap).
+        let radius = radius.min(crate::accel::MAX_BALL_RADIUS as f64);
         let z = frame.z;
         // The bands assume a unit ẑ (ScreenFrame::new normalises); otherwise cull by position only.
         let unit = (z.length_squared() - 1.0).abs() <= 1e-12;
