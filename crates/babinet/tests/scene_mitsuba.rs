@@ -964,3 +964,23 @@ fn the_example_in_the_format_docs_loads() {
         }
     );
 }
+
+/// Nesting beyond 256 elements is an error at the element that crosses it — not a stack
+/// overflow in the recursive conversion, checks or drop of the element tree (20 000 levels
+/// aborted the process).
+#[test]
+fn deeply_nested_elements_are_an_error() {
+    let depth = 20_000;
+    let xml = format!(
+        r#"<scene version="3.0.0">{}{}</scene>"#,
+        r#"<shape type="rectangle">"#.repeat(depth),
+        "</shape>".repeat(depth)
+    );
+    let err = load_scene_str(&xml, std::path::Path::new("deep.xml"), &[])
+        .expect_err("too deep")
+        .to_string();
+    assert!(
+        err.starts_with("deep.xml:1:") && err.contains("nested deeper than 256 levels"),
+        "{err}"
+    );
+}

@@ -17,6 +17,9 @@ use std::rc::Rc;
 
 /// Deepest `<include>` nesting accepted (Mitsuba 3's `MI_XML_INCLUDE_MAX_RECURSION`).
 const MAX_INCLUDE_DEPTH: usize = 15;
+/// Deepest element nesting accepted (a Mitsuba scene nests a handful of levels; the tree is
+/// converted, checked and dropped recursively, so an unbounded depth would overflow the stack).
+pub(crate) const MAX_ELEMENT_DEPTH: usize = 256;
 
 /// Oldest scene-format version accepted: Mitsuba 2 renamed parameters (camelCase → snake_case)
 /// and babinet does not replay Mitsuba's in-memory upgrade of older files.
@@ -26,6 +29,8 @@ pub(crate) struct Preprocessor<'r> {
     params: Vec<(String, String)>,
     include_stack: Vec<PathBuf>,
     resolver: &'r Resolver,
+    /// Elements open above the one being converted (across includes).
+    depth: usize,
 }
 
 impl<'r> Preprocessor<'r> {
@@ -34,6 +39,7 @@ impl<'r> Preprocessor<'r> {
             params: defines.to_vec(),
             include_stack: Vec::new(),
             resolver,
+            depth: 0,
         }
     }
 
@@ -125,6 +131,11 @@ impl<'r> Preprocessor<'r> {
         if node.tag_name().namespace().is_some() {
             return Err(el.err("XML namespaces are not part of the Mitsuba scene format"));
         }
+        if self.depth >= MAX_ELEMENT_DEPTH {
+            return Err(el.err(format!(
+                "elements nested deeper than {MAX_ELEMENT_DEPTH} levels"
+            )));
+        }
         for a in node.attributes() {
             el.attrs.push((a.name().to_string(), a.value().to_string()));
         }
@@ -155,7 +166,12 @@ impl<'r> Preprocessor<'r> {
         }
         for child in node.children() {
             match child.node_type() {
-                roxmltree::NodeType::Element => el.children.extend(self.convert(doc, child, file)?),
+                roxmltree::NodeType::Element => {
+                    self.depth += 1;
+                    let converted = self.convert(doc, child, file);
+                    self.depth -= 1;
+                    el.children.extend(converted?);
+                }
                 roxmltree::NodeType::Text => {
                     let t = child.text().unwrap_or("");
                     if !t.trim().is_empty() {
