@@ -65,8 +65,74 @@ fn parse_defines(defines: &[String]) -> Result<Vec<(String, String)>> {
         .collect()
 }
 
+/// `--exposure`: stops, or the automatic exposure (`None`: the film's default).
+#[derive(Debug, Clone, Copy, PartialEq)]
+enum Exposure {
+    Auto,
+    Stops(f64),
+}
+
+/// Parses `--exposure` before any work: a finite number of stops or "auto".
+fn parse_exposure(v: Option<&str>) -> Result<Option<Exposure>> {
+    match v {
+        None => Ok(None),
+        Some("auto") => Ok(Some(Exposure::Auto)),
+        Some(v) => match v.parse::<f64>() {
+            Ok(s) if s.is_finite() => Ok(Some(Exposure::Stops(s))),
+            _ => bail!("--exposure expects a finite number of stops or 'auto', got '{v}'"),
+        },
+    }
+}
+
+/// A sensor id as a file-name part: letters, digits, '-', '_' and '.' kept, anything else
+/// (path separators included) replaced by '_', so outputs stay inside `-o`.
+fn file_safe(id: &str) -> String {
+    let s: String = id
+        .chars()
+        .map(|c| {
+            if c.is_ascii_alphanumeric() || matches!(c, '-' | '_' | '.') {
+                c
+            } else {
+                '_'
+            }
+        })
+        .collect();
+    if s.chars().all(|c| c == '.') {
+        s.replace('.', "_")
+    } else {
+        s
+    }
+}
+
+/// The output name of every sensor: the scene's stem, with `_<id>` (or `_<index>`) where the
+/// scene has several; distinct names are checked before rendering (a later sensor must not
+/// overwrite an earlier one's files).
+fn sensor_names(stem: &str, ids: &[Option<String>]) -> Result<Vec<String>> {
+    if ids.len() == 1 {
+        return Ok(vec![stem.to_string()]);
+    }
+    let names: Vec<String> = ids
+        .iter()
+        .enumerate()
+        .map(|(i, id)| {
+            let part = id.as_deref().map_or_else(|| i.to_string(), file_safe);
+            format!("{stem}_{part}")
+        })
+        .collect();
+    for (i, a) in names.iter().enumerate() {
+        if let Some(j) = names[..i].iter().position(|b| b == a) {
+            bail!(
+                "sensors {j} and {i} would both write '{a}.*': give them distinct ids \
+                 (ids are used in output file names)"
+            );
+        }
+    }
+    Ok(names)
+}
+
 pub fn run(args: RenderArgs) -> Result<ExitCode> {
     let defines = parse_defines(&args.defines)?;
+    let exposure = parse_exposure(args.exposure.as_deref())?;
     let t_load = Instant::now();
     let desc = mitsuba::load_scene(&args.scene, &defines)?;
     let scene = Scene::new(desc).with_context(|| format!("preparing {}", args.scene.display()))?;
@@ -105,16 +171,11 @@ pub fn run(args: RenderArgs) -> Result<ExitCode> {
         first_sample: 0,
     };
 
+    let ids: Vec<Option<String>> = scene.sensors.iter().map(|s| s.id.clone()).collect();
+    let names = sensor_names(&stem, &ids)?;
     let mut interrupted = false;
     for (i, sensor) in scene.sensors.iter().enumerate() {
-        let name = if scene.sensors.len() == 1 {
-            stem.clone()
-        } else {
-            format!(
-                "{stem}_{}",
-                sensor.id.clone().unwrap_or_else(|| i.to_string())
-            )
-        };
+        let name = names[i].clone();
         let bar = if args.quiet {
             ProgressBar::hidden()
         } else {
@@ -137,7 +198,8 @@ pub fn run(args: RenderArgs) -> Result<ExitCode> {
             &args.output,
             &name,
             &out,
-            args.exposure.as_deref(),
+            exposure,
+            &args.formats,
             sensor.measure,
         )?;
         let s = out.stats;
@@ -171,41 +233,63 @@ fn write_outputs(
     dir: &Path,
     name: &str,
     out: &RenderOutput,
-    exposure: Option<&str>,
+    exposure: Option<Exposure>,
+    formats: &[OutputFormat],
     measure: babinet::sensors::Measure,
 ) -> Result<()> {
     let film = &out.film;
     let (w, h) = (film.width, film.height);
-    let rgb = film.linear_rgb();
+    let wants = |f: OutputFormat| formats.contains(&f);
     let mono = matches!(film.response, SensorResponse::Monochrome { .. });
-    let exr = dir.join(format!("{name}.exr"));
-    let npy = dir.join(format!("{name}.npy"));
-    // The writers convert per pixel: no copy of the image beyond `rgb` (a film that fits
-    // should not fail for want of memory to write it).
-    if mono {
+    // The writers convert per pixel: no copy of the image beyond the values they read (a film
+    // that fits should not fail for want of memory to write it).
+    if mono && (wants(OutputFormat::Exr) || wants(OutputFormat::Npy)) {
         let v: Vec<f64> = film.means();
-        write_exr_mono(&exr, w, h, &v)?;
-        write_npy_f64(&npy, &[h as usize, w as usize], &v)?;
-    } else {
-        write_exr_rgb(&exr, w, h, &rgb)?;
-        write_npy_f64(&npy, &[h as usize, w as usize, 3], rgb.as_flattened())?;
-    }
-    let ev = match exposure {
-        Some("auto") => tonemap::auto_exposure(&rgb, AUTO_EXPOSURE_QUANTILE),
-        Some(v) => v.parse::<f64>().with_context(|| {
-            format!("--exposure expects a number of stops or 'auto', got '{v}'")
-        })?,
-        None if mono || measure == babinet::sensors::Measure::Irradiance => {
-            tonemap::auto_exposure(&rgb, AUTO_EXPOSURE_QUANTILE)
+        if wants(OutputFormat::Exr) {
+            write_exr_mono(&dir.join(format!("{name}.exr")), w, h, &v)?;
         }
-        None => 0.0,
-    };
-    write_png_rgb8(
-        &dir.join(format!("{name}.png")),
-        w,
-        h,
-        &tonemap::to_srgb8(&rgb, ev),
-    )?;
+        if wants(OutputFormat::Npy) {
+            write_npy_f64(
+                &dir.join(format!("{name}.npy")),
+                &[h as usize, w as usize],
+                &v,
+            )?;
+        }
+    }
+    let rgb_needed = wants(OutputFormat::Png)
+        || (!mono && (wants(OutputFormat::Exr) || wants(OutputFormat::Npy)));
+    if !rgb_needed {
+        return Ok(());
+    }
+    let rgb = film.linear_rgb();
+    if !mono {
+        if wants(OutputFormat::Exr) {
+            write_exr_rgb(&dir.join(format!("{name}.exr")), w, h, &rgb)?;
+        }
+        if wants(OutputFormat::Npy) {
+            write_npy_f64(
+                &dir.join(format!("{name}.npy")),
+                &[h as usize, w as usize, 3],
+                rgb.as_flattened(),
+            )?;
+        }
+    }
+    if wants(OutputFormat::Png) {
+        let ev = match exposure {
+            Some(Exposure::Auto) => tonemap::auto_exposure(&rgb, AUTO_EXPOSURE_QUANTILE),
+            Some(Exposure::Stops(s)) => s,
+            None if mono || measure == babinet::sensors::Measure::Irradiance => {
+                tonemap::auto_exposure(&rgb, AUTO_EXPOSURE_QUANTILE)
+            }
+            None => 0.0,
+        };
+        write_png_rgb8(
+            &dir.join(format!("{name}.png")),
+            w,
+            h,
+            &tonemap::to_srgb8(&rgb, ev),
+        )?;
+    }
     Ok(())
 }
 

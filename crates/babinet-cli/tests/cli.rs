@@ -368,3 +368,78 @@ fn dark_emitter_at_the_film_wavelength_is_an_error() {
     );
     assert!(lit.status.success(), "{}", stderr(&lit));
 }
+
+/// `--formats` writes exactly the formats asked for; `--exposure` is checked before any work (a
+/// non-number or a non-finite value is an error that leaves no file behind).
+#[test]
+fn formats_and_exposure_are_honoured() {
+    for (formats, expect) in [
+        ("png", vec!["cornell-box.png"]),
+        ("npy", vec!["cornell-box.npy"]),
+        ("exr,png", vec!["cornell-box.exr", "cornell-box.png"]),
+    ] {
+        let out = tmp(&format!("formats-{}", formats.replace(',', "-")));
+        let o = babinet()
+            .args(["render", demo().to_str().unwrap(), "-o"])
+            .arg(&out)
+            .args(["--spp", "1", "-D", "resx=8", "-D", "resy=8", "--formats", formats])
+            .output()
+            .unwrap();
+        assert!(o.status.success(), "{}", stderr(&o));
+        let mut files: Vec<String> = std::fs::read_dir(&out)
+            .unwrap()
+            .map(|e| e.unwrap().file_name().into_string().unwrap())
+            .collect();
+        files.sort();
+        assert_eq!(files, expect, "--formats {formats}");
+    }
+    for bad in ["abc", "nan", "inf"] {
+        let out = tmp(&format!("exposure-{bad}"));
+        let o = babinet()
+            .args(["render", demo().to_str().unwrap(), "-o"])
+            .arg(&out)
+            .args(["--spp", "1", "-D", "resx=8", "-D", "resy=8", "--exposure", bad])
+            .output()
+            .unwrap();
+        assert_eq!(o.status.code(), Some(1), "{bad}: {}", stderr(&o));
+        assert!(stderr(&o).contains("--exposure expects a finite number"), "{}", stderr(&o));
+        assert!(!out.exists() || std::fs::read_dir(&out).unwrap().next().is_none());
+    }
+}
+
+/// Sensor ids become file-name parts: path separators are replaced (outputs stay inside `-o`),
+/// and two sensors that would write the same files are an error before rendering.
+#[test]
+fn sensor_ids_make_safe_distinct_file_names() {
+    let dir = tmp("sensor-ids");
+    std::fs::create_dir_all(&dir).unwrap();
+    let sensor = |id: &str| {
+        format!(
+            r#"<sensor type="perspective"{id}><transform name="to_world"><lookat origin="0,0,3" target="0,0,0"/></transform>
+<film type="hdrfilm"><integer name="width" value="4"/><integer name="height" value="4"/></film>
+<sampler type="independent"><integer name="sample_count" value="1"/></sampler></sensor>"#
+        )
+    };
+    let scene = |a: &str, b: &str| {
+        format!(
+            r#"<scene version="3.0.0">{}{}<shape type="rectangle"><bsdf type="diffuse"/></shape>
+<emitter type="point"><point name="position" value="0,0,2"/><spectrum name="intensity" value="1"/></emitter></scene>"#,
+            sensor(a),
+            sensor(b)
+        )
+    };
+    // No id and id "0": both would be "ids_0".
+    let path = dir.join("ids.xml");
+    std::fs::write(&path, scene("", r#" id="0""#)).unwrap();
+    let out = dir.join("out-collide");
+    let o = babinet().args(["render"]).arg(&path).arg("-o").arg(&out).output().unwrap();
+    assert_eq!(o.status.code(), Some(1), "{}", stderr(&o));
+    assert!(stderr(&o).contains("would both write 'ids_0.*'"), "{}", stderr(&o));
+    assert!(!out.join("ids_0.png").exists());
+    // An id with path separators stays a file name inside the output directory.
+    std::fs::write(&path, scene(r#" id="../../escaped""#, r#" id="b""#)).unwrap();
+    let out = dir.join("out-safe");
+    let o = babinet().args(["render"]).arg(&path).arg("-o").arg(&out).output().unwrap();
+    assert!(o.status.success(), "{}", stderr(&o));
+    assert!(out.join("ids_.._.._escaped.png").exists() && out.join("ids_b.png").exists());
+}
