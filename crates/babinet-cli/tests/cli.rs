@@ -382,7 +382,16 @@ fn formats_and_exposure_are_honoured() {
         let o = babinet()
             .args(["render", demo().to_str().unwrap(), "-o"])
             .arg(&out)
-            .args(["--spp", "1", "-D", "resx=8", "-D", "resy=8", "--formats", formats])
+            .args([
+                "--spp",
+                "1",
+                "-D",
+                "resx=8",
+                "-D",
+                "resy=8",
+                "--formats",
+                formats,
+            ])
             .output()
             .unwrap();
         assert!(o.status.success(), "{}", stderr(&o));
@@ -398,11 +407,24 @@ fn formats_and_exposure_are_honoured() {
         let o = babinet()
             .args(["render", demo().to_str().unwrap(), "-o"])
             .arg(&out)
-            .args(["--spp", "1", "-D", "resx=8", "-D", "resy=8", "--exposure", bad])
+            .args([
+                "--spp",
+                "1",
+                "-D",
+                "resx=8",
+                "-D",
+                "resy=8",
+                "--exposure",
+                bad,
+            ])
             .output()
             .unwrap();
         assert_eq!(o.status.code(), Some(1), "{bad}: {}", stderr(&o));
-        assert!(stderr(&o).contains("--exposure expects a finite number"), "{}", stderr(&o));
+        assert!(
+            stderr(&o).contains("--exposure expects a finite number"),
+            "{}",
+            stderr(&o)
+        );
         assert!(!out.exists() || std::fs::read_dir(&out).unwrap().next().is_none());
     }
 }
@@ -432,14 +454,30 @@ fn sensor_ids_make_safe_distinct_file_names() {
     let path = dir.join("ids.xml");
     std::fs::write(&path, scene("", r#" id="0""#)).unwrap();
     let out = dir.join("out-collide");
-    let o = babinet().args(["render"]).arg(&path).arg("-o").arg(&out).output().unwrap();
+    let o = babinet()
+        .args(["render"])
+        .arg(&path)
+        .arg("-o")
+        .arg(&out)
+        .output()
+        .unwrap();
     assert_eq!(o.status.code(), Some(1), "{}", stderr(&o));
-    assert!(stderr(&o).contains("would both write 'ids_0.*'"), "{}", stderr(&o));
+    assert!(
+        stderr(&o).contains("would both write 'ids_0.*'"),
+        "{}",
+        stderr(&o)
+    );
     assert!(!out.join("ids_0.png").exists());
     // An id with path separators stays a file name inside the output directory.
     std::fs::write(&path, scene(r#" id="../../escaped""#, r#" id="b""#)).unwrap();
     let out = dir.join("out-safe");
-    let o = babinet().args(["render"]).arg(&path).arg("-o").arg(&out).output().unwrap();
+    let o = babinet()
+        .args(["render"])
+        .arg(&path)
+        .arg("-o")
+        .arg(&out)
+        .output()
+        .unwrap();
     assert!(o.status.success(), "{}", stderr(&o));
     assert!(out.join("ids_.._.._escaped.png").exists() && out.join("ids_b.png").exists());
 }

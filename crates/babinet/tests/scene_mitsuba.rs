@@ -984,3 +984,56 @@ fn deeply_nested_elements_are_an_error() {
         "{err}"
     );
 }
+
+/// Inputs that used to render black (or as discarded samples) without a word are errors naming
+/// the element: negative emission in every form, emission that overflows, a blackbody hotter
+/// than Planck's law stays finite for, an area emitter without area, a projective `<matrix>`.
+#[test]
+fn silently_black_inputs_are_errors() {
+    let with = |emitter: &str, shape: &str| {
+        format!(
+            r#"<scene version="3.0.0">
+  <sensor type="perspective"><transform name="to_world"><lookat origin="0,0,3" target="0,0,0"/></transform></sensor>
+  <shape type="{shape}">{emitter}</shape>
+</scene>"#
+        )
+    };
+    let cases = [
+        (with(r#"<emitter type="area"><rgb name="radiance" value="-1 0.5 0.5"/></emitter>"#, "rectangle"), "has a negative component"),
+        (with(r#"<emitter type="area"><spectrum name="radiance" value="400:-1, 700:-1"/></emitter>"#, "rectangle"), "emission sample -1 is negative"),
+        (with(r#"<emitter type="area"><spectrum type="uniform" name="radiance"><float name="value" value="-2"/></spectrum></emitter>"#, "rectangle"), "emission -2 is negative"),
+        (with(r#"<emitter type="area"><rgb name="radiance" value="1e308"/></emitter>"#, "rectangle"), "overflows"),
+        (with(r#"<emitter type="area"><spectrum type="blackbody" name="radiance"><float name="temperature" value="1e300"/></spectrum></emitter>"#, "rectangle"), "blackbody temperature 1e300 K"),
+        (
+            r#"<scene version="3.0.0"><shape type="rectangle"><transform name="to_world"><scale x="0" y="1"/></transform>
+  <emitter type="area"/></shape></scene>"#
+                .to_string(),
+            "scale (0e0, 1e0, 1e0)",
+        ),
+        (
+            r#"<scene version="3.0.0"><sensor type="perspective"><transform name="to_world">
+  <matrix value="1 0 0 0  0 1 0 0  0 0 1 3.9  0 0 1 1"/></transform></sensor></scene>"#
+                .to_string(),
+            "the last row (0 0 1 1) must be 0 0 0 1",
+        ),
+    ];
+    for (xml, expect) in cases {
+        let err = load_scene_str(&xml, std::path::Path::new("s.xml"), &[])
+            .expect_err(expect)
+            .to_string();
+        assert!(
+            err.starts_with("s.xml:") && err.contains(expect),
+            "{expect}: {err}"
+        );
+    }
+    // A mesh whose every triangle is degenerate carries no area emitter.
+    let dir = std::env::temp_dir().join(format!("babinet-zero-area-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    std::fs::write(dir.join("line.obj"), "v 0 0 0\nv 1 0 0\nv 2 0 0\nf 1 2 3\n").unwrap();
+    let xml = r#"<scene version="3.0.0"><shape type="obj"><string name="filename" value="line.obj"/>
+  <emitter type="area"/></shape></scene>"#;
+    let err = load_scene_str(xml, &dir.join("z.xml"), &[])
+        .expect_err("zero area")
+        .to_string();
+    assert!(err.contains("the shape has zero area"), "{err}");
+}

@@ -61,7 +61,46 @@ fn invalid(message: impl Into<String>) -> Error {
     Error::invalid("spectrum", message)
 }
 
+/// Hottest blackbody accepted (K): Planck's law in f64 stays finite far beyond it at every
+/// wavelength babinet samples, and no physical source comes near.
+pub const MAX_BLACKBODY_TEMPERATURE: f64 = 1e12;
+
 impl Spectrum {
+    /// Why this spectrum cannot be an emission — a negative or non-finite value anywhere, an
+    /// overflowing scale, a blackbody beyond [`MAX_BLACKBODY_TEMPERATURE`] — or `None`.
+    /// (Emission spectra that break these render black or are discarded as invalid samples.)
+    pub fn emission_problem(&self) -> Option<String> {
+        let bad = |v: f64| !(v.is_finite() && v >= 0.0);
+        match self {
+            Spectrum::Uniform(v) if bad(*v) => {
+                Some(format!("emission {v} is negative or not finite"))
+            }
+            Spectrum::PiecewiseLinear { values, .. } | Spectrum::Tabulated { values, .. } => values
+                .iter()
+                .find(|&&v| bad(v))
+                .map(|v| format!("emission sample {v} is negative or not finite")),
+            Spectrum::Lines(lines) => lines
+                .iter()
+                .find(|l| bad(l.1))
+                .map(|l| format!("emission line weight {} is negative or not finite", l.1)),
+            Spectrum::Blackbody { temperature, scale } => {
+                if !(*temperature > 0.0 && *temperature <= MAX_BLACKBODY_TEMPERATURE) {
+                    Some(format!(
+                        "blackbody temperature {temperature:e} K must be in (0, {MAX_BLACKBODY_TEMPERATURE:e}] K"
+                    ))
+                } else if bad(*scale) {
+                    Some(format!("blackbody scale {scale} is negative or not finite"))
+                } else {
+                    None
+                }
+            }
+            Spectrum::Sigmoid { scale, .. } if bad(*scale) || *scale > f64::MAX / 4.0 => {
+                Some(format!("emission scale {scale} overflows"))
+            }
+            _ => None,
+        }
+    }
+
     pub fn uniform(value: f64) -> Result<Self> {
         if !value.is_finite() {
             return Err(invalid(format!("non-finite value {value}")));

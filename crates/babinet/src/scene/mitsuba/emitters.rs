@@ -121,6 +121,13 @@ pub(crate) fn area<'a>(
             .unwrap_or(p.el)
             .err("an area emitter inherits its shape's transform; 'to_world' is not allowed"));
     }
+    // An emitter without area emits nothing and cannot be sampled (its position density is
+    // infinite): an input error, as for `directionalarea`.
+    if !(crate::geometry::shapes::surface_area(mesh) > 0.0) {
+        return Err(p
+            .el
+            .err("the shape has zero area: an area emitter needs a surface"));
+    }
     let radiance = l.spectrum_or(p, "radiance", Role::Emission, 1.0)?;
     Ok(Emitter::Area(AreaEmitter::new(index, mesh, radiance)))
 }

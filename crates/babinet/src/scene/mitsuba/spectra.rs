@@ -57,6 +57,12 @@ pub(crate) fn constant(el: &Element, value: f64, role: Role) -> Result<Spectrum>
 
 fn rgb(el: &Element, c: [f64; 3], role: Role) -> Result<Spectrum> {
     match role {
+        // `rgb_illuminant` clamps negative components (colours outside the gamut); a negative
+        // emission given as such is an input error, as for a <float>.
+        Role::Emission if c.iter().any(|&v| v < 0.0) => Err(el.err(format!(
+            "emission rgb ({}, {}, {}) has a negative component",
+            c[0], c[1], c[2]
+        ))),
         Role::Emission => at(el, Spectrum::rgb_illuminant(c)),
         Role::Reflectance => at(el, Spectrum::rgb_reflectance(c)),
         Role::Unbounded => {
@@ -87,6 +93,14 @@ impl<'a> Loader<'a> {
             )))
             }
         };
+        // Every form of emission (a float, an <rgb>, sampled, uniform, blackbody …) is checked
+        // here once: a negative or overflowing one would render black or as invalid samples.
+        if role == Role::Emission {
+            if let Some(problem) = s.emission_problem() {
+                let el = props.element(name).unwrap_or(props.el);
+                return Err(el.err(problem));
+            }
+        }
         Ok(Some(s))
     }
 

@@ -46,6 +46,15 @@ fn parse_op(op: &Element) -> Result<Transform> {
             op.check_attrs(&["value"], &["value"])?;
             let v = op.ok(values::floats(op.required("value")?))?;
             // Row-major in the file; glam matrices are built from columns.
+            // Row-major: the last row must be (0 0 0 1) — a projective matrix would map points
+            // through a division babinet's transforms do not make (and rendered black).
+            if v.len() == 16 && v[12..] != [0.0, 0.0, 0.0, 1.0] {
+                return Err(op.err(format!(
+                    "the last row ({} {} {} {}) must be 0 0 0 1: only affine transforms are \
+                     supported",
+                    v[12], v[13], v[14], v[15]
+                )));
+            }
             let m = match v.len() {
                 16 => DMat4::from_cols_array(&[
                     v[0], v[4], v[8], v[12], v[1], v[5], v[9], v[13], v[2], v[6], v[10], v[14], v[3], v[7], v[11], v[15],
