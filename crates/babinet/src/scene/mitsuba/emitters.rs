@@ -123,7 +123,8 @@ pub(crate) fn area<'a>(
     }
     // An emitter without area emits nothing and cannot be sampled (its position density is
     // infinite): an input error, as for `directionalarea`.
-    if !(crate::geometry::shapes::surface_area(mesh) > 0.0) {
+    let area = crate::geometry::shapes::surface_area(mesh);
+    if area.is_nan() || area <= 0.0 {
         return Err(p
             .el
             .err("the shape has zero area: an area emitter needs a surface"));
