@@ -87,3 +87,39 @@ fn pinhole_bdpt_and_light_tracer_agree_with_the_path_tracer() {
         );
     }
 }
+
+/// Light subpaths on a mesh whose shading normals differ from its faces' (a coarse sphere with
+/// interpolated normals) carry the adjoint BSDF's correction |wo·n_s||wi·n_g|/(|wo·n_g||wi·n_s|)
+/// (Veach §5.3): without it the light tracer read 7.6 % below the path tracer here, with it
+/// the three integrators agree to their noise (≈ 1 %).
+#[test]
+fn light_subpaths_use_the_adjoint_shading_normal_correction() {
+    let scene = |integrator: &str| {
+        let xml = format!(
+            r#"<scene version="3.0.0">
+  <integrator type="{integrator}"><integer name="max_depth" value="2"/></integrator>
+  <sensor type="perspective">
+    <float name="fov" value="40"/>
+    <transform name="to_world"><lookat origin="0,0,4" target="0,0,0" up="0,1,0"/></transform>
+    <film type="hdrfilm"><integer name="width" value="32"/><integer name="height" value="32"/>
+      <string name="wavelength" value="550nm"/></film>
+  </sensor>
+  <shape type="sphere"><integer name="segments" value="6"/>
+    <bsdf type="diffuse"><float name="reflectance" value="0.8"/></bsdf></shape>
+  <emitter type="point"><point name="position" value="2,2,3"/><spectrum name="intensity" value="10"/></emitter>
+</scene>"#
+        );
+        load_scene_str(&xml, Path::new("sphere.xml"), &[])
+            .and_then(Scene::new)
+            .unwrap()
+    };
+    let total = |s: &Scene, spp| image(s, spp).iter().sum::<f64>();
+    let reference = total(&scene("path"), 512);
+    for (integrator, spp) in [("bdpt", 256), ("ptracer", 4096)] {
+        let t = total(&scene(integrator), spp);
+        assert!(
+            (t / reference - 1.0).abs() < 0.03,
+            "{integrator}: {t} vs path {reference}"
+        );
+    }
+}

@@ -98,6 +98,26 @@ impl Vertex {
     }
 }
 
+/// The adjoint BSDF's shading-normal factor on light subpaths (Veach 1997 §5.3; pbrt-v3
+/// `CorrectShadingNormal`): at surface vertex `v`, with light arriving from `to_prev` and leaving
+/// along `out` (world, unit or not), |to_prev·n_s||out·n_g| / (|to_prev·n_g||out·n_s|). Material
+/// kernels evaluated with the shading normal's cosine become the adjoint's, so light-side and
+/// camera-side strategies estimate the same thing on meshes with interpolated normals; 1 where
+/// n_s = n_g. Not for the FSD lobe, which uses the geometric frame.
+fn shading_correction(v: &Vertex, to_prev: DVec3, out: DVec3) -> f64 {
+    let (ns, ng) = (v.frame.n, v.ng);
+    if ns == ng {
+        return 1.0;
+    }
+    let num = to_prev.dot(ns).abs() * out.dot(ng).abs();
+    let den = to_prev.dot(ng).abs() * out.dot(ns).abs();
+    if den == 0.0 {
+        0.0
+    } else {
+        num / den
+    }
+}
+
 /// Area density from a solid-angle density at `from` toward `to` (pbrt `ConvertDensity`).
 fn to_area(pdf_solid: f64, from: DVec3, to: &Vertex) -> f64 {
     let d = to.p - from;
@@ -571,7 +591,7 @@ impl BidirIntegrator {
                             break;
                         };
                         next_dir = v.frame.to_world(bs.wi);
-                        let w = bs.weight;
+                        let w = bs.weight * shading_correction(&v, -dir, next_dir);
                         weight = event.as_ref().map_or(w, |e| e.material_term(w)) / (1.0 - p_fsd);
                         v.delta = bs.delta;
                         pdf_solid = if bs.delta {
@@ -671,8 +691,10 @@ impl BidirIntegrator {
             return y.fsd.as_deref().map_or(0.0, |e| e.eval_projected(out));
         }
         let bsdf = &scene.bsdfs[scene.shapes[shape].bsdf];
-        let wi = y.frame.to_local((from - y.p).normalize());
-        let f = bsdf.eval(sp.lambda, wi, y.frame.to_local(out));
+        let to_prev = (from - y.p).normalize();
+        let wi = y.frame.to_local(to_prev);
+        let f =
+            bsdf.eval(sp.lambda, wi, y.frame.to_local(out)) * shading_correction(y, to_prev, out);
         y.fsd.as_deref().map_or(f, |e| e.material_term(f))
     }
 

@@ -14,8 +14,9 @@ use glam::{DVec2, DVec3};
 
 /// Which quantity a path carries; among these BSDFs only dielectric refraction tells them apart
 /// (radiance picks up η_ti², importance does not). Light paths with shading normals also need
-/// Veach's adjoint correction |wo·n_g||wi·n_s| / (|wo·n_s||wi·n_g|) (Veach 1997, §5.3); it needs
-/// the geometric normal, so it belongs to the integrator, not to the local-frame BSDF.
+/// Veach's adjoint correction |wo·n_s||wi·n_g| / (|wo·n_g||wi·n_s|), wo toward the previous
+/// vertex (Veach 1997, §5.3; pbrt-v3 `CorrectShadingNormal`); it needs the geometric normal, so
+/// the integrator applies it (`integrators::bdpt`), not the local-frame BSDF.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
 pub enum TransportMode {
     /// Camera paths (path tracer, camera subpaths of BDPT): radiance.
