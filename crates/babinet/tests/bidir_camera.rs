@@ -123,3 +123,37 @@ fn light_subpaths_use_the_adjoint_shading_normal_correction() {
         );
     }
 }
+
+/// BDPT's camera rays stop at the camera's far clip, as the path tracer's do: an emitter beyond
+/// it is not seen directly (it still lights what is nearer).
+#[test]
+fn bdpt_camera_rays_stop_at_the_far_clip() {
+    let scene = |integrator: &str| {
+        let xml = format!(
+            r#"<scene version="3.0.0">
+  <integrator type="{integrator}"><integer name="max_depth" value="1"/></integrator>
+  <sensor type="perspective">
+    <float name="far_clip" value="2"/>
+    <transform name="to_world"><lookat origin="0,0,0" target="0,0,1" up="0,1,0"/></transform>
+    <film type="hdrfilm"><integer name="width" value="8"/><integer name="height" value="8"/>
+      <string name="wavelength" value="550nm"/></film>
+  </sensor>
+  <shape type="rectangle">
+    <transform name="to_world"><scale value="10"/><rotate y="1" angle="180"/><translate z="3"/></transform>
+    <emitter type="area"><spectrum name="radiance" value="1"/></emitter>
+  </shape>
+</scene>"#
+        );
+        load_scene_str(&xml, Path::new("far.xml"), &[])
+            .and_then(Scene::new)
+            .unwrap()
+    };
+    for integrator in ["path", "bdpt"] {
+        let img = image(&scene(integrator), 4);
+        assert!(
+            img.iter().all(|&v| v == 0.0),
+            "{integrator}: {:?}",
+            &img[..4]
+        );
+    }
+}

@@ -400,6 +400,7 @@ impl BidirIntegrator {
             first,
             TransportMode::Importance,
             max_vertices,
+            f64::INFINITY,
         );
     }
 
@@ -418,6 +419,9 @@ impl BidirIntegrator {
         let max_vertices = self.max_vertices();
         let u_pos = rng.next_2d();
         let u_dir = rng.next_2d();
+        // The first segment's reach: a camera's far clip (as the path tracer and the light
+        // tracer's connections honour it), else unbounded.
+        let mut first_reach = f64::INFINITY;
         let (v0, dir, beta, pdf_dir) = match sensor {
             Sensor::Perspective(cam) => {
                 let ray = cam.ray(glam::DVec2::new(
@@ -440,6 +444,7 @@ impl BidirIntegrator {
                     fsd_exit: DVec3::ZERO,
                     exit: origin + ray.dir * ray.t_min,
                 };
+                first_reach = ray.t_max - ray.t_min;
                 (v, ray.dir, 1.0, cam.direction_pdf(ray.dir))
             }
             Sensor::Plane(ps) => {
@@ -488,6 +493,7 @@ impl BidirIntegrator {
             FirstDensity::Solid(pdf_dir),
             TransportMode::Radiance,
             max_vertices,
+            first_reach,
         );
     }
 
@@ -506,6 +512,7 @@ impl BidirIntegrator {
         first: FirstDensity,
         mode: TransportMode,
         max_vertices: usize,
+        first_reach: f64,
     ) {
         let beta_start = beta;
         let mut density = first;
@@ -514,7 +521,12 @@ impl BidirIntegrator {
             let prev = path.len() - 1;
             let origin = path[prev].exit;
             scratch.rays += 1;
-            let Some(hit) = scene.intersect(origin, dir, f64::INFINITY) else {
+            let reach = if prev == 0 {
+                first_reach
+            } else {
+                f64::INFINITY
+            };
+            let Some(hit) = scene.intersect(origin, dir, reach) else {
                 break;
             };
             let s = hit.point;
