@@ -243,3 +243,26 @@ fn load_mesh_dispatches_on_extension() {
     ));
     std::fs::remove_dir_all(&dir).ok();
 }
+
+/// Non-finite texture coordinates are errors at their line, like non-finite positions and
+/// normals (an infinite uv made a shape sensor's parameterisation "degenerate", a NaN one was
+/// accepted).
+#[test]
+fn non_finite_texture_coordinates_are_errors() {
+    let obj = "v 0 0 0\nv 1 0 0\nv 0 1 0\nvt 0 0\nvt nan 1\nvt 0 1\nf 1/1 2/2 3/3\n";
+    let err = parse_obj(obj, Path::new("t.obj"))
+        .expect_err("NaN vt")
+        .to_string();
+    assert!(
+        err.starts_with("t.obj:5") && err.contains("non-finite texture coordinate"),
+        "{err}"
+    );
+    let ply = b"ply\nformat ascii 1.0\nelement vertex 3\nproperty float x\nproperty float y\nproperty float z\nproperty float u\nproperty float v\nelement face 1\nproperty list uchar int vertex_indices\nend_header\n0 0 0 0 0\n1 0 0 inf 0\n0 1 0 0 1\n3 0 1 2\n";
+    let err = parse_ply(ply, Path::new("t.ply"))
+        .expect_err("inf uv")
+        .to_string();
+    assert!(
+        err.starts_with("t.ply:13") && err.contains("non-finite texture coordinate"),
+        "{err}"
+    );
+}

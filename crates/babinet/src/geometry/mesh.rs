@@ -119,6 +119,12 @@ impl TriangleMesh {
                     format!("{} uvs for {n} vertices", uv.len()),
                 ));
             }
+            if let Some(i) = uv.iter().position(|t| !t.is_finite()) {
+                return Err(Error::invalid(
+                    what,
+                    format!("vertex {i} has a non-finite texture coordinate"),
+                ));
+            }
         }
         for (t, tri) in self.indices.iter().enumerate() {
             if let Some(v) = tri.iter().find(|&&v| v as usize >= n) {

@@ -84,7 +84,11 @@ pub fn parse_obj(text: &str, file: &Path) -> Result<TriangleMesh> {
             }
             "vt" => {
                 let n = numbers(1, 3)?;
-                vt.push(Vec2::new(n[0], n.get(1).copied().unwrap_or(0.0)));
+                let t = Vec2::new(n[0], n.get(1).copied().unwrap_or(0.0));
+                if !t.is_finite() {
+                    return Err(err(format!("non-finite texture coordinate {t}")));
+                }
+                vt.push(t);
             }
             "vn" => {
                 let n = numbers(3, 3)?;

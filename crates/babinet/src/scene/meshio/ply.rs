@@ -659,7 +659,14 @@ pub fn parse_ply(data: &[u8], file: &Path) -> Result<TriangleMesh> {
                     ns.push(v);
                 }
                 if let (Some(t), Some(uvs)) = (layout.uv, &mut mesh.uvs) {
-                    uvs.push(Vec2::new(get(t[0]), get(t[1])));
+                    let uv = Vec2::new(get(t[0]), get(t[1]));
+                    if !uv.is_finite() {
+                        return Err(Error::parse(
+                            source.location(),
+                            format!("non-finite texture coordinate {uv}"),
+                        ));
+                    }
+                    uvs.push(uv);
                 }
             }
         }

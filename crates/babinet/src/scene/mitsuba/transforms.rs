@@ -72,7 +72,11 @@ fn parse_op(op: &Element) -> Result<Transform> {
             op.check_attrs(&["origin", "target", "up"], &["origin", "target"])?;
             let origin = op.ok(values::vec3(op.required("origin")?))?;
             let target = op.ok(values::vec3(op.required("target")?))?;
-            let dir = (target - origin).try_normalize().ok_or_else(|| op.err("origin and target coincide"))?;
+            let d = target - origin;
+            if !d.is_finite() {
+                return Err(op.err("origin and target are too far apart: their difference overflows"));
+            }
+            let dir = d.try_normalize().ok_or_else(|| op.err("origin and target coincide"))?;
             let up = match op.attr("up") {
                 Some(u) => op.ok(values::vec3(u))?,
                 None => coordinate_system(dir).0,
