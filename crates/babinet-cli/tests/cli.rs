@@ -369,6 +369,17 @@ fn dark_emitter_at_the_film_wavelength_is_an_error() {
     assert!(lit.status.success(), "{}", stderr(&lit));
 }
 
+/// The demo scene at 8×8 pixels and 1 spp into `out`, with `extra` options.
+fn tiny_demo(out: &Path, extra: &[&str]) -> Output {
+    babinet()
+        .args(["render", demo().to_str().unwrap(), "-o"])
+        .arg(out)
+        .args(["--spp", "1", "-D", "resx=8", "-D", "resy=8"])
+        .args(extra)
+        .output()
+        .unwrap()
+}
+
 /// `--formats` writes exactly the formats asked for; `--exposure` is checked before any work (a
 /// non-number or a non-finite value is an error that leaves no file behind).
 #[test]
@@ -379,21 +390,7 @@ fn formats_and_exposure_are_honoured() {
         ("exr,png", vec!["cornell-box.exr", "cornell-box.png"]),
     ] {
         let out = tmp(&format!("formats-{}", formats.replace(',', "-")));
-        let o = babinet()
-            .args(["render", demo().to_str().unwrap(), "-o"])
-            .arg(&out)
-            .args([
-                "--spp",
-                "1",
-                "-D",
-                "resx=8",
-                "-D",
-                "resy=8",
-                "--formats",
-                formats,
-            ])
-            .output()
-            .unwrap();
+        let o = tiny_demo(&out, &["--formats", formats]);
         assert!(o.status.success(), "{}", stderr(&o));
         let mut files: Vec<String> = std::fs::read_dir(&out)
             .unwrap()
@@ -404,21 +401,7 @@ fn formats_and_exposure_are_honoured() {
     }
     for bad in ["abc", "nan", "inf"] {
         let out = tmp(&format!("exposure-{bad}"));
-        let o = babinet()
-            .args(["render", demo().to_str().unwrap(), "-o"])
-            .arg(&out)
-            .args([
-                "--spp",
-                "1",
-                "-D",
-                "resx=8",
-                "-D",
-                "resy=8",
-                "--exposure",
-                bad,
-            ])
-            .output()
-            .unwrap();
+        let o = tiny_demo(&out, &["--exposure", bad]);
         assert_eq!(o.status.code(), Some(1), "{bad}: {}", stderr(&o));
         assert!(
             stderr(&o).contains("--exposure expects a finite number"),
