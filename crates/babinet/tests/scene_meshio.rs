@@ -266,3 +266,18 @@ fn non_finite_texture_coordinates_are_errors() {
         "{err}"
     );
 }
+
+/// A header whose `end_header` lacks its newline says so (it used to say "no end_header").
+#[test]
+fn end_header_without_newline_is_named() {
+    let err = parse_ply(
+        b"ply\nformat ascii 1.0\nelement vertex 0\nend_header",
+        Path::new("h.ply"),
+    )
+    .expect_err("no newline")
+    .to_string();
+    assert!(
+        err.contains("'end_header' must end with a newline"),
+        "{err}"
+    );
+}

@@ -129,11 +129,14 @@ fn parse_header(data: &[u8], file: &Path) -> Result<Header> {
     loop {
         line_no += 1;
         let Some(len) = data[pos..].iter().position(|&b| b == b'\n') else {
-            return Err(header_err(
-                file,
-                line_no,
-                "header ends without 'end_header'",
-            ));
+            // The last line without its newline: say what it is (PLY requires the newline).
+            let rest = std::str::from_utf8(&data[pos..]).unwrap_or("").trim();
+            let msg = if rest == "end_header" {
+                "'end_header' must end with a newline (the data starts after it)"
+            } else {
+                "header ends without 'end_header'"
+            };
+            return Err(header_err(file, line_no, msg));
         };
         let raw = &data[pos..pos + len];
         pos += len + 1;
