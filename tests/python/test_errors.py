@@ -153,3 +153,19 @@ def test_scene_without_sensor_cannot_render():
     s.add_mesh(*quad(1.0))
     with pytest.raises(ValueError, match="sensor 0 does not exist"):
         s.render()
+
+
+def test_emitters_that_would_render_black_are_errors():
+    # Checked by the engine whatever built the scene: negative emission, an area light without area.
+    s = babinet.Scene()
+    s.add_mesh(*quad(1.0), babinet.Bsdf.diffuse(0.5))
+    s.add_point_light((0, 0, 1), -1.0)
+    s.add_camera((0, 0, 2), (0, 0, 0), spp=1, width=4, height=4)
+    with pytest.raises(ValueError, match="emission -1 is negative"):
+        s.render()
+    s = babinet.Scene()
+    line = np.array([[0, 0, 0], [1, 0, 0], [2, 0, 0]], dtype=np.float32)
+    s.add_area_light(line, np.array([[0, 1, 2]], dtype=np.uint32), 1.0)
+    s.add_camera((0, 0, 2), (0, 0, 0), spp=1, width=4, height=4)
+    with pytest.raises(ValueError, match="zero area"):
+        s.render()

@@ -70,6 +70,21 @@ static NEXT_SCENE_UID: AtomicU64 = AtomicU64::new(1);
 
 impl Scene {
     pub fn new(desc: SceneDescription) -> Result<Scene> {
+        // Emitters that could only render black (whatever built them: XML, the Rust or Python
+        // builder): negative or overflowing emission, an area light without area.
+        for (i, e) in desc.emitters.iter().enumerate() {
+            if let Some(problem) = e.spectrum().emission_problem() {
+                return Err(Error::invalid(format!("emitter {i}"), problem));
+            }
+            if let crate::emitters::Emitter::Area(a) = e {
+                if !(a.total_area.is_finite() && a.total_area > 0.0) {
+                    return Err(Error::invalid(
+                        format!("emitter {i}"),
+                        "the shape has zero area: an area emitter needs a surface",
+                    ));
+                }
+            }
+        }
         let mut tris: Vec<[Vec3; 3]> = Vec::new();
         let mut prim_start = Vec::with_capacity(desc.shapes.len() + 1);
         let (mut lo, mut hi) = (DVec3::splat(f64::INFINITY), DVec3::splat(f64::NEG_INFINITY));
