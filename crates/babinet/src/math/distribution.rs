@@ -18,6 +18,7 @@ impl Distribution1D {
     }
 
     /// [`Distribution1D::new`] in the storage of `cdf` and `pmf` (any contents: overwritten).
+    #[inline(always)]
     pub fn new_in(weights: &[f64], mut cdf: Vec<f64>, mut pmf: Vec<f64>) -> Option<Self> {
         // Finite and ≥ 0 (NaN fails both comparisons), folded without a branch per weight
         // (`any` with short-circuit was half of this function for a 64-weight lobe).

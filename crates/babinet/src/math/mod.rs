@@ -3,6 +3,7 @@
 pub mod chi2;
 pub mod distribution;
 pub mod frame;
+pub mod isa;
 pub mod warp;
 
 pub use distribution::Distribution1D;

@@ -16,6 +16,7 @@ use super::power::BeamPairs;
 use super::screen::ScreenFrame;
 use super::tables::TABLE_RHO_MAX;
 use super::weld::{weld_into, WeldScratch};
+use crate::math::isa::x86_64_v3_dispatch;
 use glam::{DVec2, DVec3};
 use std::f64::consts::PI;
 
@@ -450,6 +451,7 @@ impl EdgeConstants {
 /// Appends the tessellated sub-edges of a boundary edge (qa→qb of triangle `t`, third vertex qc;
 /// welded ids `ends`).
 #[allow(clippy::too_many_arguments)]
+#[inline(always)]
 fn push_boundary_edge(
     params: &ApertureParams,
     constants: &EdgeConstants,
@@ -674,19 +676,21 @@ impl Aperture {
         Self::build_with(frame, params, triangles, &mut ApertureScratch::default())
     }
 
-    /// [`Aperture::build`] with reusable intermediates (bitwise the same result). `None` exactly
-    /// when no boundary edge reaches the beam (folds alone do not diffract); that is decided
-    /// before the obstacle integrals, so a region without edges costs the projection, the weld
-    /// and one sort.
-    pub fn build_with(
-        frame: ScreenFrame,
-        params: ApertureParams,
-        triangles: &[CandidateTriangle],
-        scratch: &mut ApertureScratch,
-    ) -> Option<Aperture> {
-        check_params(&params);
-        build_topology(&frame, &params, triangles, scratch);
-        finish(frame, params, scratch)
+    x86_64_v3_dispatch! {
+        /// [`Aperture::build`] with reusable intermediates (bitwise the same result). `None` exactly
+        /// when no boundary edge reaches the beam (folds alone do not diffract); that is decided
+        /// before the obstacle integrals, so a region without edges costs the projection, the weld
+        /// and one sort.
+        pub fn build_with(
+            frame: ScreenFrame,
+            params: ApertureParams,
+            triangles: &[CandidateTriangle],
+            scratch: &mut ApertureScratch,
+        ) -> Option<Aperture> {
+            check_params(&params);
+            build_topology(&frame, &params, triangles, scratch);
+            finish(frame, params, scratch)
+        }
     }
 
     /// [`Aperture::build_with`] that keeps the last build's topology — the weld, the front set
@@ -705,24 +709,26 @@ impl Aperture {
         Self::build_keeping(frame, params, triangles, scratch, holds)
     }
 
-    /// [`Aperture::build_reusing`] where the caller has just checked
-    /// `holds = scratch.holds(triangles)`.
-    pub(crate) fn build_keeping(
-        frame: ScreenFrame,
-        params: ApertureParams,
-        triangles: &[CandidateTriangle],
-        scratch: &mut ApertureScratch,
-        holds: bool,
-    ) -> Option<Aperture> {
-        check_params(&params);
-        debug_assert_eq!(holds, scratch.holds(triangles));
-        if !(holds
-            && scratch.last_weld_tolerance.to_bits() == params.weld_tolerance.to_bits()
-            && reproject(&frame, triangles, scratch))
-        {
-            build_topology(&frame, &params, triangles, scratch);
+    x86_64_v3_dispatch! {
+        /// [`Aperture::build_reusing`] where the caller has just checked
+        /// `holds = scratch.holds(triangles)`.
+        pub(crate) fn build_keeping(
+            frame: ScreenFrame,
+            params: ApertureParams,
+            triangles: &[CandidateTriangle],
+            scratch: &mut ApertureScratch,
+            holds: bool,
+        ) -> Option<Aperture> {
+            check_params(&params);
+            debug_assert_eq!(holds, scratch.holds(triangles));
+            if !(holds
+                && scratch.last_weld_tolerance.to_bits() == params.weld_tolerance.to_bits()
+                && reproject(&frame, triangles, scratch))
+            {
+                build_topology(&frame, &params, triangles, scratch);
+            }
+            finish(frame, params, scratch)
         }
-        finish(frame, params, scratch)
     }
 
     /// Number of diffracting boundary (sub-)edges, fold sides excluded.
@@ -785,6 +791,7 @@ fn same_candidates(a: &[CandidateTriangle], b: &[CandidateTriangle]) -> bool {
 
 /// Re-projects the kept topology's candidates onto `frame`: `false` (topology to rebuild) as
 /// soon as one changes facing or a front one changes orientation on the screen.
+#[inline(always)]
 fn reproject(
     frame: &ScreenFrame,
     triangles: &[CandidateTriangle],
@@ -817,6 +824,7 @@ fn is_ccw(st: &ScreenTriangle) -> bool {
 
 /// FSD Alg. 1's topology: projection and facing, the weld, and every welded edge's uses —
 /// boundary edges, fold candidates and net orientation counts (kept in `scratch`).
+#[inline(always)]
 fn build_topology(
     frame: &ScreenFrame,
     params: &ApertureParams,
@@ -958,6 +966,7 @@ fn build_topology(
 
 /// The per-direction rest of FSD Alg. 1 over the topology in `scratch`: folds, the boundary's
 /// reach test, tessellation and the obstacle integrals.
+#[inline(always)]
 fn finish(
     frame: ScreenFrame,
     params: ApertureParams,

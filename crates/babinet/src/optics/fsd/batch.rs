@@ -566,6 +566,7 @@ impl EdgeBatch {
     }
 
     /// [`EdgeBatch::new`] in the storage of `data` (any length: it is overwritten).
+    #[inline(always)]
     pub fn new_in(k: f64, edges: &[DiffractingEdge], mut data: Vec<f64>) -> Self {
         let n = edges.len().div_ceil(LANES) * LANES;
         // Every value is written below (the edges' rows, then the padding), so a recycled

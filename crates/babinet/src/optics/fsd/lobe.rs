@@ -23,6 +23,7 @@ use super::batch::EdgeBatch;
 use super::complex::Complex;
 use super::edge_field::{one_minus_cos_from_sin2, DiffractingEdge, SIGMA_ZETA};
 use super::tables::{tables, LobeTable, TABLE_RHO_MAX};
+use crate::math::isa::x86_64_v3_dispatch;
 use crate::math::Distribution1D;
 use glam::{DVec2, DVec3};
 use std::cell::RefCell;
@@ -209,127 +210,129 @@ fn table(lobe: u8) -> &'static LobeTable {
 }
 
 impl FsdLobe {
-    /// Builds the BSDF (Alg. 1 lines 14–16 and the sampling mixture). Panics if an edge is
-    /// longer than the tables cover (TABLE_RHO_MAX/k = 318λ), which [`Aperture::build`] never
-    /// produces.
-    pub fn new(aperture: Aperture) -> Self {
-        let k = aperture.params.wavenumber();
-        let t = tables();
-        let (j1, j2) = (t.linear.total(), t.mean.total());
-        let inv_sigma = 1.0 / aperture.params.beam_sigma;
-        let mut buffers: Buffers = take(&LOBE_POOL);
-        let mut components = std::mem::take(&mut buffers.components);
-        components.clear();
-        // [uniform, log-radial, then per component its power inside the horizon]; rescaled and
-        // split below (no second buffer: the transfer share is recomputed from the edge).
-        let mut weights = std::mem::take(&mut buffers.weights);
-        weights.clear();
-        weights.extend([DEFENSIVE_UNIFORM, DEFENSIVE_LOG_RADIAL]);
-        let mut edge_power_sum = 0.0;
-        let (mut last_horizon, mut fractions, mut inverses) = (f64::NAN, [0.0; 2], [0.0; 2]);
-        // The proposal uses the uniformly tessellated boundary (no folds: fold pairs cancel near
-        // the axis and the defensive components cover them).
-        for (j, e) in aperture.proposal_edges.iter().enumerate() {
-            let length = e.length();
-            let horizon = k * length;
-            assert!(
-                horizon <= TABLE_RHO_MAX,
-                "FSD edge of {} wavelengths exceeds the sampling tables",
-                e.length() / aperture.params.wavelength
-            );
-            let e2 = e.edge.length_squared();
-            // FSD Eq. 32 (cross term exactly 0: a_j, b_j are real here).
-            let p = [
-                e2 * (e.amp_a - e.amp_b).powi(2) * j1,
-                e2 * (0.5 * (e.amp_a + e.amp_b)).powi(2) * j2,
-            ];
-            edge_power_sum += p[0] + p[1];
-            // The pieces of a uniformly tessellated edge share one length: look up once.
-            if horizon != last_horizon {
-                (last_horizon, fractions) = (horizon, t.mass_fractions_within(horizon));
-                inverses = fractions.map(|f| 1.0 / f);
-            }
-            for (lobe, (&pw, &frac)) in p.iter().zip(&fractions).enumerate() {
-                if pw > 0.0 && frac > 0.0 {
-                    components.push(Component {
-                        edge: j as u32,
-                        lobe: lobe as u8,
-                        inv_horizon_fraction: inverses[lobe],
-                        length,
-                    });
-                    // Select ∝ the power of the lobe inside the horizon.
-                    weights.push(pw * frac);
+    x86_64_v3_dispatch! {
+        /// Builds the BSDF (Alg. 1 lines 14–16 and the sampling mixture). Panics if an edge is
+        /// longer than the tables cover (TABLE_RHO_MAX/k = 318λ), which [`Aperture::build`]
+        /// never produces.
+        pub fn new(aperture: Aperture) -> FsdLobe {
+            let k = aperture.params.wavenumber();
+            let t = tables();
+            let (j1, j2) = (t.linear.total(), t.mean.total());
+            let inv_sigma = 1.0 / aperture.params.beam_sigma;
+            let mut buffers: Buffers = take(&LOBE_POOL);
+            let mut components = std::mem::take(&mut buffers.components);
+            components.clear();
+            // [uniform, log-radial, then per component its power inside the horizon]; rescaled and
+            // split below (no second buffer: the transfer share is recomputed from the edge).
+            let mut weights = std::mem::take(&mut buffers.weights);
+            weights.clear();
+            weights.extend([DEFENSIVE_UNIFORM, DEFENSIVE_LOG_RADIAL]);
+            let mut edge_power_sum = 0.0;
+            let (mut last_horizon, mut fractions, mut inverses) = (f64::NAN, [0.0; 2], [0.0; 2]);
+            // The proposal uses the uniformly tessellated boundary (no folds: fold pairs cancel near
+            // the axis and the defensive components cover them).
+            for (j, e) in aperture.proposal_edges.iter().enumerate() {
+                let length = e.length();
+                let horizon = k * length;
+                assert!(
+                    horizon <= TABLE_RHO_MAX,
+                    "FSD edge of {} wavelengths exceeds the sampling tables",
+                    e.length() / aperture.params.wavelength
+                );
+                let e2 = e.edge.length_squared();
+                // FSD Eq. 32 (cross term exactly 0: a_j, b_j are real here).
+                let p = [
+                    e2 * (e.amp_a - e.amp_b).powi(2) * j1,
+                    e2 * (0.5 * (e.amp_a + e.amp_b)).powi(2) * j2,
+                ];
+                edge_power_sum += p[0] + p[1];
+                // The pieces of a uniformly tessellated edge share one length: look up once.
+                if horizon != last_horizon {
+                    (last_horizon, fractions) = (horizon, t.mass_fractions_within(horizon));
+                    inverses = fractions.map(|f| 1.0 / f);
+                }
+                for (lobe, (&pw, &frac)) in p.iter().zip(&fractions).enumerate() {
+                    if pw > 0.0 && frac > 0.0 {
+                        components.push(Component {
+                            edge: j as u32,
+                            lobe: lobe as u8,
+                            inv_horizon_fraction: inverses[lobe],
+                            length,
+                        });
+                        // Select ∝ the power of the lobe inside the horizon.
+                        weights.push(pw * frac);
+                    }
                 }
             }
-        }
-        // An edge's components are consecutive: its transfer share is computed once per edge and
-        // pass, not per component.
-        let (mut last, mut share) = (u32::MAX, 0.0);
-        let mut transfer = |c: &Component| {
-            if c.edge != last {
-                last = c.edge;
-                share = short_edge_transfer(c.length, inv_sigma);
+            // An edge's components are consecutive: its transfer share is computed once per edge and
+            // pass, not per component.
+            let (mut last, mut share) = (u32::MAX, 0.0);
+            let mut transfer = |c: &Component| {
+                if c.edge != last {
+                    last = c.edge;
+                    share = short_edge_transfer(c.length, inv_sigma);
+                }
+                share
+            };
+            let lobe_total: f64 = weights[2..].iter().sum();
+            let scale = (1.0 - DEFENSIVE_UNIFORM - DEFENSIVE_LOG_RADIAL) / lobe_total;
+            weights[1] += scale
+                * weights[2..]
+                    .iter()
+                    .zip(&components)
+                    .map(|(w, c)| w * transfer(c))
+                    .sum::<f64>();
+            for (w, c) in weights[2..].iter_mut().zip(&components) {
+                *w = *w * (1.0 - transfer(c)) * scale; // the former order of rounding
             }
-            share
-        };
-        let lobe_total: f64 = weights[2..].iter().sum();
-        let scale = (1.0 - DEFENSIVE_UNIFORM - DEFENSIVE_LOG_RADIAL) / lobe_total;
-        weights[1] += scale
-            * weights[2..]
-                .iter()
-                .zip(&components)
-                .map(|(w, c)| w * transfer(c))
-                .sum::<f64>();
-        for (w, c) in weights[2..].iter_mut().zip(&components) {
-            *w = *w * (1.0 - transfer(c)) * scale; // the former order of rounding
-        }
-        let selection = Distribution1D::new_in(
-            &weights,
-            std::mem::take(&mut buffers.cdf),
-            std::mem::take(&mut buffers.pmf),
-        )
-        .expect("FSD aperture without diffracting power");
-        let chi_scale = k * aperture.params.beam_sigma / SIGMA_ZETA;
-        let batch = EdgeBatch::new_in(k, &aperture.edges, std::mem::take(&mut buffers.batch));
-        let mut pdf_edges = std::mem::take(&mut buffers.pdf_edges);
-        pdf_edges.clear();
-        // Consecutive edges of one lobe shape (the uniform pieces of a straight side share their
-        // edge vector, aperture.rs) share one term: their weights add.
-        let (mut last, mut s) = (u32::MAX, 0.0);
-        for (c, comp) in components.iter().enumerate() {
-            if comp.edge != last {
-                last = comp.edge;
-                let e = &aperture.proposal_edges[comp.edge as usize];
-                s = k * comp.length;
-                let (zeta_x, zeta_y) = (e.edge * k, e.normal * s);
-                let same = pdf_edges
-                    .last()
-                    .is_some_and(|p: &PdfEdge| p.zeta_x == zeta_x && p.zeta_y == zeta_y);
-                if !same {
-                    pdf_edges.push(PdfEdge {
-                        zeta_x,
-                        zeta_y,
-                        weight: [0.0; 2],
-                    });
+            let selection = Distribution1D::new_in(
+                &weights,
+                std::mem::take(&mut buffers.cdf),
+                std::mem::take(&mut buffers.pmf),
+            )
+            .expect("FSD aperture without diffracting power");
+            let chi_scale = k * aperture.params.beam_sigma / SIGMA_ZETA;
+            let batch = EdgeBatch::new_in(k, &aperture.edges, std::mem::take(&mut buffers.batch));
+            let mut pdf_edges = std::mem::take(&mut buffers.pdf_edges);
+            pdf_edges.clear();
+            // Consecutive edges of one lobe shape (the uniform pieces of a straight side share their
+            // edge vector, aperture.rs) share one term: their weights add.
+            let (mut last, mut s) = (u32::MAX, 0.0);
+            for (c, comp) in components.iter().enumerate() {
+                if comp.edge != last {
+                    last = comp.edge;
+                    let e = &aperture.proposal_edges[comp.edge as usize];
+                    s = k * comp.length;
+                    let (zeta_x, zeta_y) = (e.edge * k, e.normal * s);
+                    let same = pdf_edges
+                        .last()
+                        .is_some_and(|p: &PdfEdge| p.zeta_x == zeta_x && p.zeta_y == zeta_y);
+                    if !same {
+                        pdf_edges.push(PdfEdge {
+                            zeta_x,
+                            zeta_y,
+                            weight: [0.0; 2],
+                        });
+                    }
+                }
+                if let Some(pe) = pdf_edges.last_mut() {
+                    pe.weight[comp.lobe as usize] +=
+                        selection.pmf(c + 2) * s * s * comp.inv_horizon_fraction;
                 }
             }
-            if let Some(pe) = pdf_edges.last_mut() {
-                pe.weight[comp.lobe as usize] +=
-                    selection.pmf(c + 2) * s * s * comp.inv_horizon_fraction;
+            let r_min = (1.0 / (k * aperture.params.beam_sigma)).min(0.5);
+            FsdLobe {
+                log_radial: (r_min, (1.0 / r_min).ln()),
+                batch,
+                pdf_edges,
+                weights,
+                aperture,
+                k,
+                chi_scale,
+                components,
+                selection,
+                edge_power_sum,
             }
-        }
-        let r_min = (1.0 / (k * aperture.params.beam_sigma)).min(0.5);
-        FsdLobe {
-            log_radial: (r_min, (1.0 / r_min).ln()),
-            batch,
-            pdf_edges,
-            weights,
-            aperture,
-            k,
-            chi_scale,
-            components,
-            selection,
-            edge_power_sum,
         }
     }
 

@@ -556,7 +556,7 @@ impl PairParts {
     }
 }
 
-#[inline]
+#[inline(always)]
 fn pair_parts(a: DVec2, b: DVec2, sigma: f64) -> (PairParts, Option<(f64, f64, f64)>) {
     let (a, b, swapped) = if (b.x, b.y) < (a.x, a.y) {
         (b, a, true)
@@ -683,6 +683,7 @@ impl BeamPairs {
 
     /// Queues the pair of A → B; its value is `get(i)` after [`BeamPairs::resolve`], for the
     /// i-th push since `clear`.
+    #[inline(always)]
     pub fn push(&mut self, a: DVec2, b: DVec2) {
         let (mut parts, window) = pair_parts(a, b, self.sigma);
         if let Some((d2, c0, c1)) = window {
@@ -702,6 +703,7 @@ impl BeamPairs {
     }
 
     /// Integrates the queued windows.
+    #[inline(always)]
     pub fn resolve(&mut self) {
         let inv_2s2 = 0.5 / (self.sigma * self.sigma);
         for (rule, queue) in RULES.iter().zip(&self.deferred) {
@@ -720,6 +722,7 @@ impl BeamPairs {
     }
 
     /// The i-th pair (after [`BeamPairs::resolve`]).
+    #[inline]
     pub fn get(&self, i: usize) -> (f64, f64) {
         self.parts[i].value()
     }

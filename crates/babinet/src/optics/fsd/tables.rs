@@ -198,7 +198,7 @@ impl LobeTable {
     }
 
     /// Row i with ρ_i ≤ r < ρ_{i+1} (clamped to the table).
-    #[inline]
+    #[inline(always)]
     fn row_of(&self, r: f64) -> usize {
         let mut i = self.row_guess[row_bin(r)] as usize;
         // At most one row boundary inside a bin; the loops only run on rounding at a boundary.
@@ -347,6 +347,7 @@ fn build() -> LobeTables {
 impl LobeTables {
     /// (`linear`, `mean`).mass_fraction_within(r) with one row search: both tables are built on
     /// the same radial grid.
+    #[inline(always)]
     pub fn mass_fractions_within(&self, r: f64) -> [f64; 2] {
         if r >= TABLE_RHO_MAX {
             return [1.0; 2];

@@ -61,7 +61,7 @@ fn same_bits(a: DVec3, b: DVec3) -> bool {
 }
 
 /// max |p|₁ over the points with finite |p|₁ (0 if none), in four independent chains.
-#[inline]
+#[inline(always)]
 fn max_finite_l1(points: &[DVec3]) -> f64 {
     let mut m = [0.0f64; 4];
     let mut chunks = points.chunks_exact(4);
@@ -96,7 +96,7 @@ pub fn weld(points: &[DVec3], tolerance: f64) -> Vec<u32> {
 
 /// [`weld`] into `out`, with reusable buffers: no heap allocation once `scratch` and `out`
 /// have the capacity.
-#[inline]
+#[inline(always)]
 pub fn weld_into(points: &[DVec3], tolerance: f64, s: &mut WeldScratch, out: &mut Vec<u32>) {
     assert!(tolerance > 0.0 && tolerance.is_finite());
     assert!(points.len() < u32::MAX as usize);
