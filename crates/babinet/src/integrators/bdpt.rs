@@ -90,6 +90,9 @@ struct Vertex {
     /// and used by the FSD continuation and by every FSD-labelled connection (whatever label
     /// the continuation chose: a connection through the screen must start in the opening).
     fsd_exit: DVec3,
+    /// On a triangle of a closed connected component (FSD culls its back faces: a thick
+    /// screen), which rays reach only from the side `ng` points to.
+    one_sided: bool,
 }
 
 impl Vertex {
@@ -149,6 +152,11 @@ struct MisPath {
     rev: Vec<f64>,
     delta: Vec<bool>,
     fsd: Vec<bool>,
+    /// Per vertex: the camera side cannot generate it, because it lies on a one-sided
+    /// triangle (`Vertex::one_sided`) whose back faces its camera-side neighbour — a thick
+    /// screen's lit face seen from behind, which a camera ray meets only after the screen's
+    /// back face. Set for light vertices only (camera vertices were reached by the camera).
+    unreachable: Vec<bool>,
     /// The sensor is a pinhole camera: BDPT does not evaluate strategy (1, 1), an emitter point
     /// connected to the pinhole (`strategy_direct`), so no weight may count it — the camera ray
     /// that hits the emitter, (0, 2), carries that light alone. (The light tracer evaluates it.)
@@ -202,6 +210,12 @@ fn mis_weight(m: &MisPath, s: usize, light_delta: bool) -> f64 {
         // camera side cannot sample the lobe, which is not reciprocal). x_i itself may be FSD:
         // it becomes the camera end of the connection, where the lobe is evaluated.
         if m.fsd[i + 1] {
+            break;
+        }
+        // Strategy i makes x_i the camera end: impossible where no camera ray reaches it, for
+        // an FSD label (the diffracted light leaves from the exit point in the opening, not from
+        // x_i, so the light side reaches what no camera ray can: docs/transport.md §3).
+        if m.fsd[i] && m.unreachable[i] {
             break;
         }
         r *= remap0(m.rev[i]) / remap0(m.fwd[i]);
@@ -375,6 +389,7 @@ impl BidirIntegrator {
             fsd_label: false,
             camera_lobe: false,
             fsd_exit: DVec3::ZERO,
+            one_sided: false,
             exit: if area {
                 scene.spawn_origin(es.origin, es.normal, es.direction)
             } else {
@@ -442,6 +457,7 @@ impl BidirIntegrator {
                     fsd_label: false,
                     camera_lobe: false,
                     fsd_exit: DVec3::ZERO,
+                    one_sided: false,
                     exit: origin + ray.dir * ray.t_min,
                 };
                 first_reach = ray.t_max - ray.t_min;
@@ -472,6 +488,7 @@ impl BidirIntegrator {
                     fsd_label: false,
                     camera_lobe: false,
                     fsd_exit: DVec3::ZERO,
+                    one_sided: false,
                     exit,
                 };
                 // W/p_pos = 1; cos θ / p_dir = π.
@@ -544,6 +561,7 @@ impl BidirIntegrator {
                 camera_lobe: false,
                 exit: s.p,
                 fsd_exit: s.p,
+                one_sided: fsd.enabled && !scene.is_two_sided(hit.shape, hit.triangle as u32),
             };
             v.pdf_fwd = match density {
                 FirstDensity::Solid(pdf) => to_area(pdf, path[prev].p, &v),
@@ -852,17 +870,26 @@ impl BidirIntegrator {
         m.rev.clear();
         m.delta.clear();
         m.fsd.clear();
-        for v in &light[..s] {
+        m.unreachable.clear();
+        for (i, v) in light[..s].iter().enumerate() {
             m.fwd.push(v.pdf_fwd);
             m.rev.push(v.pdf_rev);
             m.delta.push(v.delta);
             m.fsd.push(v.fsd_label);
+            // The next vertex toward the sensor, on the light subpath or the camera end.
+            let next = light
+                .get(i + 1)
+                .filter(|_| i + 1 < s)
+                .or(camera[..t].last());
+            m.unreachable
+                .push(v.one_sided && next.is_some_and(|n| (n.p - v.p).dot(v.ng) < 0.0));
         }
         for v in camera[..t].iter().rev() {
             m.fwd.push(v.pdf_rev);
             m.rev.push(v.pdf_fwd);
             m.delta.push(v.delta);
             m.fsd.push(false);
+            m.unreachable.push(false);
         }
     }
 
@@ -982,9 +1009,13 @@ impl BidirIntegrator {
             let wo = z.frame.to_local(to_prev);
             let wi = z.frame.to_local(es.wi);
             // The FSD lobe at z toward the camera side, per unit projected area (FSD §5).
+            // Not from a one-sided triangle's back (a camera inside a closed solid): MIS counts
+            // no camera strategy there (`MisPath::unreachable`).
             let f_fsd = event.as_ref().map_or(0.0, |e| {
                 let c_out = z.ng.dot(to_prev).abs();
-                if c_out > 0.0 {
+                if z.one_sided && z.ng.dot(to_prev) < 0.0 {
+                    0.0
+                } else if c_out > 0.0 {
                     e.eval_projected(to_prev) * z.ng.dot(es.wi).abs() / c_out
                 } else {
                     0.0
@@ -1032,6 +1063,7 @@ impl BidirIntegrator {
             fsd_label: false,
             camera_lobe: false,
             fsd_exit: DVec3::ZERO,
+            one_sided: false,
             exit: es.p,
         };
         let x0_fwd = if delta_dir { pmf } else { pmf * pdf_pos };
@@ -1044,6 +1076,7 @@ impl BidirIntegrator {
         m.rev.insert(0, x0_rev);
         m.delta.insert(0, false);
         m.fsd.insert(0, false);
+        m.unreachable.insert(0, false);
         // z is the connection's end: its kernel is evaluated, not a Dirac lobe (as pbrt resets
         // both ends; a two-sided material whose camera sample took its Dirac side had it set).
         m.delta[1] = false;
@@ -1465,6 +1498,7 @@ mod tests {
                 rev: rev.clone(),
                 delta: vec![false; 3],
                 fsd: vec![false; 3],
+                unreachable: vec![false; 3],
                 pinhole: false,
             };
             mis_weight(&mp, s, false)
@@ -1484,6 +1518,7 @@ mod tests {
             rev: vec![0.7, 1.5, 0.25, 4.0, 1.0],
             delta: vec![false; 5],
             fsd: vec![false, true, false, false, false],
+            unreachable: vec![false; 5],
             pinhole: false,
         };
         let allowed: Vec<bool> = (0..5).map(|j| strategy_allowed(&mp.fsd, j)).collect();
@@ -1503,9 +1538,66 @@ mod tests {
             rev: vec![0.7, 1.5, 0.25, 1.0],
             delta: vec![false; 4],
             fsd: vec![false, false, true, false],
+            unreachable: vec![false; 4],
             pinhole: false,
         };
         assert!(!strategy_allowed(&mp.fsd, 2) && strategy_allowed(&mp.fsd, 3));
         assert!((mis_weight(&mp, 3, false) - 1.0).abs() < 1e-15);
+    }
+
+    /// A surface vertex at `p` with geometric normal `ng` (the densities are irrelevant here).
+    fn vertex(p: DVec3, ng: DVec3, one_sided: bool, fsd_label: bool) -> Vertex {
+        Vertex {
+            kind: Kind::Surface { shape: 0 },
+            p,
+            ng,
+            frame: Frame::from_normal(ng),
+            beta: 1.0,
+            pdf_fwd: 0.5,
+            pdf_rev: 2.0,
+            delta: false,
+            fsd: None,
+            fsd_label,
+            camera_lobe: false,
+            exit: p,
+            fsd_exit: p,
+            one_sided,
+        }
+    }
+
+    /// The lit face of a thick (closed) screen, x₁, diffracts light to a sensor point x₂
+    /// behind the screen. Light tracing (s = 2) generates that path; no camera ray from x₂
+    /// reaches x₁ (it meets the screen's back face first), so s = 1, which would make x₁ the
+    /// camera end, must get no weight — it did (the tracer's weight was 1/(1 + r²) < 1 while
+    /// s = 1 contributes nothing there: BDPT read the pattern 1–5 % dark behind a thick double
+    /// slit lit by an area light, 6× dark with the sensor 2σ behind it, against the light
+    /// tracer on the same samples). A two-sided sheet keeps both strategies.
+    #[test]
+    fn lit_faces_of_closed_solids_seen_from_behind_are_left_to_light_tracing() {
+        let light = [
+            vertex(DVec3::new(-10.0, 0.0, 0.0), DVec3::X, false, false),
+            vertex(DVec3::ZERO, -DVec3::X, true, true),
+        ];
+        let behind = vertex(DVec3::new(5.0, 1.0, 0.0), DVec3::NEG_X, false, false);
+        let in_front = vertex(DVec3::new(-5.0, 1.0, 0.0), DVec3::X, false, false);
+        let mut m = MisPath::default();
+        for (sensor, one_sided, unreachable) in [
+            (&behind, true, true),
+            (&in_front, true, false),
+            (&behind, false, false),
+        ] {
+            let mut light = light.clone();
+            light[1].one_sided = one_sided;
+            BidirIntegrator::fill_mis(&mut m, &light, 2, std::slice::from_ref(sensor), 1);
+            assert_eq!(m.unreachable, [false, unreachable, false]);
+            let w2 = mis_weight(&m, 2, false);
+            if unreachable {
+                assert_eq!(w2, 1.0, "light tracing is the only strategy");
+            } else {
+                // s = 1 (x₁ the camera end, connected to the emitter) shares the path.
+                let w1 = mis_weight(&m, 1, false);
+                assert!(w2 < 1.0 && (w1 + w2 - 1.0).abs() < 1e-12, "{w1} + {w2}");
+            }
+        }
     }
 }
