@@ -161,6 +161,46 @@ impl EdgeAdjacency {
     /// faces FSD Alg. 1 culls. One mesh file may hold both (a closed screen and an open plate).
     /// Union–find over the edges, O(E α(F)).
     pub fn open_components(&self) -> Vec<bool> {
+        let (root, open) = self.components();
+        root.iter().map(|&r| open[r as usize]).collect()
+    }
+
+    /// Per triangle of `mesh` (the mesh this adjacency was built from): 0 where its connected
+    /// component is open ([`EdgeAdjacency::open_components`]), +1 where it is closed and wound
+    /// so that its geometric normals point out of the solid (positive enclosed volume), −1 where
+    /// they point in (a mirroring transform, `flip_normals`, an inside-out file). FSD culls the
+    /// back faces of closed components and needs to know which side is the outside.
+    pub fn component_sides(&self, mesh: &TriangleMesh) -> Vec<i8> {
+        let (root, open) = self.components();
+        // Enclosed volume per closed component, Σ (a−o)·((b−o)×(c−o))/6 about a corner o of the
+        // component (the sum is translation-invariant for a closed surface; a local origin keeps
+        // it from cancelling for meshes far from the world origin).
+        let mut origin: Vec<Option<DVec3>> = vec![None; root.len()];
+        let mut volume = vec![0.0f64; root.len()];
+        for (t, &r) in root.iter().enumerate() {
+            if open[r as usize] {
+                continue;
+            }
+            let [a, b, c] = mesh.vertices(t);
+            let o = *origin[r as usize].get_or_insert(a);
+            volume[r as usize] += (a - o).dot((b - o).cross(c - o)) / 6.0;
+        }
+        root.iter()
+            .map(|&r| {
+                if open[r as usize] {
+                    0
+                } else if volume[r as usize] < 0.0 {
+                    -1
+                } else {
+                    1
+                }
+            })
+            .collect()
+    }
+
+    /// Union–find over the edges: per triangle its component's root, and per root whether the
+    /// component has a boundary edge.
+    fn components(&self) -> (Vec<u32>, Vec<bool>) {
         let n = self.tri_edges.len();
         let mut parent: Vec<u32> = (0..n as u32).collect();
         fn root(parent: &mut [u32], mut x: u32) -> u32 {
@@ -186,9 +226,8 @@ impl EdgeAdjacency {
             let r = root(&mut parent, self.triangles_of_edge(e)[0]);
             open[r as usize] = true;
         }
-        (0..n as u32)
-            .map(|t| open[root(&mut parent, t) as usize])
-            .collect()
+        let roots = (0..n as u32).map(|t| root(&mut parent, t)).collect();
+        (roots, open)
     }
 
     /// Whether edge `e` lies on the boundary of the region `in_region` (a set of triangles): the
@@ -398,5 +437,43 @@ mod tests {
         mesh.indices.push([base, base + 1, base + 2]);
         let open = EdgeAdjacency::new(&mesh).open_components();
         assert!(open[..n_cube].iter().all(|&o| o), "the cube with a fin");
+    }
+
+    /// Closed components know their outside from their enclosed volume, whatever the winding
+    /// and however far from the origin; open ones have no outside.
+    #[test]
+    fn closed_components_know_their_outside() {
+        use crate::geometry::shapes::cube;
+        for offset in [Vec3::ZERO, Vec3::splat(1e6)] {
+            let mut mesh = cube();
+            let n_cube = mesh.indices.len();
+            for p in &mut mesh.positions {
+                *p += offset;
+            }
+            // The same cube inside out (every triangle's winding reversed), beside it.
+            let base = mesh.positions.len() as u32;
+            let shifted: Vec<Vec3> = mesh.positions.iter().map(|&p| p + Vec3::X * 5.0).collect();
+            mesh.positions.extend(shifted);
+            let inside_out: Vec<[u32; 3]> = mesh
+                .indices
+                .iter()
+                .map(|t| [t[0] + base, t[2] + base, t[1] + base])
+                .collect();
+            mesh.indices.extend(inside_out);
+            // And an open sheet.
+            let base = mesh.positions.len() as u32;
+            let sheet = quad(false);
+            mesh.positions
+                .extend(sheet.positions.iter().map(|&p| p + offset + Vec3::Y * 5.0));
+            mesh.indices
+                .extend(sheet.indices.iter().map(|t| t.map(|i| i + base)));
+            let sides = EdgeAdjacency::new(&mesh).component_sides(&mesh);
+            assert!(sides[..n_cube].iter().all(|&s| s == 1), "outward cube");
+            assert!(
+                sides[n_cube..2 * n_cube].iter().all(|&s| s == -1),
+                "inside-out cube"
+            );
+            assert!(sides[2 * n_cube..].iter().all(|&s| s == 0), "sheet");
+        }
     }
 }

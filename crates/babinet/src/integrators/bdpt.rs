@@ -91,8 +91,9 @@ struct Vertex {
     /// the continuation chose: a connection through the screen must start in the opening).
     fsd_exit: DVec3,
     /// On a triangle of a closed connected component (FSD culls its back faces: a thick
-    /// screen), which rays reach only from the side `ng` points to.
-    one_sided: bool,
+    /// screen): the unit normal out of that solid (±`ng`, whatever the winding), the only side
+    /// rays reach it from. Zero on open sheets, off surfaces, and with FSD off.
+    outside: DVec3,
 }
 
 impl Vertex {
@@ -152,8 +153,8 @@ struct MisPath {
     rev: Vec<f64>,
     delta: Vec<bool>,
     fsd: Vec<bool>,
-    /// Per vertex: the camera side cannot generate it, because it lies on a one-sided
-    /// triangle (`Vertex::one_sided`) whose back faces its camera-side neighbour — a thick
+    /// Per vertex: the camera side cannot generate it, because it lies on a closed solid's
+    /// surface (`Vertex::outside`) whose inside faces its camera-side neighbour — a thick
     /// screen's lit face seen from behind, which a camera ray meets only after the screen's
     /// back face. Set for light vertices only (camera vertices were reached by the camera).
     unreachable: Vec<bool>,
@@ -389,7 +390,7 @@ impl BidirIntegrator {
             fsd_label: false,
             camera_lobe: false,
             fsd_exit: DVec3::ZERO,
-            one_sided: false,
+            outside: DVec3::ZERO,
             exit: if area {
                 scene.spawn_origin(es.origin, es.normal, es.direction)
             } else {
@@ -457,7 +458,7 @@ impl BidirIntegrator {
                     fsd_label: false,
                     camera_lobe: false,
                     fsd_exit: DVec3::ZERO,
-                    one_sided: false,
+                    outside: DVec3::ZERO,
                     exit: origin + ray.dir * ray.t_min,
                 };
                 first_reach = ray.t_max - ray.t_min;
@@ -488,7 +489,7 @@ impl BidirIntegrator {
                     fsd_label: false,
                     camera_lobe: false,
                     fsd_exit: DVec3::ZERO,
-                    one_sided: false,
+                    outside: DVec3::ZERO,
                     exit,
                 };
                 // W/p_pos = 1; cos θ / p_dir = π.
@@ -561,7 +562,11 @@ impl BidirIntegrator {
                 camera_lobe: false,
                 exit: s.p,
                 fsd_exit: s.p,
-                one_sided: fsd.enabled && !scene.is_two_sided(hit.shape, hit.triangle as u32),
+                outside: if fsd.enabled {
+                    s.ng * f64::from(scene.outside_sign(hit.shape, hit.triangle as u32))
+                } else {
+                    DVec3::ZERO
+                },
             };
             v.pdf_fwd = match density {
                 FirstDensity::Solid(pdf) => to_area(pdf, path[prev].p, &v),
@@ -882,7 +887,7 @@ impl BidirIntegrator {
                 .filter(|_| i + 1 < s)
                 .or(camera[..t].last());
             m.unreachable
-                .push(v.one_sided && next.is_some_and(|n| (n.p - v.p).dot(v.ng) < 0.0));
+                .push(next.is_some_and(|n| (n.p - v.p).dot(v.outside) < 0.0));
         }
         for v in camera[..t].iter().rev() {
             m.fwd.push(v.pdf_rev);
@@ -1013,7 +1018,7 @@ impl BidirIntegrator {
             // no camera strategy there (`MisPath::unreachable`).
             let f_fsd = event.as_ref().map_or(0.0, |e| {
                 let c_out = z.ng.dot(to_prev).abs();
-                if z.one_sided && z.ng.dot(to_prev) < 0.0 {
+                if z.outside.dot(to_prev) < 0.0 {
                     0.0
                 } else if c_out > 0.0 {
                     e.eval_projected(to_prev) * z.ng.dot(es.wi).abs() / c_out
@@ -1063,7 +1068,7 @@ impl BidirIntegrator {
             fsd_label: false,
             camera_lobe: false,
             fsd_exit: DVec3::ZERO,
-            one_sided: false,
+            outside: DVec3::ZERO,
             exit: es.p,
         };
         let x0_fwd = if delta_dir { pmf } else { pmf * pdf_pos };
@@ -1545,8 +1550,9 @@ mod tests {
         assert!((mis_weight(&mp, 3, false) - 1.0).abs() < 1e-15);
     }
 
-    /// A surface vertex at `p` with geometric normal `ng` (the densities are irrelevant here).
-    fn vertex(p: DVec3, ng: DVec3, one_sided: bool, fsd_label: bool) -> Vertex {
+    /// A surface vertex at `p` with geometric normal `ng` and its solid's outward normal
+    /// `outside` (zero: an open sheet); the densities are irrelevant here.
+    fn vertex(p: DVec3, ng: DVec3, outside: DVec3, fsd_label: bool) -> Vertex {
         Vertex {
             kind: Kind::Surface { shape: 0 },
             p,
@@ -1561,7 +1567,7 @@ mod tests {
             camera_lobe: false,
             exit: p,
             fsd_exit: p,
-            one_sided,
+            outside,
         }
     }
 
@@ -1574,20 +1580,25 @@ mod tests {
     /// tracer on the same samples). A two-sided sheet keeps both strategies.
     #[test]
     fn lit_faces_of_closed_solids_seen_from_behind_are_left_to_light_tracing() {
+        let z = DVec3::ZERO;
         let light = [
-            vertex(DVec3::new(-10.0, 0.0, 0.0), DVec3::X, false, false),
-            vertex(DVec3::ZERO, -DVec3::X, true, true),
+            vertex(DVec3::new(-10.0, 0.0, 0.0), DVec3::X, z, false),
+            vertex(DVec3::ZERO, -DVec3::X, z, true),
         ];
-        let behind = vertex(DVec3::new(5.0, 1.0, 0.0), DVec3::NEG_X, false, false);
-        let in_front = vertex(DVec3::new(-5.0, 1.0, 0.0), DVec3::X, false, false);
+        let behind = vertex(DVec3::new(5.0, 1.0, 0.0), DVec3::NEG_X, z, false);
+        let in_front = vertex(DVec3::new(-5.0, 1.0, 0.0), DVec3::X, z, false);
         let mut m = MisPath::default();
-        for (sensor, one_sided, unreachable) in [
-            (&behind, true, true),
-            (&in_front, true, false),
-            (&behind, false, false),
+        // x₁'s solid's outside: toward the light (whichever way its triangle is wound), none
+        // (an open sheet), or away from it (the sensor "behind" then sees the outside).
+        for (sensor, outside, unreachable) in [
+            (&behind, -DVec3::X, true),
+            (&in_front, -DVec3::X, false),
+            (&behind, DVec3::ZERO, false),
+            (&behind, DVec3::X, false),
+            (&in_front, DVec3::X, true),
         ] {
             let mut light = light.clone();
-            light[1].one_sided = one_sided;
+            light[1].outside = outside;
             BidirIntegrator::fill_mis(&mut m, &light, 2, std::slice::from_ref(sensor), 1);
             assert_eq!(m.unreachable, [false, unreachable, false]);
             let w2 = mis_weight(&m, 2, false);

@@ -1,5 +1,6 @@
-//! Runtime dispatch of scalar hot paths to x86-64-v3 (AVX2, FMA, BMI1/2, LZCNT, MOVBE; every
-//! x86-64 CPU since 2013–2015), keeping the portable x86-64 baseline for older ones.
+//! Runtime dispatch of scalar hot paths to x86-64-v3 (AVX2, FMA, BMI1/2, LZCNT, MOVBE: Intel
+//! Core since Haswell, AMD since Excavator; some Pentium/Celeron/Atom parts lacked AVX until
+//! about 2021), keeping the portable x86-64 baseline for the CPUs without it.
 //!
 //! Used for the FSD construction (docs/performance.md, "FSD BSDF", eleventh pass): its code is
 //! scalar and branchy; compiled for the baseline it pays a libm call per `ceil`/`floor` (one
@@ -7,7 +8,8 @@
 //! results are bitwise the same on both paths: Rust never contracts `a * b + c` into a fused
 //! multiply-add (only `mul_add` is one, correctly rounded on both), and LLVM does not
 //! reassociate floating-point arithmetic when it vectorises, so the wider instructions change
-//! speed only — `tests/fsd_isa_dispatch.rs` asserts it.
+//! speed only — `tests/fsd_isa_dispatch.rs` asserts it. (Across *machines* results may still
+//! differ in the last bit: glibc itself picks FMA or plain builds of `exp`, `sin`, … per CPU.)
 
 /// Does this CPU run x86-64-v3 code (and is this thread not held to the baseline by
 /// [`BaselineOnThisThread`])? The CPU is probed once; afterwards a relaxed load and a
@@ -19,7 +21,13 @@ pub fn has_x86_64_v3() -> bool {
     static STATE: AtomicU8 = AtomicU8::new(0); // 0 unknown, 1 no, 2 yes
     let cpu = match STATE.load(Ordering::Relaxed) {
         0 => {
-            let yes = std::arch::is_x86_feature_detected!("avx2")
+            // Every feature `x86_64_v3_dispatch!` enables, each probed (std_detect reports
+            // CPUID bits one by one: AVX2 alone does not prove AVX or SSE4.1).
+            let yes = std::arch::is_x86_feature_detected!("avx")
+                && std::arch::is_x86_feature_detected!("avx2")
+                && std::arch::is_x86_feature_detected!("sse3")
+                && std::arch::is_x86_feature_detected!("ssse3")
+                && std::arch::is_x86_feature_detected!("sse4.1")
                 && std::arch::is_x86_feature_detected!("fma")
                 && std::arch::is_x86_feature_detected!("bmi1")
                 && std::arch::is_x86_feature_detected!("bmi2")

@@ -26,7 +26,7 @@
 use super::render_scene::Scene;
 use crate::geometry::adjacency::EdgeAdjacency;
 use crate::geometry::TriangleMesh;
-use crate::optics::fsd::{CandidateTriangle, ScreenFrame};
+use crate::optics::fsd::ScreenFrame;
 use glam::Vec3;
 
 /// One border edge of a seam: edge `edge` of shape `shape`, used by triangle `triangle`.
@@ -292,11 +292,7 @@ impl Scene {
         let (mut facing, mut outside) = (0, false);
         for p in self.border_partners().partners(shape, edge) {
             let s = p.shape as usize;
-            let t = CandidateTriangle::new(
-                self.shapes[s].mesh.vertices(p.triangle as usize),
-                self.is_two_sided(s, p.triangle),
-            );
-            if t.faces_beam(frame) {
+            if self.fsd_triangle(s, p.triangle).faces_beam(frame) {
                 facing += 1;
                 outside |= region.is_some_and(|r| {
                     r.binary_search(&(self.first_primitive(s) + p.triangle))
@@ -323,11 +319,7 @@ impl Scene {
         !partners.is_empty()
             && partners.iter().all(|p| {
                 let s = p.shape as usize;
-                CandidateTriangle::new(
-                    self.shapes[s].mesh.vertices(p.triangle as usize),
-                    self.is_two_sided(s, p.triangle),
-                )
-                .faces_beam(frame)
+                self.fsd_triangle(s, p.triangle).faces_beam(frame)
             })
     }
 

@@ -266,11 +266,7 @@ impl Scene {
     /// Does triangle `tri` of `shape` face the beam (as [`CandidateTriangle::faces_beam`]
     /// decides for the region cuts)?
     fn triangle_faces_beam(&self, shape: usize, tri: u32, frame: &ScreenFrame) -> bool {
-        CandidateTriangle::new(
-            self.shapes[shape].mesh.vertices(tri as usize),
-            self.is_two_sided(shape, tri),
-        )
-        .faces_beam(frame)
+        self.fsd_triangle(shape, tri).faces_beam(frame)
     }
 
     /// Every triangle whose facing [`Scene::fsd_candidate`] may consult for the triangles of
@@ -341,11 +337,8 @@ impl Scene {
         let reach = EDGE_REACH_SIGMAS * params.beam_sigma;
         for &prim in region {
             let (shape, tri) = self.locate_primitive(prim);
-            let mesh = &self.shapes[shape].mesh;
-            // A neighbour across an edge is in the same connected component: the same sidedness.
-            let two_sided = self.is_two_sided(shape, tri as u32);
-            let vertices = mesh.vertices(tri);
-            if !CandidateTriangle::new(vertices, two_sided).faces_beam(frame) {
+            let vertices = self.shapes[shape].mesh.vertices(tri);
+            if !self.fsd_triangle(shape, tri as u32).faces_beam(frame) {
                 continue;
             }
             let adjacency = self.adjacency(shape);
@@ -367,9 +360,7 @@ impl Scene {
                     return true;
                 };
                 let other = if a as usize == tri { b } else { a };
-                if !CandidateTriangle::new(mesh.vertices(other as usize), two_sided)
-                    .faces_beam(frame)
-                {
+                if !self.fsd_triangle(shape, other).faces_beam(frame) {
                     return true; // a silhouette
                 }
             }
@@ -381,26 +372,26 @@ impl Scene {
     /// welded) faces the beam but lies outside the region is a cut, not an edge.
     fn fsd_candidate(&self, prim: u32, frame: &ScreenFrame, region: &[u32]) -> CandidateTriangle {
         let (shape, tri) = self.locate_primitive(prim);
-        let mesh = &self.shapes[shape].mesh;
-        // Neighbours across its edges are in its connected component: the same sidedness.
-        let two_sided = self.is_two_sided(shape, tri as u32);
         let adjacency = self.adjacency(shape);
         let first = self.first_primitive(shape);
-        let mut c = CandidateTriangle::new(mesh.vertices(tri), two_sided);
+        let mut c = self.fsd_triangle(shape, tri as u32);
+        // An inside-out solid's candidate has corners 1 and 2 swapped: its edges are the mesh
+        // triangle's in reverse order (edge j joins candidate corners j, j + 1).
+        let inside_out = self.outside_sign(shape, tri as u32) < 0;
         for (k, &edge) in adjacency.edges_of_triangle(tri as u32).iter().enumerate() {
             if edge == NO_EDGE {
                 continue;
             }
             let across = adjacency.triangles_of_edge(edge);
-            c.rim[k] = if across.len() == 1 {
+            let j = if inside_out { 2 - k } else { k };
+            c.rim[j] = if across.len() == 1 {
                 self.seam_is_cut(shape, edge, frame, region)
                     || self.overlap_is_interior(shape, edge, frame)
             } else {
                 across.iter().any(|&n| {
                     n as usize != tri
                         && region.binary_search(&(first + n)).is_err()
-                        && CandidateTriangle::new(mesh.vertices(n as usize), two_sided)
-                            .faces_beam(frame)
+                        && self.fsd_triangle(shape, n).faces_beam(frame)
                 })
             };
         }

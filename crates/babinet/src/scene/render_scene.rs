@@ -10,6 +10,7 @@ use crate::error::{Error, Result};
 use crate::geometry::mesh::SurfacePoint;
 use crate::geometry::EdgeAdjacency;
 use crate::optics::bsdf::Bsdf;
+use crate::optics::fsd::CandidateTriangle;
 use crate::sensors::SensorDesc;
 use glam::{DVec3, Vec3};
 use std::sync::atomic::{AtomicU64, Ordering};
@@ -28,6 +29,9 @@ struct ShapeTopology {
     adjacency: EdgeAdjacency,
     /// Per triangle: its connected component has a boundary edge (a sheet: two-sided for FSD).
     two_sided: Vec<bool>,
+    /// Per triangle ([`EdgeAdjacency::component_sides`]): 0 open, +1 closed with outward
+    /// geometric normals, −1 closed and wound inside out.
+    sides: Vec<i8>,
 }
 
 /// A ray–surface hit with f64 surface data.
@@ -236,13 +240,34 @@ impl Scene {
         self.topology(shape).two_sided[triangle as usize]
     }
 
+    /// Which way triangle `triangle` of `shape` faces its solid's outside: +1 along its geometric
+    /// normal, −1 against it (a closed component wound inside out), 0 for an open sheet, which
+    /// has no outside ([`EdgeAdjacency::component_sides`]).
+    pub fn outside_sign(&self, shape: usize, triangle: u32) -> i8 {
+        self.topology(shape).sides[triangle as usize]
+    }
+
+    /// Triangle `triangle` of `shape` as FSD sees it: two-sided for open sheets, else wound so
+    /// that its normal points out of its solid (corners 1 and 2 swapped for an inside-out
+    /// component), which is what FSD's back-face culling assumes. No region cuts.
+    pub fn fsd_triangle(&self, shape: usize, triangle: u32) -> CandidateTriangle {
+        let [a, b, c] = self.shapes[shape].mesh.vertices(triangle as usize);
+        match self.outside_sign(shape, triangle) {
+            0 => CandidateTriangle::new([a, b, c], true),
+            1 => CandidateTriangle::new([a, b, c], false),
+            _ => CandidateTriangle::new([a, c, b], false),
+        }
+    }
+
     fn topology(&self, shape: usize) -> &ShapeTopology {
         self.adjacency[shape].get_or_init(|| {
-            let adjacency = EdgeAdjacency::new(&self.shapes[shape].mesh);
-            let two_sided = adjacency.open_components();
+            let mesh = &self.shapes[shape].mesh;
+            let adjacency = EdgeAdjacency::new(mesh);
+            let sides = adjacency.component_sides(mesh);
             ShapeTopology {
+                two_sided: sides.iter().map(|&s| s == 0).collect(),
                 adjacency,
-                two_sided,
+                sides,
             }
         })
     }
