@@ -5,7 +5,9 @@
 
 use babinet::math::isa::{has_x86_64_v3, BaselineOnThisThread};
 use babinet::optics::fsd::aperture::ApertureScratch;
-use babinet::optics::fsd::{Aperture, ApertureParams, CandidateTriangle, FsdLobe, ScreenFrame};
+use babinet::optics::fsd::{
+    Aperture, ApertureParams, CandidateTriangle, DiffractingEdge, FsdLobe, ScreenFrame,
+};
 use glam::{DMat3, DVec2, DVec3};
 #[path = "../benches/common/screens.rs"]
 #[allow(dead_code)]
@@ -48,6 +50,30 @@ fn cases() -> Vec<(&'static str, ScreenFrame, Vec<CandidateTriangle>)> {
     ]
 }
 
+/// Every field of every edge, as bits (`==` would let −0 pass for +0).
+fn edge_bits(edges: &[DiffractingEdge]) -> Vec<u64> {
+    edges
+        .iter()
+        .flat_map(|e| {
+            [
+                e.mid.x,
+                e.mid.y,
+                e.edge.x,
+                e.edge.y,
+                e.normal.x,
+                e.normal.y,
+                e.amp_a,
+                e.amp_b,
+                e.depth_mid,
+                e.depth_gradient.x,
+                e.depth_gradient.y,
+                e.fold as u8 as f64,
+            ]
+            .map(f64::to_bits)
+        })
+        .collect()
+}
+
 fn lobe(frame: ScreenFrame, tris: &[CandidateTriangle]) -> FsdLobe {
     let mut scratch = ApertureScratch::default();
     let params = ApertureParams::new(1.0);
@@ -68,8 +94,12 @@ fn isa_paths_agree_bitwise() {
         };
         let (a, b) = (fast.aperture(), base.aperture());
         assert!(!a.edges.is_empty(), "{name}");
-        assert_eq!(a.edges, b.edges, "{name}: edges");
-        assert_eq!(a.proposal_edges, b.proposal_edges, "{name}: proposal edges");
+        assert_eq!(edge_bits(&a.edges), edge_bits(&b.edges), "{name}: edges");
+        assert_eq!(
+            edge_bits(&a.proposal_edges),
+            edge_bits(&b.proposal_edges),
+            "{name}: proposal edges"
+        );
         assert_eq!(
             a.obstacle_power.to_bits(),
             b.obstacle_power.to_bits(),
@@ -103,7 +133,11 @@ fn isa_paths_agree_bitwise() {
             let (s, r) = (fast.sample(u), base.sample(u));
             assert_eq!(s.is_some(), r.is_some(), "{name}");
             if let (Some(s), Some(r)) = (s, r) {
-                assert_eq!(s.direction, r.direction, "{name}: sample {u:?}");
+                assert_eq!(
+                    s.direction.to_array().map(f64::to_bits),
+                    r.direction.to_array().map(f64::to_bits),
+                    "{name}: sample {u:?}"
+                );
                 assert_eq!(
                     s.weight.to_bits(),
                     r.weight.to_bits(),
@@ -111,5 +145,39 @@ fn isa_paths_agree_bitwise() {
                 );
             }
         }
+    }
+}
+
+/// The render's path: consecutive hits on one region keep the topology
+/// (`Aperture::build_reusing` → the dispatched `build_keeping`, which re-projects it).
+#[test]
+fn kept_topology_paths_agree_bitwise() {
+    let params = ApertureParams::new(1.0);
+    for (name, _, tris) in cases() {
+        let hits = |scratch: &mut ApertureScratch| -> Vec<Vec<u64>> {
+            (0..6)
+                .map(|i| {
+                    let t = i as f64;
+                    let frame = ScreenFrame::new(
+                        DVec3::new(0.7 * t - 2.0, 0.4 * t, 0.0),
+                        DVec3::new(0.03 * t, -0.02 * t, -1.0),
+                        DVec3::Y,
+                    );
+                    Aperture::build_reusing(frame, params, &tris, scratch).map_or(Vec::new(), |a| {
+                        let mut bits = edge_bits(&a.edges);
+                        bits.push(a.obstacle_power.to_bits());
+                        bits.push(a.field_at_zero.to_bits());
+                        bits
+                    })
+                })
+                .collect()
+        };
+        let fast = hits(&mut ApertureScratch::default());
+        let base = {
+            let _baseline = BaselineOnThisThread::new();
+            hits(&mut ApertureScratch::default())
+        };
+        assert!(fast.iter().any(|h| !h.is_empty()), "{name}");
+        assert_eq!(fast, base, "{name}");
     }
 }
