@@ -1575,9 +1575,10 @@ mod tests {
     /// behind the screen. Light tracing (s = 2) generates that path; no camera ray from x₂
     /// reaches x₁ (it meets the screen's back face first), so s = 1, which would make x₁ the
     /// camera end, must get no weight — it did (the tracer's weight was 1/(1 + r²) < 1 while
-    /// s = 1 contributes nothing there: BDPT read the pattern 1–5 % dark behind a thick double
-    /// slit lit by an area light, 6× dark with the sensor 2σ behind it, against the light
-    /// tracer on the same samples). A two-sided sheet keeps both strategies.
+    /// s = 1 contributes nothing there: on the same samples BDPT read the pattern 1–5 % dark
+    /// behind a thick double slit lit by a distant area light, and 6× dark for a near spot with
+    /// the sensor 2σ behind the slit: docs/transport.md §3). A two-sided sheet keeps both
+    /// strategies.
     #[test]
     fn lit_faces_of_closed_solids_seen_from_behind_are_left_to_light_tracing() {
         let z = DVec3::ZERO;
