@@ -719,18 +719,26 @@ impl BidirIntegrator {
         out: DVec3,
         fsd_label: bool,
     ) -> f64 {
-        let Kind::Surface { shape } = y.kind else {
+        let Kind::Surface { .. } = y.kind else {
             return 0.0;
         };
         if fsd_label {
             return y.fsd.as_deref().map_or(0.0, |e| e.eval_projected(out));
         }
+        let f = Self::light_end_material(scene, sp, y, from, out);
+        y.fsd.as_deref().map_or(f, |e| e.material_term(f))
+    }
+
+    /// f_mat·|cos| toward `out` at light-subpath vertex `y` (arrived from `from`) without the
+    /// material share ŝ: [`Self::light_end_kernel`]'s material label is ŝ times this.
+    fn light_end_material(scene: &Scene, sp: Spectral, y: &Vertex, from: DVec3, out: DVec3) -> f64 {
+        let Kind::Surface { shape } = y.kind else {
+            return 0.0;
+        };
         let bsdf = &scene.bsdfs[scene.shapes[shape].bsdf];
         let to_prev = (from - y.p).normalize();
         let wi = y.frame.to_local(to_prev);
-        let f =
-            bsdf.eval(sp.lambda, wi, y.frame.to_local(out)) * shading_correction(y, to_prev, out);
-        y.fsd.as_deref().map_or(f, |e| e.material_term(f))
+        bsdf.eval(sp.lambda, wi, y.frame.to_local(out)) * shading_correction(y, to_prev, out)
     }
 
     /// Light-side solid-angle density at surface vertex `y` (arrived from `from`) toward
@@ -1304,14 +1312,13 @@ impl BidirIntegrator {
                 false,
             )
         };
-        let eager = self.fsd().enabled;
-        if eager && blocked(&mut scratch.rays) {
-            return 0.0;
-        }
-        // Material at z for light arriving along w_yz: ŝ·f_mat, with z's FSD event for that
-        // direction (ŝ, and the light side's selection probability of the material) — built
-        // last, where both kernels are nonzero (a thin sheet's point lit from the side the
-        // camera does not see, next to its slits, would build a lobe for nothing).
+        // The materials' kernels first (cheap, and often zero: a thin screen's point lit from
+        // the left seen from a camera vertex on its right — 3 connections per sample in the
+        // Fig. 8 double slit, each of which cast its shadow ray first), then visibility, then
+        // the light side's ŝ (a lobe sample) and z's FSD event — built last, where both
+        // kernels are nonzero and z is visible (a thin sheet's point lit from the side the
+        // camera does not see, next to its slits, would build a lobe for nothing). Which
+        // connections reach the event is the same in any order: the output does not change.
         let to_prev = (z_prev - z.p).normalize();
         let wo_z = z.frame.to_local(to_prev);
         let wi_z = z.frame.to_local(-w_yz);
@@ -1319,8 +1326,12 @@ impl BidirIntegrator {
         if f_z == 0.0 {
             return 0.0;
         }
-        let k_y = Self::light_end_kernel(scene, sp, y, y_prev, w_yz, false);
-        if k_y == 0.0 || (!eager && blocked(&mut scratch.rays)) {
+        let f_y = Self::light_end_material(scene, sp, y, y_prev, w_yz);
+        if f_y == 0.0 || blocked(&mut scratch.rays) {
+            return 0.0;
+        }
+        let k_y = y.fsd.as_deref().map_or(f_y, |e| e.material_term(f_y));
+        if k_y == 0.0 {
             return 0.0;
         }
         let event_z = Self::fsd_event(scene, self.fsd(), sp.lambda, z.p, w_yz, scratch, rng);
