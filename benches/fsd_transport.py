@@ -102,12 +102,30 @@ def convergence(args):
     print()
 
 
+def host():
+    """The CPU model and whether it has AVX-512F (the early exit's and the field's widest
+    lanes): the ratio depends on the host (FSD off gains more from a faster core than FSD on)."""
+    try:
+        with open("/proc/cpuinfo") as f:
+            text = f.read()
+    except OSError:
+        return "unknown host"
+    model = re.search(r"model name\s*:\s*(.*)", text)
+    flags = re.search(r"flags\s*:\s*(.*)", text)
+    wide = flags is not None and "avx512f" in flags.group(1).split()
+    return f"{model.group(1) if model else 'unknown CPU'}, {os.cpu_count()} CPUs, " \
+           f"AVX-512F {'yes' if wide else 'no'}"
+
+
 def cost(args):
     # FSD off runs 4× the samples, so both runs of a pair last about as long (≈ 1 s at res 48)
     # and see the same load; each pair alternates. The ratio is the median over the pairs of
     # each pair's own ratio (two adjacent runs share the host's state, which on a shared VM
     # drifts by ±20 % within minutes: the per-pair ratio cancels that drift, the ratio of the
     # medians does not); the times' medians and minima are printed too.
+    print(f"host: {host()}; {args.cost_rounds} alternated pairs, {args.threads} thread(s), "
+          f"res {args.res}")
+    print()
     print("| scene | FSD on µs/sample (median, min) | FSD off µs/sample (median, min) | on / off "
           "(median of pairs; of medians) | rays/sample on, off | FSD lobes/sample |")
     print("|---|---|---|---|---|---|")
