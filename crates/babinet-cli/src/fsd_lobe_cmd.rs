@@ -92,7 +92,13 @@ pub fn run(a: FsdLobeArgs) -> Result<()> {
         ..FsdProbeSettings::new(a.origin, a.direction, a.up, wavelength)
     };
     let mesh = meshio::load_mesh(&a.mesh)?;
-    let probe = fsd_probe(mesh, &settings).map_err(|e| anyhow::anyhow!("{}", option_name(e)))?;
+    let probe = fsd_probe(mesh, &settings).map_err(|e| {
+        let text = option_name(e);
+        match text.strip_prefix("invalid mesh") {
+            Some(rest) => anyhow::anyhow!("{}{rest}", a.mesh.display()),
+            None => anyhow::anyhow!("{text}"),
+        }
+    })?;
 
     let n = a.resolution;
     let lobe_path = with_suffix(&a.out, ".lobe.npy");

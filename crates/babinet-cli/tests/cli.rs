@@ -358,7 +358,7 @@ fn dark_emitter_at_the_film_wavelength_is_an_error() {
     assert_eq!(dark.status.code(), Some(1));
     let e = stderr(&dark);
     assert!(
-        e.contains("no emitter emits") && e.contains("uniform"),
+        e.contains("no emitter emits") && e.contains("uniform") && e.contains("dark.xml:6"),
         "{e}"
     );
     assert!(!dir.join("dark.npy").exists());
@@ -463,4 +463,125 @@ fn sensor_ids_make_safe_distinct_file_names() {
         .unwrap();
     assert!(o.status.success(), "{}", stderr(&o));
     assert!(out.join("ids_.._.._escaped.png").exists() && out.join("ids_b.png").exists());
+}
+
+/// A misspelt `-D` (`rez` for `res`) is an error naming the scene's parameters, not an image
+/// silently rendered at the scene's own size; a name given twice takes its last value.
+#[test]
+fn unknown_defines_are_errors() {
+    let dir = tmp("defines");
+    let run = |defines: &[&str]| {
+        let mut args = vec![
+            "render".to_string(),
+            demo().to_str().unwrap().to_string(),
+            "-o".into(),
+            dir.to_str().unwrap().into(),
+            "--quiet".into(),
+            "--formats".into(),
+            "npy".into(),
+        ];
+        for d in defines {
+            args.push("-D".into());
+            args.push(d.to_string());
+        }
+        babinet().args(&args).output().unwrap()
+    };
+    let typo = run(&["rez=8", "spp=1"]);
+    assert_eq!(typo.status.code(), Some(1));
+    let e = stderr(&typo);
+    assert!(
+        e.contains("cornell-box.xml") && e.contains("no parameter 'rez'") && e.contains("resx"),
+        "{e}"
+    );
+    let twice = run(&["spp=1", "resx=8", "resy=8", "resx=4"]);
+    assert!(twice.status.success(), "{}", stderr(&twice));
+    let npy = std::fs::read(dir.join("cornell-box.npy")).unwrap();
+    let header = String::from_utf8_lossy(&npy[..128]);
+    assert!(header.contains("(8, 4, 3)"), "{header}");
+}
+
+/// FSD needs wavelength-scale precision: a vertex 10¹⁶ m out (with a 550 nm film) is an error
+/// at its shape — it used to panic in the FSD sampling tables — while the same scene renders
+/// with FSD off.
+#[test]
+fn fsd_refuses_coordinates_beyond_its_precision() {
+    let dir = tmp("far");
+    let scene = dir.join("far.xml");
+    std::fs::write(
+        &scene,
+        r#"<scene version="3.0.0">
+    <default name="fsd" value="true"/>
+    <integrator type="ptracer"><boolean name="fsd" value="$fsd"/></integrator>
+    <sensor type="irradiancemeter">
+        <string name="shape" value="wall"/>
+        <film type="hdrfilm">
+            <integer name="width" value="2"/><integer name="height" value="2"/>
+            <string name="wavelength" value="550nm"/>
+        </film>
+        <sampler type="independent"><integer name="sample_count" value="1"/></sampler>
+    </sensor>
+    <emitter type="point"><point name="position" x="0" y="0" z="1"/>
+        <spectrum name="intensity" type="uniform"><float name="value" value="1"/></spectrum>
+    </emitter>
+    <shape type="rectangle" id="wall"/>
+    <shape type="rectangle" id="far">
+        <transform name="to_world"><translate x="1e16"/></transform>
+    </shape>
+</scene>
+"#,
+    )
+    .unwrap();
+    let run = |fsd: &str| {
+        babinet()
+            .args([
+                "render",
+                scene.to_str().unwrap(),
+                "-o",
+                dir.to_str().unwrap(),
+                "--quiet",
+                "--formats",
+                "npy",
+                "-D",
+                &format!("fsd={fsd}"),
+            ])
+            .output()
+            .unwrap()
+    };
+    let on = run("true");
+    assert_eq!(on.status.code(), Some(1));
+    let e = stderr(&on);
+    assert!(
+        e.contains("far.xml:16") && e.contains("shape 'far'") && e.contains("2^40 wavelengths"),
+        "{e}"
+    );
+    let off = run("false");
+    assert!(off.status.success(), "{}", stderr(&off));
+}
+
+/// More threads than image rows: the render uses one per row (it used to spawn all 4096, which
+/// took > 20 s for a 2 × 2 image); the image is the same as on one thread.
+#[test]
+fn threads_beyond_the_rows_are_not_spawned() {
+    let dir = tmp("threads");
+    let o = babinet()
+        .args([
+            "render",
+            demo().to_str().unwrap(),
+            "-o",
+            dir.to_str().unwrap(),
+            "--formats",
+            "npy",
+            "--threads",
+            "4096",
+            "-D",
+            "spp=1",
+            "-D",
+            "resx=2",
+            "-D",
+            "resy=2",
+        ])
+        .output()
+        .unwrap();
+    assert!(o.status.success(), "{}", stderr(&o));
+    assert!(stderr(&o).contains("on 2 threads"), "{}", stderr(&o));
 }

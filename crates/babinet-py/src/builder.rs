@@ -58,16 +58,19 @@ pub struct SceneBuilder {
 }
 
 /// Mitsuba 3's reconstruction filters by name: `box` (no width), `tent` (`width` = radius,
-/// default 1), `gaussian` (`width` = stddev, default 0.5); widths in (0, 64] pixels.
+/// default 1), `gaussian` (`width` = stddev, default 0.5); widths in [10⁻³, 64] pixels.
 fn reconstruction_filter(name: &str, width: Option<f64>) -> PyResult<ReconstructionFilter> {
-    use babinet::sensors::filter::{DEFAULT_GAUSSIAN_STDDEV, DEFAULT_TENT_RADIUS};
+    use babinet::sensors::filter::{
+        DEFAULT_GAUSSIAN_STDDEV, DEFAULT_TENT_RADIUS, FILTER_WIDTH_RANGE,
+    };
     let check = |default: f64| {
         let w = width.unwrap_or(default);
-        if w > 0.0 && w <= 64.0 {
+        let (lo, hi) = FILTER_WIDTH_RANGE;
+        if (lo..=hi).contains(&w) {
             Ok(w)
         } else {
             Err(value_error(format!(
-                "perspective: rfilter_width {w} must be in (0, 64] pixels"
+                "perspective: rfilter_width {w} must be in [{lo}, {hi}] pixels"
             )))
         }
     };
@@ -455,13 +458,11 @@ impl SceneBuilder {
                 "fsd_probability {fsd_probability} must be in (0, 1)"
             )));
         }
-        for (name, v) in [
-            ("fsd_beam_sigma", fsd_beam_sigma),
-            ("fsd_search_radius", fsd_search_radius),
-        ] {
-            if !(v > 0.0 && v.is_finite()) {
-                return Err(value_error(format!("{name} {v} must be positive")));
-            }
+        if let Err(why) = babinet::integrators::check_beam_sigma(fsd_beam_sigma) {
+            return Err(value_error(format!("fsd_beam_sigma {why}")));
+        }
+        if let Err(why) = babinet::integrators::check_search_radius(fsd_search_radius) {
+            return Err(value_error(format!("fsd_search_radius {why}")));
         }
         self.integrator = IntegratorDesc {
             kind,

@@ -703,3 +703,59 @@ fn stable_regions_skip_the_ball_query_exactly() {
         eprintln!("{name}: {skipped} of {hits} hits skipped the query");
     }
 }
+
+/// Regression (fuzzing): a mesh whose coordinates are denormal in f32 (a sheet scaled by 10⁻⁴⁰)
+/// used to hang the index build, allocating without bound — its first edge has no direction in
+/// f32, so it failed its own patch's line test and the grouping loop never advanced. The build
+/// now terminates and the index stays conservative there (a hole's border is found).
+#[test]
+fn index_of_a_denormal_mesh_is_built() {
+    let tiny = sheet(
+        4,
+        4,
+        |i, j| DVec3::new(i as f64 * 1e-40, j as f64 * 1e-40, 0.0),
+        |i, j| i != 1 || j != 1,
+    );
+    let scene = scene_of(vec![tiny]);
+    let params = ApertureParams::new(1e-41);
+    let frame = ScreenFrame::new(DVec3::new(1.5e-40, 1.5e-40, 0.0), -DVec3::Z, DVec3::Y);
+    assert!(scene.fsd_edges_within_reach(&frame, &params, params.search_radius()));
+}
+
+/// Regression (fuzzing): a query far beyond f32's squared range (centre 10³⁰ out) kept the
+/// index's padding lanes — whose box is empty, so their gap is +∞, which an overflowed +∞
+/// radius² no longer rejects — and read entry u32::MAX. It now answers, conservatively.
+#[test]
+fn far_queries_do_not_read_padding_lanes() {
+    // An open box of five walls: an index with a count of entries that leaves padding lanes.
+    let walls: Vec<TriangleMesh> = [
+        (DVec3::X, DVec3::Y, DVec3::Z),
+        (DVec3::NEG_X, DVec3::Y, DVec3::Z),
+        (DVec3::Y, DVec3::X, DVec3::Z),
+        (DVec3::NEG_Y, DVec3::X, DVec3::Z),
+        (DVec3::NEG_Z, DVec3::X, DVec3::Y),
+    ]
+    .iter()
+    .map(|&(n, a, b)| quad([n - a - b, n + a - b, n + a + b, n - a + b].map(|p| p * 10.0)))
+    .collect();
+    let scene = scene_of(walls);
+    let params = ApertureParams::new(LAMBDA);
+    for far in [1e26, 1e30, 3e38] {
+        let o = DVec3::new(far, 0.0, 0.0);
+        // Looking back at the box, its walls project around O: "maybe" (the ball query then
+        // finds nothing there); looking past it obliquely (no wall grazed), they are 10²⁶ away
+        // on the screen: "no".
+        let back = ScreenFrame::new(o, DVec3::NEG_X, DVec3::Y);
+        let _ = scene.fsd_edges_within_reach(&back, &params, params.search_radius());
+        let past = ScreenFrame::new(o, DVec3::ONE.normalize(), DVec3::Y);
+        assert!(!scene.fsd_edges_within_reach(&past, &params, params.search_radius()));
+        assert!(scene
+            .fsd_lobe(
+                back,
+                params,
+                params.search_radius(),
+                &mut FsdRegionScratch::new()
+            )
+            .is_none());
+    }
+}

@@ -162,11 +162,16 @@ fn filter_parameters_are_checked() {
     for (rfilter, expect) in [
         (
             r#"<rfilter type="gaussian"><float name="stddev" value="0"/></rfilter>"#,
-            "stddev 0 must be in (0, 64] pixels",
+            "stddev 0 must be in [0.001, 64] pixels",
+        ),
+        (
+            // Its 1/σ² overflows: the Gaussian's rejection sampler used to spin forever.
+            r#"<rfilter type="gaussian"><float name="stddev" value="1e-200"/></rfilter>"#,
+            "stddev 1e-200 must be in [0.001, 64] pixels",
         ),
         (
             r#"<rfilter type="tent"><float name="radius" value="-1"/></rfilter>"#,
-            "radius -1 must be in (0, 64] pixels",
+            "radius -1 must be in [0.001, 64] pixels",
         ),
         (
             r#"<rfilter type="box"><float name="radius" value="1"/></rfilter>"#,

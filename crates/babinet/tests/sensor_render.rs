@@ -287,3 +287,45 @@ fn xml_irradiancemeter_both_syntaxes_and_irradianceplane() {
     let v = run(&scene, 1, 16);
     assert!(v.len() == 12 && v.iter().all(|&x| x > 0.0), "{v:?}");
 }
+
+/// `hide_emitters` hides emitters a camera sees; a plane sensor's direct light is irradiance,
+/// which every integrator keeps. A virtual plane 1 below a 2 × 2 area light: BDPT renders
+/// bitwise the same with it on and off, and matches the path tracer and the light tracer.
+/// (BDPT used to drop only its camera-ray-hits-emitter strategy and kept the sensor-point
+/// connection's weight for it: 1.11 against 1.63.)
+#[test]
+fn hide_emitters_keeps_a_plane_sensors_direct_light() {
+    let xml = |integrator: &str, hide: bool| {
+        format!(
+            r#"<scene version="3.0.0">
+    <integrator type="{integrator}"><boolean name="hide_emitters" value="{hide}"/></integrator>
+    <sensor type="irradianceplane">
+        <transform name="to_world"><scale x="0.5" y="0.5"/></transform>
+        <film type="hdrfilm"><integer name="width" value="2"/><integer name="height" value="2"/>
+            <string name="wavelength" value="550nm"/></film>
+        <sampler type="independent"><integer name="sample_count" value="1"/></sampler>
+    </sensor>
+    <shape type="rectangle">
+        <transform name="to_world"><rotate x="1" angle="180"/><translate z="1"/></transform>
+        <emitter type="area"><spectrum name="radiance" type="uniform"><float name="value" value="1"/></spectrum></emitter>
+        <bsdf type="diffuse"><float name="reflectance" value="0"/></bsdf>
+    </shape>
+</scene>"#
+        )
+    };
+    let render_xml = |integrator: &str, hide: bool| {
+        let d = load_scene_str(&xml(integrator, hide), Path::new("hide.xml"), &[]).unwrap();
+        run(&Scene::new(d).unwrap(), 0, 2048)
+    };
+    let hidden = render_xml("bdpt", true);
+    assert_eq!(hidden, render_xml("bdpt", false));
+    for other in ["path", "ptracer"] {
+        let reference = render_xml(other, true);
+        for (i, (a, b)) in hidden.iter().zip(&reference).enumerate() {
+            assert!(
+                (a - b).abs() / b < 0.03,
+                "pixel {i}: bdpt {a} vs {other} {b}"
+            );
+        }
+    }
+}

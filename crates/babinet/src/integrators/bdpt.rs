@@ -925,7 +925,11 @@ impl BidirIntegrator {
         let Some(ei) = scene.shapes[shape].emitter else {
             return 0.0;
         };
-        if t == 2 && self.settings.hide_emitters {
+        // `hide_emitters` hides emitters a camera sees directly. A plane sensor's direct light
+        // is irradiance, which the path tracer (its sensor-point estimate) and the light tracer
+        // keep: so does BDPT — dropping only this strategy left (1, 1) weighted for a partner
+        // that never contributes, neither hidden nor complete.
+        if t == 2 && self.settings.hide_emitters && scratch.mis.pinhole {
             return 0.0;
         }
         let prev = &camera[t - 2];
@@ -1299,9 +1303,8 @@ impl BidirIntegrator {
             return 0.0;
         }
         // Both ends material-labelled (FSD vertices connect only to emitters and sensors:
-        // `strategy_allowed`). With FSD, visibility first: a shadow ray is far cheaper than the
-        // FSD event at z, and connections across a screen are mostly blocked. Without FSD, after
-        // the (cheap, often zero) kernels.
+        // `strategy_allowed`). The shadow ray after both (cheap, often zero) material kernels
+        // and before ŝ and the FSD event at z (below).
         let blocked = |rays: &mut u64| {
             *rays += 1;
             !Self::visible(

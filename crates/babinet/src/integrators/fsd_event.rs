@@ -124,6 +124,36 @@ impl Default for FsdSettings {
     }
 }
 
+/// Accepted beam σ, in wavelengths. Below one wavelength the Fraunhofer edge model of a
+/// beam is meaningless (FSD §6 uses 25λ); above 10⁶ its squares and fourth powers, in the
+/// tessellation and the obstacle integrals, leave f64's range at any wavelength (a σ of 10²⁰⁰λ
+/// rendered black without an error).
+pub const BEAM_SIGMA_WAVELENGTHS_RANGE: (f64, f64) = (1.0, 1e6);
+/// Accepted search radius, in beam σ (FSD Alg. 1 uses 3): beyond 100σ the beam is < e⁻⁵⁰⁰⁰
+/// of its peak and the region only costs time.
+pub const SEARCH_RADIUS_SIGMAS_RANGE: (f64, f64) = (0.1, 100.0);
+
+/// Checks a beam σ (in wavelengths) against [`BEAM_SIGMA_WAVELENGTHS_RANGE`]; the message
+/// names the accepted range.
+pub fn check_beam_sigma(v: f64) -> Result<(), String> {
+    check_range(v, BEAM_SIGMA_WAVELENGTHS_RANGE, "wavelengths")
+}
+
+/// Checks a search radius (in beam σ) against [`SEARCH_RADIUS_SIGMAS_RANGE`].
+pub fn check_search_radius(v: f64) -> Result<(), String> {
+    check_range(v, SEARCH_RADIUS_SIGMAS_RANGE, "beam sigmas")
+}
+
+fn check_range(v: f64, (lo, hi): (f64, f64), unit: &str) -> Result<(), String> {
+    if v >= lo && v <= hi {
+        Ok(())
+    } else if v.is_finite() && v != 0.0 && !(1e-3..1e6).contains(&v.abs()) {
+        Err(format!("{v:e} must lie in [{lo}, {hi:e}] {unit}"))
+    } else {
+        Err(format!("{v} must lie in [{lo}, {hi:e}] {unit}"))
+    }
+}
+
 impl FsdSettings {
     pub fn disabled() -> Self {
         FsdSettings {

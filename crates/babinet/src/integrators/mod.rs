@@ -7,7 +7,7 @@ pub mod fsd_event;
 pub mod path;
 
 pub use bdpt::BidirIntegrator;
-pub use fsd_event::{FsdEvent, FsdSettings};
+pub use fsd_event::{check_beam_sigma, check_search_radius, FsdEvent, FsdSettings};
 pub use path::PathIntegrator;
 
 /// Default beam footprint of a ray: the FSD paper's fixed Gaussian σ = 25 λ (FSD §6; amplitude

@@ -43,11 +43,7 @@ pub(super) fn render_bidirectional(
     let (width, height) = sensor.resolution();
     let mut film = desc.film.allocate(width, height)?;
     let channels = film.channels();
-    let threads = if options.threads == 0 {
-        rayon::current_num_threads().max(1)
-    } else {
-        options.threads
-    };
+    let threads = super::worker_threads(options, height);
     let pool = rayon::ThreadPoolBuilder::new()
         .num_threads(threads)
         .build()

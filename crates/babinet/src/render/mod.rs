@@ -54,6 +54,19 @@ pub struct RenderOptions {
 /// allowed), far below what makes spawning the pool itself the job (10⁵ threads took minutes).
 pub const MAX_THREADS: usize = 4096;
 
+/// The worker threads a render of `rows` rows uses: the requested count (0: every core), but
+/// never more than the rows — the unit of parallel work — so that a large `--threads` on a
+/// small image does not spend the run spawning idle threads (4096 threads took > 20 s on a
+/// 2 × 2 image). The image does not depend on it.
+pub(crate) fn worker_threads(options: &RenderOptions, rows: u32) -> usize {
+    let requested = if options.threads == 0 {
+        rayon::current_num_threads().max(1)
+    } else {
+        options.threads
+    };
+    requested.min(rows.max(1) as usize)
+}
+
 impl RenderOptions {
     /// `spp` ≥ 1 where given (0 samples would write an all-black image as if rendered) and at
     /// most [`MAX_THREADS`] threads.
@@ -103,7 +116,11 @@ pub struct RenderOutput {
 /// A monochrome film at a wavelength where every emitter is dark would render a silently
 /// black image. The usual cause is Mitsuba's emitter spectra: `<spectrum value="…"/>` and `<rgb>`
 /// are D65-based and vanish outside 360–830 nm, so an infrared or radio film sees nothing.
-fn check_emission_at_film_wavelength(scene: &Scene, response: SensorResponse) -> Result<()> {
+fn check_emission_at_film_wavelength(
+    scene: &Scene,
+    response: SensorResponse,
+    film_source: &crate::error::Location,
+) -> Result<()> {
     let SensorResponse::Monochrome { wavelength } = response else {
         return Ok(());
     };
@@ -116,7 +133,8 @@ fn check_emission_at_film_wavelength(scene: &Scene, response: SensorResponse) ->
     if scene.emitters.is_empty() || scene.emitters.iter().any(|e| emits(e.spectrum())) {
         return Ok(());
     }
-    Err(Error::invalid(
+    Err(located(
+        film_source,
         "scene",
         format!(
             "no emitter emits at the film's wavelength ({wavelength:e} m): the image would be \
@@ -125,6 +143,62 @@ fn check_emission_at_film_wavelength(scene: &Scene, response: SensorResponse) ->
              <float name=\"value\" value=\"…\"/></spectrum> (or a blackbody)"
         ),
     ))
+}
+
+/// An error at `source` where the scene came from a file, else one naming `what` (scenes built
+/// in code, e.g. from Python, have no location).
+fn located(source: &crate::error::Location, what: &str, message: String) -> Error {
+    if source.file.as_os_str().is_empty() {
+        Error::invalid(what, message)
+    } else {
+        Error::parse(source.clone(), message)
+    }
+}
+
+/// Largest vertex coordinate, in wavelengths, at which free-space diffraction is computed: 2⁴⁰.
+/// The construction works in f64 on positions projected about the hit, so a coordinate of
+/// 2⁴⁰λ carries a rounding of 2⁻¹²λ — still below the weld tolerance (10⁻³λ) and far below the
+/// beam (25λ) — and an edge there is < 2⁴⁵ tessellation pieces long, so the pieces' grid
+/// t = s/n stays exact to far below a piece. Beyond it (a vertex at 10¹⁶ m with a 550 nm film)
+/// the pieces came out longer than the sampling tables reach and the render panicked.
+/// 2⁴⁰λ is 6·10⁵ m at 550 nm and 10¹¹ m at 10 cm.
+pub const FSD_MAX_COORDINATE_WAVELENGTHS: f64 = 1_099_511_627_776.0;
+/// Shortest wavelength an RGB film samples (the CIE tables' 360 nm).
+const RGB_SHORTEST_WAVELENGTH: f64 = 360e-9;
+
+/// Refuses FSD where a vertex lies beyond [`FSD_MAX_COORDINATE_WAVELENGTHS`] of the film's
+/// shortest wavelength, naming the shape.
+fn check_fsd_precision(scene: &Scene, response: SensorResponse) -> Result<()> {
+    if !scene.integrator.fsd.enabled {
+        return Ok(());
+    }
+    let lambda = match response {
+        SensorResponse::Monochrome { wavelength } => wavelength,
+        SensorResponse::Rgb => RGB_SHORTEST_WAVELENGTH,
+    };
+    let limit = FSD_MAX_COORDINATE_WAVELENGTHS * lambda;
+    for shape in &scene.shapes {
+        let largest = shape
+            .mesh
+            .positions
+            .iter()
+            .map(|p| p.abs().max_element())
+            .fold(0.0f32, f32::max) as f64;
+        if largest > limit {
+            return Err(located(
+                &shape.source,
+                "shape",
+                format!(
+                    "shape '{}' has a vertex coordinate of {largest:e} m, beyond the {limit:e} m \
+                     (2^40 wavelengths at {lambda:e} m) up to which free-space diffraction keeps \
+                     wavelength-scale precision: move the scene nearer the origin, or render with \
+                     fsd=false",
+                    shape.id
+                ),
+            ));
+        }
+    }
+    Ok(())
 }
 
 /// Called from worker threads with (samples done, samples total).
@@ -147,7 +221,8 @@ pub fn render(
     })?;
     options.validate()?;
     let sensor_model = Sensor::new(desc, scene)?;
-    check_emission_at_film_wavelength(scene, desc.film.response)?;
+    check_emission_at_film_wavelength(scene, desc.film.response, &desc.film.source)?;
+    check_fsd_precision(scene, desc.film.response)?;
     match scene.integrator.kind {
         IntegratorKind::Path => {}
         // Light tracing splats into the pixel a connection lands in, and BDPT's MIS weights take
@@ -160,11 +235,7 @@ pub fn render(
                  reconstruct camera images with a box filter (use <rfilter type=\"box\"/>)",
                 desc.film.filter.name()
             );
-            return Err(if desc.film.source.file.as_os_str().is_empty() {
-                Error::invalid("rfilter", message)
-            } else {
-                Error::parse(desc.film.source.clone(), message)
-            });
+            return Err(located(&desc.film.source, "rfilter", message));
         }
         kind => {
             return bidir::render_bidirectional(
@@ -240,11 +311,7 @@ fn render_pixels(
     let wavelengths = WavelengthSampler::new(desc.film.response, &emission)?;
     let mut film = desc.film.allocate(width, height)?;
     let channels = film.channels();
-    let threads = if options.threads == 0 {
-        rayon::current_num_threads().max(1)
-    } else {
-        options.threads
-    };
+    let threads = worker_threads(options, height);
     let pool = rayon::ThreadPoolBuilder::new()
         .num_threads(threads)
         .build()

@@ -637,8 +637,13 @@ impl DiffractingEdges {
             F4::splat(tiny_s),
         );
         // The exact f64 test of a lane that survived: true if it decides "within reach".
+        // Padding lanes (entry u32::MAX) fail the box test by their infinite gap —
+        // unless the squared radius itself overflowed f32 (coordinates ≳ 4·10²⁵, which the
+        // loaders refuse, but the index must not read out of bounds for them).
         let exact = |entry: u32| {
-            let en = &self.entries[entry as usize];
+            let Some(en) = self.entries.get(entry as usize) else {
+                return false;
+            };
             if en.edge == NO_RECORD {
                 return true; // a flat patch grazed by the beam
             }
@@ -820,10 +825,14 @@ fn pool(
         while j < list.len() && j - i < max_edges {
             let e = &list[j];
             let g = [gap(r[0], e.normals[0]), gap(r[1], e.normals[1])];
-            if e.kind != kind
-                || g[0] > FLAT_BAND
-                || (crease && g[1] > FLAT_BAND)
-                || (crease && e.ends.iter().any(|&p| off_line(p) > line_tolerance))
+            // The first edge always joins its own patch: its tests against itself can fail in
+            // rounding (an edge of denormal length has no direction, so its own ends lie "off"
+            // its line), and a patch without it would never advance `i`.
+            if j > i
+                && (e.kind != kind
+                    || g[0] > FLAT_BAND
+                    || (crease && g[1] > FLAT_BAND)
+                    || (crease && e.ends.iter().any(|&p| off_line(p) > line_tolerance)))
             {
                 break;
             }

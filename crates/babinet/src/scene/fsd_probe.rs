@@ -72,14 +72,15 @@ impl FsdProbeSettings {
                 "must not be parallel to the direction (or zero)".into(),
             );
         }
-        for (what, v) in [
-            ("beam sigma", self.beam_sigma_wavelengths),
-            ("search radius", self.search_radius_sigmas),
-            ("extent", self.extent),
-        ] {
-            if !(v.is_finite() && v > 0.0) {
-                return bad(what, format!("must be a positive number, got {v}"));
-            }
+        if let Err(why) = crate::integrators::check_beam_sigma(self.beam_sigma_wavelengths) {
+            return bad("beam sigma", why);
+        }
+        if let Err(why) = crate::integrators::check_search_radius(self.search_radius_sigmas) {
+            return bad("search radius", why);
+        }
+        if !(self.extent.is_finite() && self.extent > 0.0) {
+            let v = self.extent;
+            return bad("extent", format!("must be a positive number, got {v}"));
         }
         if self.resolution == 0 {
             return bad("resolution", "must be at least 1".into());
@@ -116,6 +117,22 @@ impl FsdProbe {
 /// Builds the FSD BSDF of `mesh` at `settings.origin` and evaluates, integrates and samples it.
 pub fn fsd_probe(mesh: TriangleMesh, settings: &FsdProbeSettings) -> Result<FsdProbe> {
     settings.validate()?;
+    // The render's precision rule (render::FSD_MAX_COORDINATE_WAVELENGTHS), about the origin.
+    let limit = crate::render::FSD_MAX_COORDINATE_WAVELENGTHS * settings.wavelength;
+    let largest = mesh
+        .positions
+        .iter()
+        .map(|p| (p.as_dvec3() - settings.origin).abs().max_element())
+        .fold(settings.origin.abs().max_element(), f64::max);
+    if largest > limit {
+        return Err(Error::invalid(
+            "mesh",
+            format!(
+                "a vertex or the origin lies {largest:e} m out, beyond the {limit:e} m (2^40 \
+                 wavelengths) up to which free-space diffraction keeps wavelength-scale precision"
+            ),
+        ));
+    }
     let mut builder = SceneBuilder::new();
     builder.add_mesh("mesh", mesh, Bsdf::default(), None);
     let scene = Scene::new(builder.build())?;
@@ -142,6 +159,22 @@ pub fn fsd_probe(mesh: TriangleMesh, settings: &FsdProbeSettings) -> Result<FsdP
         if let Some(s) = lobe.as_ref().and_then(|l| l.sample(u)) {
             *row = [s.direction.x, s.direction.y, s.direction.z, s.pdf, s.weight];
         }
+    }
+    // Never a silently wrong result: every output finite (the settings' ranges keep the
+    // construction in range; this guards what they do not foresee).
+    let finite_powers = powers.as_ref().is_none_or(|p| {
+        [p.obstacle, p.diffracted, p.central, p.surface_fraction]
+            .iter()
+            .all(|v| v.is_finite())
+    });
+    if !(finite_powers
+        && grid.iter().all(|v| v.is_finite())
+        && samples.iter().flatten().all(|v| v.is_finite()))
+    {
+        return Err(Error::invalid(
+            "lobe",
+            "the construction produced non-finite values at these settings".to_string(),
+        ));
     }
     Ok(FsdProbe {
         frame,

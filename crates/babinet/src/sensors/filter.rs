@@ -20,6 +20,10 @@ pub const DEFAULT_TENT_RADIUS: f64 = 1.0;
 pub const DEFAULT_GAUSSIAN_STDDEV: f64 = 0.5;
 /// Mitsuba 3's `gaussian` radius in standard deviations.
 pub const GAUSSIAN_RADIUS_STDDEVS: f64 = 4.0;
+/// Accepted filter widths (tent radius, Gaussian stddev), in pixels. Below 10⁻³ pixel a filter
+/// is a point sample (and below ~10⁻¹⁵⁴ the Gaussian's 1/σ² overflows, so its rejection sampler
+/// never accepted: the render hung); above 64 it is far beyond any useful reconstruction filter.
+pub const FILTER_WIDTH_RANGE: (f64, f64) = (1e-3, 64.0);
 
 #[derive(Debug, Clone, Copy, PartialEq, Default)]
 pub enum ReconstructionFilter {

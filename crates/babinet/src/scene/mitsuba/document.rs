@@ -27,6 +27,10 @@ const MIN_VERSION: (u32, u32, u32) = (2, 0, 0);
 
 pub(crate) struct Preprocessor<'r> {
     params: Vec<(String, String)>,
+    /// Per command-line define (the first entries of `params`): whether the scene declared it
+    /// (`<default>`) or used it (`$name`). One that is neither is a typo (`-D rez=8`), which
+    /// would otherwise render silently with the scene's own value.
+    defines_used: Vec<bool>,
     include_stack: Vec<PathBuf>,
     resolver: &'r Resolver,
     /// Elements open above the one being converted (across includes).
@@ -35,8 +39,17 @@ pub(crate) struct Preprocessor<'r> {
 
 impl<'r> Preprocessor<'r> {
     pub fn new(defines: &[(String, String)], resolver: &'r Resolver) -> Self {
+        // A name defined twice: the later value wins, as on a command line.
+        let mut params: Vec<(String, String)> = Vec::new();
+        for (k, v) in defines {
+            match params.iter_mut().find(|(name, _)| name == k) {
+                Some(p) => p.1 = v.clone(),
+                None => params.push((k.clone(), v.clone())),
+            }
+        }
         Preprocessor {
-            params: defines.to_vec(),
+            defines_used: vec![false; params.len()],
+            params,
             include_stack: Vec::new(),
             resolver,
             depth: 0,
@@ -48,6 +61,29 @@ impl<'r> Preprocessor<'r> {
         self.include_stack.push(file.to_path_buf());
         let mut roots = self.document(text, file, true)?;
         self.include_stack.pop();
+        if let Some(i) = self.defines_used.iter().position(|&used| !used) {
+            let declared: Vec<&str> = self.params[self.defines_used.len()..]
+                .iter()
+                .map(|(k, _)| k.as_str())
+                .collect();
+            return Err(Error::parse(
+                Location {
+                    file: file.into(),
+                    element: "scene parameters".into(),
+                    ..Default::default()
+                },
+                format!(
+                    "the scene has no parameter '{}' (no <default name=\"{0}\"> and no ${0}); \
+                     its parameters: {}",
+                    self.params[i].0,
+                    if declared.is_empty() {
+                        "none".to_string()
+                    } else {
+                        declared.join(", ")
+                    }
+                ),
+            ));
+        }
         match roots.pop() {
             Some(root) if roots.is_empty() && root.tag == "scene" => Ok(root),
             _ => Err(Error::parse(
@@ -150,8 +186,10 @@ impl<'r> Preprocessor<'r> {
                 if name.is_empty() {
                     return Err(el.err("<default> needs a non-empty name"));
                 }
-                if !self.params.iter().any(|(k, _)| *k == name) {
-                    self.params.push((name, el.required("value")?.to_string()));
+                match self.params.iter().position(|(k, _)| *k == name) {
+                    Some(i) if i < self.defines_used.len() => self.defines_used[i] = true,
+                    Some(_) => {}
+                    None => self.params.push((name, el.required("value")?.to_string())),
                 }
                 if node.children().any(|c| c.is_element()) {
                     return Err(el.err("<default> cannot have children"));
@@ -223,27 +261,34 @@ impl<'r> Preprocessor<'r> {
         {
             return Err(el.err(format!("<include> cycle: {}", chain())));
         }
-        let text = std::fs::read_to_string(&path).map_err(|e| {
+        let bytes = std::fs::read(&path).map_err(|e| {
             el.err(format!(
                 "cannot read included file '{}': {e}",
                 path.display()
             ))
         })?;
+        let text = super::utf8_text(bytes, &path)?;
         self.include_stack.push(path.clone());
         let result = self.document(&text, &path, false);
         self.include_stack.pop();
         result
     }
 
-    fn substitute(&self, value: &str) -> Result<String, String> {
+    fn substitute(&mut self, value: &str) -> Result<String, String> {
         if !value.contains('$') {
             return Ok(value.to_string());
         }
-        let mut params: Vec<&(String, String)> = self.params.iter().collect();
-        params.sort_by_key(|(k, _)| std::cmp::Reverse(k.len()));
+        let mut params: Vec<(usize, &(String, String))> = self.params.iter().enumerate().collect();
+        params.sort_by_key(|(_, (k, _))| std::cmp::Reverse(k.len()));
         let mut out = value.to_string();
-        for (k, v) in params {
-            out = out.replace(&format!("${k}"), v);
+        for (i, (k, v)) in params {
+            let key = format!("${k}");
+            if out.contains(&key) {
+                out = out.replace(&key, v);
+                if let Some(used) = self.defines_used.get_mut(i) {
+                    *used = true;
+                }
+            }
         }
         if out.contains('$') {
             return Err(format!(

@@ -41,16 +41,18 @@ fn fsd(p: &mut Props<'_>) -> Result<FsdSettings> {
             .err(format!("fsd_probability {probability} must lie in (0, 1)")));
     }
     let beam_sigma = p.float_or("fsd_beam_sigma", d.beam_sigma_wavelengths)?;
-    if !(beam_sigma > 0.0 && beam_sigma.is_finite()) {
-        return Err(p.element("fsd_beam_sigma").unwrap_or(p.el).err(format!(
-            "fsd_beam_sigma {beam_sigma} must be a positive number of wavelengths"
-        )));
+    if let Err(why) = crate::integrators::check_beam_sigma(beam_sigma) {
+        return Err(p
+            .element("fsd_beam_sigma")
+            .unwrap_or(p.el)
+            .err(format!("fsd_beam_sigma {why}")));
     }
     let radius = p.float_or("fsd_search_radius", d.search_radius_sigmas)?;
-    if !(radius > 0.0 && radius.is_finite()) {
-        return Err(p.element("fsd_search_radius").unwrap_or(p.el).err(format!(
-            "fsd_search_radius {radius} must be a positive number of beam sigmas"
-        )));
+    if let Err(why) = crate::integrators::check_search_radius(radius) {
+        return Err(p
+            .element("fsd_search_radius")
+            .unwrap_or(p.el)
+            .err(format!("fsd_search_radius {why}")));
     }
     Ok(FsdSettings {
         enabled,

@@ -31,7 +31,7 @@ use std::path::Path;
 /// Loads a Mitsuba 3 XML scene file. `defines` are `$name` values (like Mitsuba's `-D name=value`)
 /// that override the file's `<default>`s.
 pub fn load_scene(path: &Path, defines: &[(String, String)]) -> Result<SceneDescription> {
-    let text = std::fs::read_to_string(path).map_err(|e| {
+    let bytes = std::fs::read(path).map_err(|e| {
         Error::parse(
             Location {
                 file: path.to_path_buf(),
@@ -41,7 +41,26 @@ pub fn load_scene(path: &Path, defines: &[(String, String)]) -> Result<SceneDesc
             format!("cannot read scene file: {e}"),
         )
     })?;
+    let text = utf8_text(bytes, path)?;
     load_scene_str(&text, path, defines)
+}
+
+/// The text of file `path` (read as `bytes`), or an error at the line and column (in
+/// characters) of its first byte that is not UTF-8 — where a text editor can go.
+pub(crate) fn utf8_text(bytes: Vec<u8>, path: &Path) -> Result<String> {
+    String::from_utf8(bytes).map_err(|e| {
+        let good = &e.as_bytes()[..e.utf8_error().valid_up_to()];
+        let good = std::str::from_utf8(good).unwrap_or_default();
+        Error::parse(
+            Location {
+                file: path.to_path_buf(),
+                line: good.matches('\n').count() as u32 + 1,
+                column: good.rsplit('\n').next().unwrap_or("").chars().count() as u32 + 1,
+                element: "file text".into(),
+            },
+            format!("not valid UTF-8 (byte {} of the file)", good.len()),
+        )
+    })
 }
 
 /// Loads a scene from XML text as if it were the file `virtual_path`: relative file names resolve

@@ -345,17 +345,26 @@ pub(crate) fn hdrfilm<'a>(_: &mut Loader<'a>, p: &mut Props<'a>) -> Result<FilmD
 /// A positive, finite filter parameter (pixels) with Mitsuba's default.
 fn filter_width(p: &mut Props<'_>, name: &'static str, default: f64) -> Result<f64> {
     let v = p.float(name)?.unwrap_or(default);
-    if v > 0.0 && v <= MAX_FILTER_RADIUS {
+    let (lo, hi) = crate::sensors::filter::FILTER_WIDTH_RANGE;
+    if (lo..=hi).contains(&v) {
         Ok(v)
     } else {
         Err(p.element(name).unwrap_or(p.el).err(format!(
-            "{name} {v} must be in (0, {MAX_FILTER_RADIUS}] pixels"
+            "{name} {} must be in [{lo}, {hi}] pixels",
+            shown(v)
         )))
     }
 }
 
-/// Largest filter parameter accepted (pixels): far beyond any useful reconstruction filter.
-const MAX_FILTER_RADIUS: f64 = 64.0;
+/// A number as written in messages: plain, or in exponent form far from 1 (1e-200 would print
+/// 200 digits).
+fn shown(v: f64) -> String {
+    if v.is_finite() && v != 0.0 && !(1e-3..1e6).contains(&v.abs()) {
+        format!("{v:e}")
+    } else {
+        format!("{v}")
+    }
+}
 
 /// `<rfilter type="box">` (no parameters, one pixel, as Mitsuba's).
 pub(crate) fn box_filter<'a>(_: &mut Props<'a>) -> Result<ReconstructionFilter> {

@@ -41,13 +41,20 @@ impl<'a> Loader<'a> {
                 id
             }
         };
-        mesh.validate(&format!("mesh of shape '{id}'"))
+        // A mesh file's name in the messages (its own errors name it already).
+        let from_file = el
+            .children
+            .iter()
+            .find(|c| c.tag == "string" && c.attr("name") == Some("filename"))
+            .and_then(|c| c.attr("value"))
+            .map_or(String::new(), |f| format!(" (from '{f}')"));
+        mesh.validate(&format!("mesh of shape '{id}'{from_file}"))
             .map_err(|e| match e {
                 Error::Invalid { what, message } => el.err(format!("invalid {what}: {message}")),
                 other => other,
             })?;
         if mesh.indices.is_empty() {
-            return Err(el.err(format!("shape '{id}' has no triangles")));
+            return Err(el.err(format!("shape '{id}'{from_file} has no triangles")));
         }
         let bsdf = self.shape_bsdf(bsdf_child)?;
         let emitter = match emitter_child {

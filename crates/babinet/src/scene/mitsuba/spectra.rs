@@ -146,12 +146,13 @@ impl<'a> Loader<'a> {
             }
             (None, Some(f)) => {
                 let path = self.resolver.resolve(f, &el.file);
-                let text = std::fs::read_to_string(&path).map_err(|e| {
+                let bytes = std::fs::read(&path).map_err(|e| {
                     el.err(format!(
                         "cannot read spectrum file '{}': {e}",
                         path.display()
                     ))
                 })?;
+                let text = super::utf8_text(bytes, &path)?;
                 spd_samples(&text, &path)?
             }
             _ => {
