@@ -559,7 +559,7 @@ fn fsd_refuses_coordinates_beyond_its_precision() {
 }
 
 /// More threads than image rows: the render uses one per row (it used to spawn all 4096, which
-/// took > 20 s for a 2 × 2 image); the image is the same as on one thread.
+/// took > 20 s for a 2 × 2 image).
 #[test]
 fn threads_beyond_the_rows_are_not_spawned() {
     let dir = tmp("threads");

@@ -33,6 +33,12 @@ fn run(scene: &Scene, sensor: usize, spp: u32) -> Vec<f64> {
     out.film.means()
 }
 
+/// Pixel means of sensor 0 of an XML scene.
+fn run_xml(xml: &str, spp: u32) -> Vec<f64> {
+    let d = load_scene_str(xml, Path::new("inline.xml"), &[]).unwrap();
+    run(&Scene::new(d).unwrap(), 0, spp)
+}
+
 fn plane_desc(kind: SensorKind, (w, h): (u32, u32), response: SensorResponse) -> SensorDesc {
     SensorDesc {
         id: None,
@@ -313,10 +319,7 @@ fn hide_emitters_keeps_a_plane_sensors_direct_light() {
 </scene>"#
         )
     };
-    let render_xml = |integrator: &str, hide: bool| {
-        let d = load_scene_str(&xml(integrator, hide), Path::new("hide.xml"), &[]).unwrap();
-        run(&Scene::new(d).unwrap(), 0, 2048)
-    };
+    let render_xml = |integrator: &str, hide: bool| run_xml(&xml(integrator, hide), 2048);
     let hidden = render_xml("bdpt", true);
     assert_eq!(hidden, render_xml("bdpt", false));
     for other in ["path", "ptracer"] {
@@ -327,5 +330,55 @@ fn hide_emitters_keeps_a_plane_sensors_direct_light() {
                 "pixel {i}: bdpt {a} vs {other} {b}"
             );
         }
+    }
+}
+
+/// `max_depth` on a plane sensor counts segments from the sensor point in every integrator
+/// (Mitsuba's irradiancemeter: 1 = direct light). A virtual plane that sees only a lamp's light
+/// reflected by a ceiling (the lamp faces up): nothing at depths 0 and 1, the one-bounce light
+/// from 2 on, equal in the path tracer, BDPT and the light tracer. (The path tracer counted
+/// one segment more — 0 at depth 2 — and the light tracer's direct splat ignored depth 0.)
+#[test]
+fn max_depth_counts_from_a_plane_sensor_in_every_integrator() {
+    let xml = |integrator: &str, depth: i32| {
+        format!(
+            r#"<scene version="3.0.0">
+    <integrator type="{integrator}"><integer name="max_depth" value="{depth}"/></integrator>
+    <sensor type="irradianceplane">
+        <transform name="to_world"><scale x="0.5" y="0.5"/></transform>
+        <film type="hdrfilm"><integer name="width" value="1"/><integer name="height" value="1"/>
+            <string name="wavelength" value="550nm"/></film>
+        <sampler type="independent"><integer name="sample_count" value="1"/></sampler>
+    </sensor>
+    <shape type="rectangle">
+        <transform name="to_world"><scale value="0.2"/><translate z="0.3"/></transform>
+        <emitter type="area"><spectrum name="radiance" type="uniform"><float name="value" value="1"/></spectrum></emitter>
+        <bsdf type="diffuse"><float name="reflectance" value="0"/></bsdf>
+    </shape>
+    <shape type="rectangle">
+        <transform name="to_world"><scale value="3"/><rotate x="1" angle="180"/><translate z="1"/></transform>
+        <bsdf type="diffuse"><float name="reflectance" value="0.5"/></bsdf>
+    </shape>
+</scene>"#
+        )
+    };
+    let value = |integrator: &str, depth: i32| run_xml(&xml(integrator, depth), 8192)[0];
+    for integrator in ["path", "bdpt", "ptracer"] {
+        for depth in [0, 1] {
+            assert_eq!(
+                value(integrator, depth),
+                0.0,
+                "{integrator} at depth {depth}"
+            );
+        }
+    }
+    let reference = value("bdpt", 2);
+    assert!(reference > 0.01, "{reference}");
+    for integrator in ["path", "ptracer"] {
+        let v = value(integrator, 2);
+        assert!(
+            (v - reference).abs() < 0.05 * reference,
+            "{integrator} {v} vs bdpt {reference}"
+        );
     }
 }

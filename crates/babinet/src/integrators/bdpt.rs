@@ -1394,7 +1394,8 @@ impl BidirIntegrator {
                 let u_x = rng.next_2d();
                 let pmf = Self::light_pmf(scene);
                 let (x, pixel) = ps.sample_point(u_x);
-                if pmf > 0.0 {
+                // A path of one segment: none at max_depth 0.
+                if pmf > 0.0 && max_vertices >= 2 {
                     let li = ((u_light * scene.emitters.len() as f64) as usize)
                         .min(scene.emitters.len() - 1);
                     if let Some(es) =

@@ -1,6 +1,7 @@
 //! Backward (camera-to-light) spectral path tracer with next-event estimation and multiple
 //! importance sampling (Veach 1997, §9.2, power heuristic β = 2), Russian roulette, and Mitsuba 3's
-//! `max_depth` convention (1 = emitters seen directly, 2 = direct illumination, −1 = unbounded).
+//! `max_depth` convention (1 = emitters seen directly, 2 = direct illumination, −1 = unbounded;
+//! a plane sensor's point is the path's end, so there 1 = direct irradiance, as in BDPT).
 
 use super::PathVertex;
 use crate::math::Frame;
@@ -116,6 +117,7 @@ impl PathIntegrator {
     ) -> f64 {
         let origin = camera_ray.origin + camera_ray.dir * camera_ray.t_min;
         let mut walk = Walk {
+            extra_depth: 0,
             radiance: 0.0,
             beta: 1.0,
             origin,
@@ -130,8 +132,8 @@ impl PathIntegrator {
     }
 
     /// Irradiance (W/m², per unit wavelength for continuous spectra) at point `p` on the side of
-    /// unit normal `n`: `p` is an ideal cosine probe (the first path vertex, like the first hit of
-    /// an irradiance camera, same depth convention: `max_depth` 2 = direct light only). If
+    /// unit normal `n`: `p` is an ideal cosine probe, the path's sensor end (`max_depth` 1 =
+    /// direct light only, as BDPT, the light tracer and Mitsuba's irradiancemeter count). If
     /// `on_surface`, `p` lies on scene geometry and rays leave from it offset along `n`
     /// ([`Scene::spawn_origin`]); otherwise (a virtual plane) from `p` itself.
     #[allow(clippy::too_many_arguments)]
@@ -147,6 +149,7 @@ impl PathIntegrator {
         rays: &mut RayCount,
     ) -> f64 {
         let mut walk = Walk {
+            extra_depth: 1,
             radiance: 0.0,
             beta: 1.0,
             origin: p,
@@ -156,7 +159,7 @@ impl PathIntegrator {
             prev_delta: true,
             prev_p: p,
         };
-        if self.max_depth() < 2 {
+        if self.max_depth() < 1 {
             return 0.0;
         }
         let frame = Frame::from_normal(n);
@@ -202,7 +205,7 @@ impl PathIntegrator {
         rays: &mut RayCount,
     ) {
         let lambda = vertex.wavelength;
-        let max_depth = self.max_depth();
+        let max_depth = self.max_depth().saturating_add(walk.extra_depth);
         let light_pmf = Self::light_pmf(scene);
         // `depth` = index of the current hit; the path to it has depth + 1 segments.
         while depth < max_depth {
@@ -361,6 +364,10 @@ impl PathIntegrator {
 /// The state of a path between vertices: what it has gathered, its throughput, the next ray, and
 /// the previous scattering event (for MIS on emitter hits).
 struct Walk {
+    /// Segments not counted against `max_depth`: 1 for a plane sensor's point, which is the
+    /// path's sensor end (as in BDPT and Mitsuba's irradiancemeter: `max_depth` 1 = direct
+    /// light), not a first hit as for an irradiance camera.
+    extra_depth: u32,
     radiance: f64,
     beta: f64,
     origin: DVec3,
