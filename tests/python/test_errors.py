@@ -45,6 +45,11 @@ def test_xml_text_errors_name_the_virtual_path():
         babinet.Scene.from_xml("<scene version='3.0.0'><nope/></scene>", "virtual.xml")
 
 
+def test_unknown_define_is_a_scene_error_listing_the_parameters(cornell_path):
+    with pytest.raises(babinet.SceneError, match=r"no parameter 'rez'.*spp, resx, resy"):
+        babinet.load_scene(cornell_path, rez=8)
+
+
 def test_bad_define_value_is_a_located_scene_error(cornell_path):
     with pytest.raises(babinet.SceneError, match=r"cornell-box.xml:\d+:\d+ .*'many' is not an integer"):
         babinet.load_scene(cornell_path, spp="many")
