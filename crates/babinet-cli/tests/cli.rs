@@ -556,6 +556,22 @@ fn fsd_refuses_coordinates_beyond_its_precision() {
     );
     let off = run("false");
     assert!(off.status.success(), "{}", stderr(&off));
+    // The path tracer is ray optics only: no FSD, no limit.
+    let path = dir.join("far-path.xml");
+    let text = std::fs::read_to_string(&scene).unwrap();
+    let ptracer = r#"<integrator type="ptracer"><boolean name="fsd" value="$fsd"/></integrator>"#;
+    std::fs::write(&path, text.replace(ptracer, r#"<integrator type="path"/>"#)).unwrap();
+    let o = babinet()
+        .args([
+            "render",
+            path.to_str().unwrap(),
+            "-o",
+            dir.to_str().unwrap(),
+            "--quiet",
+        ])
+        .output()
+        .unwrap();
+    assert!(o.status.success(), "{}", stderr(&o));
 }
 
 /// More threads than image rows: the render uses one per row (it used to spawn all 4096, which

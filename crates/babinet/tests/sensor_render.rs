@@ -382,3 +382,45 @@ fn max_depth_counts_from_a_plane_sensor_in_every_integrator() {
         );
     }
 }
+
+/// FSD's coordinate limit (render::FSD_MAX_COORDINATE_WAVELENGTHS) applies where FSD runs: the
+/// path tracer is ray optics only, so a scene built with FSD settings on and a shape 10¹⁶ m out
+/// renders with it, and is refused, naming the shape, with the light tracer.
+#[test]
+fn fsd_coordinate_limit_applies_to_fsd_integrators_only() {
+    use babinet::scene::IntegratorKind;
+    for (kind, renders) in [
+        (IntegratorKind::Path, true),
+        (IntegratorKind::LightTracer, false),
+    ] {
+        let (mut d, wall) = wall_scene(0.0, false);
+        let mut far = d.shapes[wall].clone();
+        far.id = "far".into();
+        for p in &mut far.mesh.positions {
+            p.x += 1e16;
+        }
+        d.shapes.push(far);
+        d.integrator.kind = kind;
+        d.integrator.fsd = babinet::integrators::FsdSettings::default();
+        d.sensors.push(plane_desc(
+            SensorKind::ShapeIrradiance { shape: wall },
+            (1, 1),
+            MONO,
+        ));
+        let scene = Scene::new(d).unwrap();
+        let opts = RenderOptions {
+            spp: Some(1),
+            seed: Some(1),
+            threads: 1,
+            first_sample: 0,
+        };
+        let out = render(&scene, 0, &opts, &AtomicBool::new(false), &|_, _| {});
+        match out {
+            Ok(_) => assert!(renders, "{kind:?} rendered"),
+            Err(e) => assert!(
+                !renders && e.to_string().contains("shape 'far'"),
+                "{kind:?}: {e}"
+            ),
+        }
+    }
+}

@@ -169,7 +169,8 @@ const RGB_SHORTEST_WAVELENGTH: f64 = 360e-9;
 /// Refuses FSD where a vertex lies beyond [`FSD_MAX_COORDINATE_WAVELENGTHS`] of the film's
 /// shortest wavelength, naming the shape.
 fn check_fsd_precision(scene: &Scene, response: SensorResponse) -> Result<()> {
-    if !scene.integrator.fsd.enabled {
+    // The path tracer is ray optics only, whatever its FSD settings say.
+    if !scene.integrator.fsd.enabled || scene.integrator.kind == IntegratorKind::Path {
         return Ok(());
     }
     let lambda = match response {
