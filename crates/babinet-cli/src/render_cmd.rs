@@ -30,7 +30,7 @@ pub struct RenderArgs {
     /// Output directory (created if missing).
     #[arg(short, long, default_value = "out")]
     pub output: PathBuf,
-    /// Override a scene `<default>`: -D name=value (repeatable).
+    /// Override a scene `<default>`: -D name=value (repeatable; the last of one name wins; a name the scene does not have is an error).
     #[arg(short = 'D', value_name = "NAME=VALUE")]
     pub defines: Vec<String>,
     /// Samples per pixel (default: the scene's sampler `sample_count`).

@@ -486,11 +486,14 @@ fn unknown_defines_are_errors() {
         }
         babinet().args(&args).output().unwrap()
     };
-    let typo = run(&["rez=8", "spp=1"]);
+    // Next to valid defines, which the list of the scene's parameters still names.
+    let typo = run(&["spp=1", "resx=4", "resy=4", "rez=8"]);
     assert_eq!(typo.status.code(), Some(1));
     let e = stderr(&typo);
     assert!(
-        e.contains("cornell-box.xml") && e.contains("no parameter 'rez'") && e.contains("resx"),
+        e.contains("cornell-box.xml")
+            && e.contains("no parameter 'rez'")
+            && e.contains("its parameters: spp, resx, resy, max_depth"),
         "{e}"
     );
     let twice = run(&["spp=1", "resx=8", "resy=8", "resx=4"]);
@@ -551,7 +554,7 @@ fn fsd_refuses_coordinates_beyond_its_precision() {
     assert_eq!(on.status.code(), Some(1));
     let e = stderr(&on);
     assert!(
-        e.contains("far.xml:16") && e.contains("shape 'far'") && e.contains("2^40 wavelengths"),
+        e.contains("far.xml:16") && e.contains("shape 'far'") && e.contains("2^45 wavelengths"),
         "{e}"
     );
     let off = run("false");

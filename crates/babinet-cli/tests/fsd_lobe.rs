@@ -221,7 +221,7 @@ fn bad_arguments_fail_with_a_message() {
     // Grids and sample sets too large for any machine (8·10¹⁸ and 4·10¹⁸ bytes: beyond even a
     // 57-bit address space) are errors naming the option and the memory — not an allocation
     // abort (exit 134); a grid whose cell count overflows likewise.
-    let cases: [(&str, &str, &str, &[&str], &str); 8] = [
+    let cases: [(&str, &str, &str, &[&str], &str); 10] = [
         ("0,0,0", "0,1,0", "-500nm", &[], "positive"),
         (
             "0,0,0",
@@ -253,6 +253,22 @@ fn bad_arguments_fail_with_a_message() {
             "--beam-sigma",
         ),
         ("0,0,0", "0,0,2", "500nm", &[], "parallel"),
+        // A σ of 10²⁰⁰λ wrote an all-NaN lobe and JSON with bare NaN; a hit 10¹⁶ m out
+        // panicked in the sampling tables.
+        (
+            "0,0,0",
+            "0,1,0",
+            "500nm",
+            &["--beam-sigma", "1e200"],
+            "--beam-sigma: 1e200 must lie in [1, 1e6] wavelengths",
+        ),
+        (
+            "1e16,0,0",
+            "0,1,0",
+            "500nm",
+            &[],
+            "double_slit.obj: a vertex or the origin",
+        ),
         ("1,2", "0,1,0", "500nm", &[], "X,Y,Z"),
     ];
     for (origin, up, wavelength, extra, expect) in cases {

@@ -69,8 +69,14 @@ fn reconstruction_filter(name: &str, width: Option<f64>) -> PyResult<Reconstruct
         if (lo..=hi).contains(&w) {
             Ok(w)
         } else {
+            // Exponent form far from 1 (1e-300 would print 300 digits).
+            let shown = if w.is_finite() && w != 0.0 && !(1e-3..1e6).contains(&w.abs()) {
+                format!("{w:e}")
+            } else {
+                format!("{w}")
+            };
             Err(value_error(format!(
-                "perspective: rfilter_width {w} must be in [{lo}, {hi}] pixels"
+                "perspective: rfilter_width {shown} must be in [{lo}, {hi}] pixels"
             )))
         }
     };

@@ -336,11 +336,12 @@ fn hide_emitters_keeps_a_plane_sensors_direct_light() {
 /// `max_depth` on a plane sensor counts segments from the sensor point in every integrator
 /// (Mitsuba's irradiancemeter: 1 = direct light). A virtual plane that sees only a lamp's light
 /// reflected by a ceiling (the lamp faces up): nothing at depths 0 and 1, the one-bounce light
-/// from 2 on, equal in the path tracer, BDPT and the light tracer. (The path tracer counted
+/// from 2 on, equal in the path tracer, BDPT and the light tracer; with the lamp turned down,
+/// depth 1 is its direct light in all three. (The path tracer counted
 /// one segment more — 0 at depth 2 — and the light tracer's direct splat ignored depth 0.)
 #[test]
 fn max_depth_counts_from_a_plane_sensor_in_every_integrator() {
-    let xml = |integrator: &str, depth: i32| {
+    let scene_xml = |integrator: &str, depth: i32, lamp_turn: f64| {
         format!(
             r#"<scene version="3.0.0">
     <integrator type="{integrator}"><integer name="max_depth" value="{depth}"/></integrator>
@@ -351,7 +352,7 @@ fn max_depth_counts_from_a_plane_sensor_in_every_integrator() {
         <sampler type="independent"><integer name="sample_count" value="1"/></sampler>
     </sensor>
     <shape type="rectangle">
-        <transform name="to_world"><scale value="0.2"/><translate z="0.3"/></transform>
+        <transform name="to_world"><scale value="0.2"/><rotate x="1" angle="{lamp_turn}"/><translate z="0.3"/></transform>
         <emitter type="area"><spectrum name="radiance" type="uniform"><float name="value" value="1"/></spectrum></emitter>
         <bsdf type="diffuse"><float name="reflectance" value="0"/></bsdf>
     </shape>
@@ -362,7 +363,7 @@ fn max_depth_counts_from_a_plane_sensor_in_every_integrator() {
 </scene>"#
         )
     };
-    let value = |integrator: &str, depth: i32| run_xml(&xml(integrator, depth), 8192)[0];
+    let value = |integrator: &str, depth: i32| run_xml(&scene_xml(integrator, depth, 0.0), 8192)[0];
     for integrator in ["path", "bdpt", "ptracer"] {
         for depth in [0, 1] {
             assert_eq!(
@@ -379,6 +380,17 @@ fn max_depth_counts_from_a_plane_sensor_in_every_integrator() {
         assert!(
             (v - reference).abs() < 0.05 * reference,
             "{integrator} {v} vs bdpt {reference}"
+        );
+    }
+    // The lamp turned to face the plane: depth 1 is its direct light, the same everywhere.
+    let direct = |integrator: &str| run_xml(&scene_xml(integrator, 1, 180.0), 4096)[0];
+    let reference = direct("bdpt");
+    assert!(reference > 0.1, "{reference}");
+    for integrator in ["path", "ptracer"] {
+        let v = direct(integrator);
+        assert!(
+            (v - reference).abs() < 0.03 * reference,
+            "direct: {integrator} {v} vs bdpt {reference}"
         );
     }
 }

@@ -207,7 +207,8 @@ impl PathIntegrator {
         let lambda = vertex.wavelength;
         let max_depth = self.max_depth().saturating_add(walk.extra_depth);
         let light_pmf = Self::light_pmf(scene);
-        // `depth` = index of the current hit; the path to it has depth + 1 segments.
+        // `depth` = index of the current hit; the path to it has depth + 1 segments, less
+        // `walk.extra_depth` from a plane sensor's point (whose probe is depth 0).
         while depth < max_depth {
             rays.0 += 1;
             let Some(hit) = scene.intersect(walk.origin, walk.dir, walk.t_max) else {
@@ -220,7 +221,7 @@ impl PathIntegrator {
             let probe = depth == 0 && self.measure == Measure::Irradiance;
             let dir = walk.dir;
 
-            // Emission seen at this hit (path of depth + 1 segments).
+            // Emission seen at this hit (path of depth + 1 − extra_depth segments).
             if let Some(ei) = shape.emitter {
                 let hidden = depth == 0 && self.settings.hide_emitters;
                 if !probe && !hidden {
@@ -349,8 +350,9 @@ impl PathIntegrator {
         walk.dir = wi_world;
         walk.t_max = f64::INFINITY;
 
-        // Russian roulette from rr_depth on (counted in path segments, like Mitsuba).
-        if depth + 1 >= self.settings.rr_depth {
+        // Russian roulette from rr_depth on (counted in path segments, like Mitsuba; a plane
+        // sensor's point is the path's end, not a segment's: `Walk::extra_depth`).
+        if depth + 1 >= self.settings.rr_depth.saturating_add(walk.extra_depth) {
             let q = walk.beta.min(RR_MAX_SURVIVAL);
             if rng.next_f64() >= q {
                 return false;

@@ -155,14 +155,14 @@ fn located(source: &crate::error::Location, what: &str, message: String) -> Erro
     }
 }
 
-/// Largest vertex coordinate, in wavelengths, at which free-space diffraction is computed: 2⁴⁰.
-/// The construction works in f64 on positions projected about the hit, so a coordinate of
-/// 2⁴⁰λ carries a rounding of 2⁻¹²λ — still below the weld tolerance (10⁻³λ) and far below the
-/// beam (25λ) — and an edge there is < 2⁴⁵ tessellation pieces long, so the pieces' grid
-/// t = s/n stays exact to far below a piece. Beyond it (a vertex at 10¹⁶ m with a 550 nm film)
-/// the pieces came out longer than the sampling tables reach and the render panicked.
-/// 2⁴⁰λ is 6·10⁵ m at 550 nm and 10¹¹ m at 10 cm.
-pub const FSD_MAX_COORDINATE_WAVELENGTHS: f64 = 1_099_511_627_776.0;
+/// Largest vertex coordinate, in wavelengths, at which free-space diffraction is computed: 2⁴⁵.
+/// The construction tessellates a boundary edge on the grid t = s/n of n ≤ length/λ pieces
+/// (pieces ≤ σ ≥ 1λ); an edge within 2⁴⁵λ of the origin has n ≤ 2⁴⁶, so the grid's f64
+/// parameters still place a piece to 2⁻⁷ of its length, and f64 positions there carry a
+/// rounding of 2⁻⁸λ, far below the beam (25λ). Beyond it (a vertex at 10¹⁶ m with a 550 nm
+/// film: n ≈ 10²¹ saturated its integer) the pieces came out longer than the sampling tables
+/// reach and the render panicked. 2⁴⁵λ is 1.3·10⁷ m at 360 nm and 3.5·10¹² m at 10 cm.
+pub const FSD_MAX_COORDINATE_WAVELENGTHS: f64 = 35_184_372_088_832.0;
 /// Shortest wavelength an RGB film samples (the CIE tables' 360 nm).
 const RGB_SHORTEST_WAVELENGTH: f64 = 360e-9;
 
@@ -191,8 +191,8 @@ fn check_fsd_precision(scene: &Scene, response: SensorResponse) -> Result<()> {
                 "shape",
                 format!(
                     "shape '{}' has a vertex coordinate of {largest:e} m, beyond the {limit:e} m \
-                     (2^40 wavelengths at {lambda:e} m) up to which free-space diffraction keeps \
-                     wavelength-scale precision: move the scene nearer the origin, or render with \
+                     (2^45 wavelengths at {lambda:e} m) up to which free-space diffraction can \
+                     tessellate its edges: move the scene nearer the origin, or render with \
                      fsd=false",
                     shape.id
                 ),

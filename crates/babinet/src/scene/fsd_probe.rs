@@ -128,8 +128,8 @@ pub fn fsd_probe(mesh: TriangleMesh, settings: &FsdProbeSettings) -> Result<FsdP
         return Err(Error::invalid(
             "mesh",
             format!(
-                "a vertex or the origin lies {largest:e} m out, beyond the {limit:e} m (2^40 \
-                 wavelengths) up to which free-space diffraction keeps wavelength-scale precision"
+                "a vertex or the origin lies {largest:e} m out, beyond the {limit:e} m (2^45 \
+                 wavelengths) up to which free-space diffraction can tessellate its edges"
             ),
         ));
     }

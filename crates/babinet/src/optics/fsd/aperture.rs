@@ -412,6 +412,11 @@ fn segment_beyond_reach(qa: DVec2, qb: DVec2, reach: f64) -> bool {
         && segment_distance_to_origin(qa, qb) > reach
 }
 
+/// Share of the sampling tables' reach a tessellation piece may use: pieces of exactly
+/// TABLE_RHO_MAX/k (σ beyond 318λ) came out a few ulps longer after the grid's divisions and
+/// failed `FsdLobe::new`'s check.
+const TABLE_REACH_SHARE: f64 = 1.0 - 1e-9;
+
 /// What every boundary edge of one construction shares, computed once per `finish` (each was a
 /// division per edge, several on the chain to its first piece).
 #[derive(Debug, Clone, Copy)]
@@ -433,7 +438,7 @@ impl EdgeConstants {
         EdgeConstants {
             max_len: params
                 .max_edge_length
-                .min(TABLE_RHO_MAX / params.wavenumber()),
+                .min(TABLE_RHO_MAX / params.wavenumber() * TABLE_REACH_SHARE),
             sigma2,
             inv_sigma4: 1.0 / (sigma2 * sigma2),
             inv_2s2: 0.5 / sigma2,

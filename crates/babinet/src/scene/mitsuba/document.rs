@@ -31,6 +31,9 @@ pub(crate) struct Preprocessor<'r> {
     /// (`<default>`) or used it (`$name`). One that is neither is a typo (`-D rez=8`), which
     /// would otherwise render silently with the scene's own value.
     defines_used: Vec<bool>,
+    /// Names of the scene's `<default>`s, in document order (for the message of an unused
+    /// define).
+    declared: Vec<String>,
     include_stack: Vec<PathBuf>,
     resolver: &'r Resolver,
     /// Elements open above the one being converted (across includes).
@@ -49,6 +52,7 @@ impl<'r> Preprocessor<'r> {
         }
         Preprocessor {
             defines_used: vec![false; params.len()],
+            declared: Vec::new(),
             params,
             include_stack: Vec::new(),
             resolver,
@@ -62,10 +66,13 @@ impl<'r> Preprocessor<'r> {
         let mut roots = self.document(text, file, true)?;
         self.include_stack.pop();
         if let Some(i) = self.defines_used.iter().position(|&used| !used) {
-            let declared: Vec<&str> = self.params[self.defines_used.len()..]
-                .iter()
-                .map(|(k, _)| k.as_str())
-                .collect();
+            // The scene's parameters: its <default>s and the defines it used without one.
+            let mut declared: Vec<&str> = self.declared.iter().map(String::as_str).collect();
+            for (j, (k, _)) in self.params[..self.defines_used.len()].iter().enumerate() {
+                if self.defines_used[j] && !declared.contains(&k.as_str()) {
+                    declared.push(k);
+                }
+            }
             return Err(Error::parse(
                 Location {
                     file: file.into(),
@@ -185,6 +192,9 @@ impl<'r> Preprocessor<'r> {
                 let name = el.required("name")?.to_string();
                 if name.is_empty() {
                     return Err(el.err("<default> needs a non-empty name"));
+                }
+                if !self.declared.contains(&name) {
+                    self.declared.push(name.clone());
                 }
                 match self.params.iter().position(|(k, _)| *k == name) {
                     Some(i) if i < self.defines_used.len() => self.defines_used[i] = true,
