@@ -265,6 +265,21 @@ fn include_is_recursive_and_dissolves_scene_roots() {
     );
 }
 
+/// A file included twice defines its ids twice: the error says so instead of naming the same
+/// place as "first defined at".
+#[test]
+fn a_file_included_twice_is_named() {
+    let e = err(r#"<default name="refl" value="0.5"/>
+        <include filename="include/materials.xml"/>
+        <include filename="include/materials.xml"/>"#);
+    assert!(
+        e.contains("materials.xml:3")
+            && e.contains("duplicate id 'gray': this element is loaded twice")
+            && e.contains("included more than once"),
+        "{e}"
+    );
+}
+
 #[test]
 fn translate_forms() {
     let t = rows([

@@ -187,11 +187,21 @@ fn collect_ids<'a>(el: &'a Element, ids: &mut HashMap<String, &'a Element>) -> R
                 return Err(el.err("empty id"));
             }
             if let Some(prev) = ids.insert(id.to_string(), el) {
-                return Err(el.err(format!(
-                    "duplicate id '{id}' (first defined at {}:{})",
-                    prev.file.display(),
-                    prev.line
-                )));
+                // The same element twice: its file was included more than once.
+                let same = prev.file == el.file && prev.line == el.line && prev.column == el.column;
+                return Err(el.err(if same {
+                    format!(
+                        "duplicate id '{id}': this element is loaded twice — '{}' is included \
+                         more than once",
+                        el.file.display()
+                    )
+                } else {
+                    format!(
+                        "duplicate id '{id}' (first defined at {}:{})",
+                        prev.file.display(),
+                        prev.line
+                    )
+                }));
             }
         }
     }
