@@ -33,6 +33,18 @@ fn run(scene: &Scene, sensor: usize, spp: u32) -> Vec<f64> {
     out.film.means()
 }
 
+/// A 1 × 1 virtual irradiance plane at z = 0 facing +z, `n` × `n` pixels at 550 nm (XML).
+fn irradiance_plane(n: u32) -> String {
+    format!(
+        r#"<sensor type="irradianceplane">
+        <transform name="to_world"><scale x="0.5" y="0.5"/></transform>
+        <film type="hdrfilm"><integer name="width" value="{n}"/><integer name="height" value="{n}"/>
+            <string name="wavelength" value="550nm"/></film>
+        <sampler type="independent"><integer name="sample_count" value="1"/></sampler>
+    </sensor>"#
+    )
+}
+
 /// Pixel means of sensor 0 of an XML scene.
 fn run_xml(xml: &str, spp: u32) -> Vec<f64> {
     let d = load_scene_str(xml, Path::new("inline.xml"), &[]).unwrap();
@@ -301,16 +313,12 @@ fn xml_irradiancemeter_both_syntaxes_and_irradianceplane() {
 /// connection's weight for it: 1.11 against 1.63.)
 #[test]
 fn hide_emitters_keeps_a_plane_sensors_direct_light() {
+    let sensor = irradiance_plane(2);
     let xml = |integrator: &str, hide: bool| {
         format!(
             r#"<scene version="3.0.0">
     <integrator type="{integrator}"><boolean name="hide_emitters" value="{hide}"/></integrator>
-    <sensor type="irradianceplane">
-        <transform name="to_world"><scale x="0.5" y="0.5"/></transform>
-        <film type="hdrfilm"><integer name="width" value="2"/><integer name="height" value="2"/>
-            <string name="wavelength" value="550nm"/></film>
-        <sampler type="independent"><integer name="sample_count" value="1"/></sampler>
-    </sensor>
+    {sensor}
     <shape type="rectangle">
         <transform name="to_world"><rotate x="1" angle="180"/><translate z="1"/></transform>
         <emitter type="area"><spectrum name="radiance" type="uniform"><float name="value" value="1"/></spectrum></emitter>
@@ -341,16 +349,12 @@ fn hide_emitters_keeps_a_plane_sensors_direct_light() {
 /// one segment more — 0 at depth 2 — and the light tracer's direct splat ignored depth 0.)
 #[test]
 fn max_depth_counts_from_a_plane_sensor_in_every_integrator() {
+    let sensor = irradiance_plane(1);
     let scene_xml = |integrator: &str, depth: i32, lamp_turn: f64| {
         format!(
             r#"<scene version="3.0.0">
     <integrator type="{integrator}"><integer name="max_depth" value="{depth}"/></integrator>
-    <sensor type="irradianceplane">
-        <transform name="to_world"><scale x="0.5" y="0.5"/></transform>
-        <film type="hdrfilm"><integer name="width" value="1"/><integer name="height" value="1"/>
-            <string name="wavelength" value="550nm"/></film>
-        <sampler type="independent"><integer name="sample_count" value="1"/></sampler>
-    </sensor>
+    {sensor}
     <shape type="rectangle">
         <transform name="to_world"><scale value="0.2"/><rotate x="1" angle="{lamp_turn}"/><translate z="0.3"/></transform>
         <emitter type="area"><spectrum name="radiance" type="uniform"><float name="value" value="1"/></spectrum></emitter>
