@@ -634,8 +634,15 @@ impl BidirIntegrator {
                         } else {
                             (1.0 - p_fsd) * bs.pdf
                         };
+                        // The camera side would reach the previous vertex at its hit point,
+                        // not at the exit point the light left it from (an FSD continuation):
+                        // the reverse density is the one `camera_density_of_light_prev`
+                        // recomputes at connections, so every strategy weighs a path alike.
                         pdf_rev_solid = if bs.delta {
                             0.0
+                        } else if path[prev].fsd_label {
+                            let to_prev = v.frame.to_local((path[prev].p - s.p).normalize());
+                            bsdf.pdf(sp.lambda, bs.wi, to_prev)
                         } else {
                             bsdf.pdf(sp.lambda, bs.wi, wo)
                         };
@@ -816,6 +823,19 @@ impl BidirIntegrator {
         };
         let len = (end - from).length() * (1.0 - SHADOW_EPSILON);
         len > 0.0 && !scene.occluded(from, dir, len)
+    }
+
+    /// Where the light arriving at the vertex after light vertex `v` came from: the exit point
+    /// for an FSD continuation (the diffracted ray leaves from the opening), else `v` itself.
+    /// Light-side quantities at that next vertex — its material kernel, its light-side
+    /// density, the adjoint shading correction — use this direction, as the light walk that
+    /// generated it did; camera-side densities toward `v` use `v.p`, where a camera ray meets it.
+    fn arrival_origin(v: &Vertex) -> DVec3 {
+        if v.fsd_label {
+            v.exit
+        } else {
+            v.p
+        }
     }
 
     /// Light-side ray origin at light vertex `y` toward `to` for a label.
@@ -1144,7 +1164,7 @@ impl BidirIntegrator {
         scratch: &mut BidirScratch,
     ) -> f64 {
         let y = &light[s - 1];
-        let from = light[s - 2].p;
+        let from = Self::arrival_origin(&light[s - 2]);
         let d = y.p - x.p;
         let r2 = d.length_squared();
         let cos_x = x.ng.dot(d) / r2.sqrt();
@@ -1223,7 +1243,14 @@ impl BidirIntegrator {
                 if label && y.fsd.is_none() {
                     continue;
                 }
-                Self::light_end_kernel(scene, sp, y, light[s - 2].p, out, label)
+                Self::light_end_kernel(
+                    scene,
+                    sp,
+                    y,
+                    Self::arrival_origin(&light[s - 2]),
+                    out,
+                    label,
+                )
             };
             if k == 0.0 {
                 continue;
@@ -1285,7 +1312,7 @@ impl BidirIntegrator {
         if z_bsdf.is_delta() {
             return 0.0;
         }
-        let y_prev = light[s - 2].p;
+        let y_prev = Self::arrival_origin(&light[s - 2]);
         let z_prev = camera[t - 2].p;
         let d = z.p - y.p;
         let r2 = d.length_squared();
@@ -1437,7 +1464,8 @@ impl BidirIntegrator {
                         if label && y.fsd.is_none() {
                             continue;
                         }
-                        let k = Self::light_end_kernel(scene, sp, y, light[s - 2].p, out, label);
+                        let from = Self::arrival_origin(&light[s - 2]);
+                        let k = Self::light_end_kernel(scene, sp, y, from, out, label);
                         if k == 0.0 {
                             continue;
                         }
@@ -1626,5 +1654,69 @@ mod tests {
                 assert!(w2 < 1.0 && (w1 + w2 - 1.0).abs() < 1e-12, "{w1} + {w2}");
             }
         }
+    }
+
+    /// After an FSD continuation the light leaves x from its exit point in the opening, but a
+    /// camera ray from the next vertex w meets x at its hit point. The reverse density the
+    /// light walk stores for x (the camera side at w generating x) must be the one connections
+    /// recompute (`camera_density_of_light_prev`, toward x's hit point): with the exit point's
+    /// direction the two differed by up to 0.38 % on the Fig. 8 double slit (3314 paths), so
+    /// the MIS weights of a path through x did not quite sum to one.
+    #[test]
+    fn reverse_density_after_an_fsd_continuation_is_the_connections_one() {
+        let path = std::path::Path::new(env!("CARGO_MANIFEST_DIR"))
+            .join("../../scenes/fsd/fig8-double-slit.xml");
+        let desc = crate::scene::mitsuba::load_scene(&path, &[]).expect("Fig. 8 scene");
+        let scene = Scene::new(desc).expect("scene");
+        let integrator = BidirIntegrator::new(scene.integrator, false);
+        let sp = Spectral {
+            lambda: 550e-9,
+            measure: SpectralMeasure::Monochromatic,
+        };
+        let mut scratch = BidirScratch::new();
+        let (mut checked, mut largest_change) = (0, 0.0f64);
+        for i in 0..4000 {
+            let mut rng = SampleStream::new(17, 0, i);
+            let mut light = Vec::new();
+            integrator.trace_light(&scene, sp, &mut rng, &mut scratch, &mut light);
+            // x = light[1] continued by FSD, w = light[2] by its material (to light[3]).
+            if light.len() < 4 || !light[1].fsd_label || light[2].fsd_label || light[2].delta {
+                continue;
+            }
+            let recomputed = BidirIntegrator::camera_density_of_light_prev(
+                &scene, sp, &light, 3, light[3].p, false,
+            );
+            let stored = light[1].pdf_rev;
+            // The stored density samples toward light[3] along the sampled direction, the
+            // recomputed one toward its hit point (≈ 10⁻⁷ apart): equal to 10⁻⁵.
+            assert!(
+                (stored - recomputed).abs() <= 1e-5 * recomputed,
+                "sample {i}: stored {stored:e}, recomputed {recomputed:e}"
+            );
+            // What the exit point's direction would have given instead.
+            let (w, x) = (&light[2], &light[1]);
+            let Kind::Surface { shape } = w.kind else {
+                unreachable!()
+            };
+            let bsdf = &scene.bsdfs[scene.shapes[shape].bsdf];
+            let via_exit = to_area(
+                bsdf.pdf(
+                    sp.lambda,
+                    w.frame.to_local((light[3].p - w.p).normalize()),
+                    w.frame.to_local((x.exit - w.p).normalize()),
+                ),
+                w.p,
+                x,
+            );
+            largest_change = largest_change.max((via_exit / recomputed - 1.0).abs());
+            checked += 1;
+        }
+        assert!(
+            checked >= 100,
+            "only {checked} light subpaths continued by FSD and a material"
+        );
+        // The exit point sits up to 3σ = 75λ from the hit point, ≥ 5000λ from the walls: the
+        // test catches the old direction (largest change 3.8·10⁻³).
+        assert!(largest_change > 1e-3, "{largest_change:e}");
     }
 }
