@@ -131,7 +131,7 @@ fn scene_of(meshes: Vec<TriangleMesh>) -> Scene {
     Scene::new(b.build()).unwrap()
 }
 
-const KINDS: usize = 8;
+const KINDS: usize = 9;
 
 /// Scene `kind` with random parameters.
 fn random_scene(kind: usize, rng: &mut Rng) -> Scene {
@@ -293,6 +293,40 @@ fn random_scene(kind: usize, rng: &mut Rng) -> Scene {
                     ]),
                 ])
                 .collect()
+        }
+        // Contacts (`scene::border_partners`): on a rotated 2-triangle floor, a screen standing
+        // with its foot inside the floor's triangles, a tessellated decal lying on the floor
+        // (its borders inside them too) and a screen lifted just off it (a real gap).
+        8 => {
+            let w = 30.0 * h;
+            let on_floor = |p: DVec3| rot * p;
+            let floor = quad([
+                on_floor(DVec3::new(-w, 0.0, -w)),
+                on_floor(DVec3::new(w, 0.0, -w)),
+                on_floor(DVec3::new(w, 0.0, w)),
+                on_floor(DVec3::new(-w, 0.0, w)),
+            ]);
+            let x0 = rng.range(-0.5, 0.5) * w;
+            let standing = |y0: f64, x: f64| {
+                quad([
+                    on_floor(DVec3::new(x, y0, -0.6 * w)),
+                    on_floor(DVec3::new(x, 12.0 * h, -0.6 * w)),
+                    on_floor(DVec3::new(x, 12.0 * h, 0.6 * w)),
+                    on_floor(DVec3::new(x, y0, 0.6 * w)),
+                ])
+            };
+            let decal = sheet(
+                4,
+                4,
+                |i, j| on_floor(DVec3::new(x0 + i as f64 * h, 0.0, j as f64 * h)),
+                |_, _| true,
+            );
+            vec![
+                floor,
+                standing(0.0, x0),
+                decal,
+                standing(0.05 * h, x0 - 3.0 * h),
+            ]
         }
         // A box and a holed sheet together.
         _ => vec![
@@ -565,27 +599,26 @@ fn box_corner_of_separate_walls_is_not_an_edge() {
     assert!(scene.fsd_lobe(grazing, params, r, &mut scratch).is_some());
 }
 
-/// A screen standing on a floor split along its foot (three meshes' borders on one line, as in
-/// the Fig. 8 scenes): the foot is no edge — light on the floor next to it, or on the screen
-/// just above it, sees a concave corner. On an unsplit floor the foot lies inside a floor
-/// triangle, where Alg. 1 cannot see it is covered: it diffracts (the limitation the split
-/// removes; docs/scenes.md).
+/// A screen standing on a floor: the foot is no edge — light on the floor next to it, or on
+/// the screen just above it, sees a concave corner — whether the floor is split along it (three
+/// meshes' borders on one line: a seam) or not (the foot inside a floor triangle: a contact,
+/// `scene::border_partners`; before contacts it diffracted there, ≈ 12 % more irradiance
+/// behind such a screen). Lifted 2.5λ off the floor, the foot is an edge again: there is a gap.
 #[test]
-fn screen_foot_on_a_split_floor_is_not_an_edge() {
+fn screen_foot_on_a_floor_is_not_an_edge() {
     let params = ApertureParams::new(LAMBDA);
     let r = params.search_radius();
     let h = 40.0;
     let v = DVec3::new;
-    let screen = quad([v(0., 0., -h), v(0., h, -h), v(0., h, h), v(0., 0., h)]);
+    let screen = |y0: f64| quad([v(0., y0, -h), v(0., h, -h), v(0., h, h), v(0., y0, h)]);
     let split = vec![
         quad([v(-h, 0., -h), v(0., 0., -h), v(0., 0., h), v(-h, 0., h)]),
         quad([v(0., 0., -h), v(h, 0., -h), v(h, 0., h), v(0., 0., h)]),
-        screen.clone(),
+        screen(0.0),
     ];
-    let whole = vec![
-        quad([v(-h, 0., -h), v(h, 0., -h), v(h, 0., h), v(-h, 0., h)]),
-        screen,
-    ];
+    let floor = quad([v(-h, 0., -h), v(h, 0., -h), v(h, 0., h), v(-h, 0., h)]);
+    let whole = vec![floor.clone(), screen(0.0)];
+    let lifted = vec![floor, screen(2.5 * LAMBDA)];
     let mut scratch = FsdRegionScratch::new();
     // On the floor 2σ from the foot (the screen in the search region), and on the screen 4σ
     // above it (the floor outside the region, the foot within reach), light from the −x side.
@@ -593,12 +626,73 @@ fn screen_foot_on_a_split_floor_is_not_an_edge() {
         ScreenFrame::new(v(-2.0, 0.0, 1.0), v(1.0, -1.0, 0.1).normalize(), DVec3::Z),
         ScreenFrame::new(v(0.0, 4.0, 1.0), v(1.0, -0.5, 0.1).normalize(), DVec3::Z),
     ];
-    let split = scene_of(split);
-    let whole = scene_of(whole);
+    let (split, whole, lifted) = (scene_of(split), scene_of(whole), scene_of(lifted));
     for hit in hits {
         assert_no_lobe_with_any_early_exit(&split, hit, params, &mut scratch);
-        assert!(whole.fsd_lobe(hit, params, r, &mut scratch).is_some());
+        assert_no_lobe_with_any_early_exit(&whole, hit, params, &mut scratch);
+        assert!(lifted.fsd_lobe(hit, params, r, &mut scratch).is_some());
     }
+    // Light parallel to the floor (edge-on, so not part of the obstacle): the foot is the
+    // screen's free edge again, for Alg. 1 and for the edge index (which stores the contact as
+    // a crease with the floor, diffracting where the two disagree on facing the beam).
+    let level = ScreenFrame::new(v(0.0, 4.0, 1.0), v(1.0, 0.0, 0.1).normalize(), DVec3::Y);
+    for scene in [&split, &whole] {
+        let off = scene.fsd_lobe_with(level, params, r, &mut scratch, FsdEarlyExit::Off);
+        assert!(off.is_some());
+        assert!(scene
+            .fsd_lobe(level, params, r, &mut FsdRegionScratch::new())
+            .is_some());
+    }
+}
+
+/// The contacts of `scene::border_partners` need no axis line: a box corner whose walls are
+/// turned 30° about the vertical and tessellated differently (a 2-triangle floor against a
+/// wall of 8 × 8 quads, whose borders share the corner line but no vertices, on a line that is
+/// no coordinate axis, so the collinear overlaps do not apply) is no edge for light from
+/// inside the box; grazing the wall, the floor's border is a real silhouette.
+#[test]
+fn corner_of_turned_walls_tessellated_differently_is_not_an_edge() {
+    let params = ApertureParams::new(LAMBDA);
+    let r = params.search_radius();
+    let h = 40.0;
+    let turn = DQuat::from_rotation_y(30f64.to_radians());
+    let floor = corner_floor(h);
+    let floor = TriangleMesh {
+        positions: floor
+            .positions
+            .iter()
+            .map(|p| (turn * p.as_dvec3()).as_vec3())
+            .collect(),
+        ..floor
+    };
+    let n = 8;
+    let step = 2.0 * h / n as f64;
+    let wall = sheet(
+        n,
+        n,
+        |i, j| turn * DVec3::new(0.0, step * i as f64, step * j as f64),
+        |_, _| true,
+    );
+    let turned_floor = floor.clone();
+    let scene = scene_of(vec![floor, wall]);
+    let mut scratch = FsdRegionScratch::new();
+    let inward = turn * DVec3::new(-1.0, -1.0, 0.2).normalize();
+    let hits = [
+        ScreenFrame::new(turn * DVec3::new(4.0, 0.0, h + 0.3), inward, DVec3::Y),
+        ScreenFrame::new(
+            turn * DVec3::new(0.0, 4.0, h + 0.3),
+            inward,
+            turn * DVec3::Z,
+        ),
+    ];
+    for hit in hits {
+        assert_no_lobe_with_any_early_exit(&scene, hit, params, &mut scratch);
+    }
+    // The floor alone: its border is an edge there (the contact with the wall removes it).
+    // (The untilted corner's grazing check, where the wall is exactly edge-on, has no turned
+    // counterpart: turned f32 vertices leave the wall ≈ 10⁻⁷ off edge-on, facing the beam.)
+    let alone = scene_of(vec![turned_floor]);
+    assert!(alone.fsd_lobe(hits[0], params, r, &mut scratch).is_some());
 }
 
 /// The box corner of `box_corner_of_separate_walls_is_not_an_edge` with the wall tessellated

@@ -22,12 +22,35 @@
 //! recorded as *overlaps* ([`BorderPartners::overlapping`]); the search region drops such an
 //! edge when every overlapping partner faces the beam (`Scene::overlap_is_interior`), since the
 //! obstacle then continues across it. Lines of any other direction keep exact matching only.
+//!
+//! **Contacts.** A border edge that lies on other meshes' triangles — a screen standing on an
+//! unsplit floor (its foot inside a floor triangle), a wall whose border rests on a bigger
+//! wall, a box corner of rotated walls tessellated differently, a building's open base on the
+//! ground — is no free edge either: the obstacle continues across it wherever those triangles
+//! face the beam. A border edge with neither a seam nor an overlap whose segment lies, within
+//! [`CONTACT_TOLERANCE`] of the scale, in the planes and inside the (closed) triangles of other
+//! meshes that together cover it is recorded like an overlap, with those triangles as its
+//! partners ([`BorderPartners::build_with_contacts`]; Alg. 1 cannot weld a T-junction: the
+//! other mesh has no edge there).
 
 use super::render_scene::Scene;
 use crate::geometry::adjacency::EdgeAdjacency;
 use crate::geometry::TriangleMesh;
 use crate::optics::fsd::ScreenFrame;
-use glam::Vec3;
+use glam::{DVec3, Vec3};
+
+/// Distance from another mesh's triangle — off its plane, and outside its sides — within which
+/// a border edge counts as lying on it, relative to the larger of the edge's and the triangle's
+/// longest side: 10⁻⁶ covers the f32 rounding of transformed vertices (≈ 10⁻⁷ of the
+/// coordinates) and is 0.02 λ for a 1 cm floor at 550 nm — a gap no light goes through in
+/// ray optics, whereas the Fig. 8 screens keep a 5 λ gap to the walls on purpose.
+pub const CONTACT_TOLERANCE: f64 = 1e-6;
+
+/// No mesh edge: a contact's partner is a triangle of the other mesh, not one of its edges.
+pub const CONTACT_EDGE: u32 = u32::MAX;
+
+/// (shape, border edge) → (start, length) of its partners in a member list.
+type EdgeRange = ((u32, u32), (u32, u32));
 
 /// One border edge of a seam: edge `edge` of shape `shape`, used by triangle `triangle`.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
@@ -66,8 +89,18 @@ fn point_key(p: Vec3) -> [u32; 3] {
 
 impl BorderPartners {
     /// Groups the border edges of `shapes` (mesh and its adjacency). O(B log B) for B border
-    /// edges in all.
+    /// edges in all. No contacts (see [`BorderPartners::build_with_contacts`]).
     pub fn build(shapes: &[(&TriangleMesh, &EdgeAdjacency)]) -> BorderPartners {
+        Self::build_with_contacts(shapes, |_, _, _| {})
+    }
+
+    /// [`BorderPartners::build`] with the contacts of the module docs: `near(center, radius,
+    /// out)` appends (shape, triangle) for at least every triangle within `radius` of `center`
+    /// (a BVH's ball query).
+    pub fn build_with_contacts(
+        shapes: &[(&TriangleMesh, &EdgeAdjacency)],
+        near: impl FnMut(DVec3, f64, &mut Vec<(u32, u32)>),
+    ) -> BorderPartners {
         let mut borders: Vec<([[u32; 3]; 2], SeamPartner)> = Vec::new();
         for (s, &(mesh, adjacency)) in shapes.iter().enumerate() {
             for e in adjacency.boundary_edges() {
@@ -111,7 +144,15 @@ impl BorderPartners {
         seams.sort_unstable_by_key(|s| s.0);
         seams.shrink_to_fit();
         members.shrink_to_fit();
-        let (overlaps, overlap_members) = collinear_overlaps(&borders, &seams, shapes);
+        let (mut overlaps, mut overlap_members) = collinear_overlaps(&borders, &seams, shapes);
+        contacts(
+            &borders,
+            &seams,
+            shapes,
+            near,
+            &mut overlaps,
+            &mut overlap_members,
+        );
         BorderPartners {
             seams,
             members,
@@ -266,14 +307,134 @@ fn collinear_overlaps(
     (overlaps, members)
 }
 
+/// The endpoints of border edge `m` (as its triangle runs it).
+fn border_ends(shapes: &[(&TriangleMesh, &EdgeAdjacency)], m: &SeamPartner) -> [DVec3; 2] {
+    let (mesh, adjacency) = shapes[m.shape as usize];
+    let idx = mesh.indices[m.triangle as usize];
+    let k = adjacency
+        .edges_of_triangle(m.triangle)
+        .iter()
+        .position(|&x| x == m.edge)
+        .expect("a boundary edge is an edge of its triangle");
+    [idx[k], idx[(k + 1) % 3]].map(|v| mesh.positions[v as usize].as_dvec3())
+}
+
+/// The parameter interval of segment a + t(b − a), t ∈ [0, 1], that lies within `tol` of
+/// triangle `v` — in its plane and inside its sides widened by `tol` — or `None`.
+fn segment_on_triangle(a: DVec3, b: DVec3, v: [DVec3; 3], tol: f64) -> Option<(f64, f64)> {
+    let n = (v[1] - v[0]).cross(v[2] - v[0]).try_normalize()?;
+    if n.dot(a - v[0]).abs() > tol || n.dot(b - v[0]).abs() > tol {
+        return None;
+    }
+    let (mut t0, mut t1) = (0.0f64, 1.0f64);
+    for i in 0..3 {
+        // Inward in-plane normal of side i (n × side points into the triangle).
+        let inward = n.cross(v[(i + 1) % 3] - v[i]).try_normalize()?;
+        let (fa, fb) = (inward.dot(a - v[i]) + tol, inward.dot(b - v[i]) + tol);
+        match (fa >= 0.0, fb >= 0.0) {
+            (true, true) => {}
+            (false, false) => return None,
+            (false, true) => t0 = t0.max(fa / (fa - fb)),
+            (true, false) => t1 = t1.min(fa / (fa - fb)),
+        }
+    }
+    (t1 > t0).then_some((t0, t1))
+}
+
+/// Adds the contacts of the module docs to the overlaps (`overlaps`, `members`: sorted by
+/// (shape, edge) on return): border edges without a seam or an overlap, covered by other
+/// meshes' triangles they lie on.
+fn contacts(
+    borders: &[([[u32; 3]; 2], SeamPartner)],
+    seams: &[EdgeRange],
+    shapes: &[(&TriangleMesh, &EdgeAdjacency)],
+    mut near: impl FnMut(DVec3, f64, &mut Vec<(u32, u32)>),
+    overlaps: &mut Vec<EdgeRange>,
+    members: &mut Vec<SeamPartner>,
+) {
+    let known = |list: &[EdgeRange], m: &SeamPartner| {
+        list.binary_search_by_key(&(m.shape, m.edge), |s| s.0)
+            .is_ok()
+    };
+    let mut found = Vec::new();
+    let mut candidates = Vec::new();
+    let mut pieces: Vec<(f64, f64, SeamPartner)> = Vec::new();
+    for (_, m) in borders {
+        if known(seams, m) || known(overlaps, m) {
+            continue;
+        }
+        let [a, b] = border_ends(shapes, m);
+        let length = a.distance(b);
+        if !(length > 0.0 && length.is_finite()) {
+            continue;
+        }
+        candidates.clear();
+        // Every triangle within the tolerance of the segment meets this ball (the tolerance
+        // is at most 10⁻⁶ of the triangles' own size, far below the padding).
+        near((a + b) * 0.5, 0.5 * length * (1.0 + 1e-3), &mut candidates);
+        candidates.sort_unstable();
+        candidates.dedup();
+        pieces.clear();
+        for &(s, t) in &candidates {
+            if s == m.shape {
+                continue;
+            }
+            let v = shapes[s as usize].0.vertices(t as usize);
+            let longest = (0..3)
+                .map(|i| v[i].distance(v[(i + 1) % 3]))
+                .fold(length, f64::max);
+            if let Some((t0, t1)) = segment_on_triangle(a, b, v, CONTACT_TOLERANCE * longest) {
+                let partner = SeamPartner {
+                    shape: s,
+                    triangle: t,
+                    edge: CONTACT_EDGE,
+                };
+                pieces.push((t0, t1, partner));
+            }
+        }
+        // Covered: the pieces, by start, leave no gap wider than the tolerance in [0, 1].
+        pieces.sort_unstable_by(|x, y| x.0.total_cmp(&y.0));
+        let gap = CONTACT_TOLERANCE;
+        let mut reached = 0.0f64;
+        for &(t0, t1, _) in &pieces {
+            if t0 > reached + gap {
+                break;
+            }
+            reached = reached.max(t1);
+        }
+        if pieces.is_empty() || reached < 1.0 - gap {
+            continue;
+        }
+        let start = members.len();
+        members.extend(pieces.iter().map(|p| p.2));
+        found.push((
+            (m.shape, m.edge),
+            (start as u32, (members.len() - start) as u32),
+        ));
+    }
+    overlaps.extend(found);
+    overlaps.sort_unstable_by_key(|s| s.0);
+}
+
 impl Scene {
-    /// The scene's seams between meshes (see [`BorderPartners`]), built once on first use.
+    /// The scene's seams between meshes (see [`BorderPartners`]), built once on first use,
+    /// with their contacts found through the scene's BVH.
     pub fn border_partners(&self) -> &BorderPartners {
         self.border_partners_cell().get_or_init(|| {
             let shapes: Vec<_> = (0..self.shapes.len())
                 .map(|s| (&self.shapes[s].mesh, self.adjacency(s)))
                 .collect();
-            BorderPartners::build(&shapes)
+            let mut prims = Vec::new();
+            BorderPartners::build_with_contacts(&shapes, |center, radius, out| {
+                prims.clear();
+                // f32 ball query: widened by the f32 rounding of the centre and radius.
+                let r = (radius * (1.0 + 1e-5) + center.abs().max_element() * 1e-6) as f32;
+                self.bvh().ball_query(center.as_vec3(), r, &mut prims);
+                out.extend(prims.iter().map(|&p| {
+                    let (shape, tri) = self.locate_primitive(p);
+                    (shape as u32, tri as u32)
+                }));
+            })
         })
     }
 }
@@ -493,5 +654,85 @@ mod tests {
         let c_edge = on_x_axis(&c, &jc)[0].0;
         assert_eq!(p.overlapping(2, c_edge).len(), 1);
         assert_eq!(p.len(), 2, "the B–C seam at x = 3");
+    }
+
+    /// Brute-force `near` for the tests: every triangle of every mesh.
+    fn all_triangles<'a>(
+        meshes: &'a [&'a TriangleMesh],
+    ) -> impl FnMut(DVec3, f64, &mut Vec<(u32, u32)>) + 'a {
+        move |_, _, out| {
+            for (s, m) in meshes.iter().enumerate() {
+                out.extend((0..m.triangle_count() as u32).map(|t| (s as u32, t)));
+            }
+        }
+    }
+
+    #[test]
+    fn contacts_need_the_plane_and_a_complete_cover() {
+        // A floor of two triangles (diagonal from (−4, 0, −4) to (4, 0, 4)) and a screen whose
+        // foot x = 0, z ∈ [−3, 3] crosses the diagonal: covered by both floor triangles.
+        let floor = quad([
+            Vec3::new(-4.0, 0.0, -4.0),
+            Vec3::new(4.0, 0.0, -4.0),
+            Vec3::new(4.0, 0.0, 4.0),
+            Vec3::new(-4.0, 0.0, 4.0),
+        ]);
+        let screen = |y0: f32, z1: f32| {
+            quad([
+                Vec3::new(0.0, y0, -3.0),
+                Vec3::new(0.0, 2.0, -3.0),
+                Vec3::new(0.0, 2.0, z1),
+                Vec3::new(0.0, y0, z1),
+            ])
+        };
+        let foot = |m: &TriangleMesh, adj: &EdgeAdjacency| {
+            adj.boundary_edges()
+                .find(|&e| {
+                    let t = adj.triangles_of_edge(e)[0];
+                    let k = adj
+                        .edges_of_triangle(t)
+                        .iter()
+                        .position(|&x| x == e)
+                        .unwrap();
+                    let idx = m.indices[t as usize];
+                    let y0 = m.positions[idx[0] as usize]
+                        .y
+                        .min(m.positions[idx[1] as usize].y);
+                    let (a, b) = (idx[k], idx[(k + 1) % 3]);
+                    m.positions[a as usize].y == y0
+                        && m.positions[b as usize].y == y0
+                        && a != b
+                        && m.positions[a as usize].z != m.positions[b as usize].z
+                })
+                .unwrap()
+        };
+        let jf = EdgeAdjacency::new(&floor);
+        for (y0, z1, touching) in [
+            (0.0, 3.0, true),
+            // 10⁻⁷ of the scale off the floor: within the tolerance (f32 rounding).
+            (5e-7, 3.0, true),
+            // A real gap.
+            (1e-3, 3.0, false),
+            // Overhanging the floor's side z = 4: not covered.
+            (0.0, 5.0, false),
+        ] {
+            let s = screen(y0, z1);
+            let js = EdgeAdjacency::new(&s);
+            let p = BorderPartners::build_with_contacts(
+                &[(&floor, &jf), (&s, &js)],
+                all_triangles(&[&floor, &s]),
+            );
+            let on = p.overlapping(1, foot(&s, &js));
+            assert_eq!(!on.is_empty(), touching, "y0 {y0} z1 {z1}");
+            if touching {
+                assert_eq!(on.len(), 2, "both floor triangles");
+                assert!(on.iter().all(|m| m.shape == 0 && m.edge == CONTACT_EDGE));
+            }
+            // The floor's own borders lie on nothing.
+            assert!(jf.boundary_edges().all(|e| p.overlapping(0, e).is_empty()));
+            // Without a `near`, no contacts.
+            let plain = BorderPartners::build(&[(&floor, &jf), (&s, &js)]);
+            assert!(plain.overlapping(1, foot(&s, &js)).is_empty());
+        }
     }
 }

@@ -34,7 +34,7 @@
 //! per query), or sixteen at a time where the CPU has AVX-512F (`diffracting_edges_wide.rs`,
 //! deciding exactly as four; −40 % per query again).
 
-use super::border_partners::BorderPartners;
+use super::border_partners::{BorderPartners, SeamPartner};
 use crate::accel::simd::F4;
 use crate::geometry::adjacency::{EdgeAdjacency, NO_EDGE};
 use crate::geometry::TriangleMesh;
@@ -273,6 +273,44 @@ fn normal_and_margin(v: [DVec3; 3]) -> Option<(DVec3, f64)> {
     (margin < 1.0).then(|| (n.normalize(), margin))
 }
 
+/// Largest angle-like gap (`axis_gap`) between the normals of the triangles a contact or
+/// overlap partners, for them to count as one plane: 10⁻⁶, above the f32 rounding of a
+/// transformed sheet's normals (≈ 10⁻⁷), and added to the record's edge-on margin.
+const PARTNER_PLANE_GAP: f64 = 1e-6;
+
+/// The triangles that border edge `edge` of `shape` lies on in other meshes
+/// ([`BorderPartners::overlapping`]), if they are all open (two-sided) and coplanar: their
+/// bound, and one normal with an edge-on margin covering all of them.
+fn coplanar_open_partners(
+    shapes: &[(&TriangleMesh, &EdgeAdjacency, &[bool])],
+    seams: &BorderPartners,
+    shape: usize,
+    edge: u32,
+) -> Option<((Vec3, Vec3), (DVec3, f64))> {
+    let partners = seams.overlapping(shape, edge);
+    let first = partners.first()?;
+    let normal_of = |p: &SeamPartner| {
+        let (mesh, _, sidedness) = shapes[p.shape as usize];
+        sidedness[p.triangle as usize]
+            .then(|| normal_and_margin(mesh.vertices(p.triangle as usize)))
+            .flatten()
+    };
+    let (n, mut margin) = normal_of(first)?;
+    let mut bound = (Vec3::splat(f32::INFINITY), Vec3::splat(f32::NEG_INFINITY));
+    let mut spread = 0.0f64;
+    for p in partners {
+        let (ni, mi) = normal_of(p)?;
+        spread = spread.max(axis_gap(n, ni));
+        margin = margin.max(mi);
+        let v = shapes[p.shape as usize]
+            .0
+            .vertices(p.triangle as usize)
+            .map(|x| x.as_vec3());
+        bound = union(bound, (v[0].min(v[1]).min(v[2]), v[0].max(v[1]).max(v[2])));
+    }
+    (spread <= PARTNER_PLANE_GAP).then_some((bound, (n, margin + spread)))
+}
+
 fn union(a: (Vec3, Vec3), b: (Vec3, Vec3)) -> (Vec3, Vec3) {
     (a.0.min(b.0), a.1.max(b.1))
 }
@@ -374,6 +412,16 @@ impl DiffractingEdges {
                                 ),
                             );
                             pair = tri[a as usize].1.zip(normal_and_margin(v));
+                        }
+                    }
+                    // A contact or overlap (`border_partners`): the other meshes' triangles the
+                    // edge lies on stand in for the missing neighbour — the search region cuts
+                    // the edge where they all face the beam — when they are open sheets like
+                    // this one (facing without orientation) and share one plane.
+                    if let (&[a], None, true) = (tris, pair, two_sided) {
+                        if let Some((bound, n)) = coplanar_open_partners(shapes, seams, shape, e) {
+                            (lo, hi) = union((lo, hi), bound);
+                            pair = tri[a as usize].1.zip(Some(n));
                         }
                     }
                     let Some(((n0, m0), (n1, m1))) = pair else {
