@@ -645,6 +645,119 @@ fn screen_foot_on_a_floor_is_not_an_edge() {
     }
 }
 
+/// A contact's tolerance follows the f32 rounding of the coordinates, not the size of the
+/// triangles: the 2.5λ gap under a lifted screen stays a gap on a floor 10⁵ σ across (a
+/// tolerance of 10⁻⁶ of the floor triangle's side closed it: 7λ), and a sliver in the floor
+/// (edge-on for every beam, so never part of the obstacle) is no partner — as one, it would
+/// never face the beam and keep the foot an edge — nor a gap in the cover.
+#[test]
+fn contacts_follow_the_coordinates_and_skip_slivers() {
+    let params = ApertureParams::new(LAMBDA);
+    let r = params.search_radius();
+    let h = 40.0;
+    let v = DVec3::new;
+    let screen = |y0: f64| quad([v(0., y0, -h), v(0., h, -h), v(0., h, h), v(0., y0, h)]);
+    let f = 1e5;
+    let big = quad([v(-f, 0., -f), v(f, 0., -f), v(f, 0., f), v(-f, 0., f)]);
+    let hits = [
+        ScreenFrame::new(v(-2.0, 0.0, 1.0), v(1.0, -1.0, 0.1).normalize(), DVec3::Z),
+        ScreenFrame::new(v(0.0, 4.0, 1.0), v(1.0, -0.5, 0.1).normalize(), DVec3::Z),
+    ];
+    let lifted = scene_of(vec![big.clone(), screen(2.5 * LAMBDA)]);
+    let standing = scene_of(vec![big, screen(0.0)]);
+    // A floor whose diagonal holds a sliver (corner sine ≈ 10⁻¹⁰) under the foot.
+    let (a, b, c, d, e) = (
+        v(-h, 0., -h),
+        v(h, 0., -h),
+        v(h, 0., h),
+        v(-h, 0., h),
+        v(-1e-8, 0., 1e-8),
+    );
+    let slivered = TriangleMesh {
+        positions: [a, b, c, d, e].iter().map(|p| p.as_vec3()).collect(),
+        indices: vec![[0, 1, 2], [0, 2, 4], [0, 4, 3], [4, 2, 3]],
+        ..Default::default()
+    };
+    let slivered = scene_of(vec![slivered, screen(0.0)]);
+    let mut scratch = FsdRegionScratch::new();
+    for hit in hits {
+        assert!(lifted.fsd_lobe(hit, params, r, &mut scratch).is_some());
+        assert_no_lobe_with_any_early_exit(&standing, hit, params, &mut scratch);
+    }
+    // The foot's partners: the floor triangles either side of the sliver, not the sliver
+    // (triangle 1). (The floor's own diagonal next to the culled sliver is an edge of Alg. 1.)
+    let p = slivered.border_partners();
+    let feet: Vec<_> = slivered
+        .adjacency(1)
+        .boundary_edges()
+        .map(|e| p.overlapping(1, e))
+        .filter(|o| !o.is_empty())
+        .collect();
+    assert_eq!(feet.len(), 1, "one foot in contact");
+    assert!(
+        feet[0].iter().all(|m| m.shape == 0 && m.triangle != 1),
+        "{:?}",
+        feet[0]
+    );
+}
+
+/// A partner in the edge's own plane must continue beyond it: sheet A lying flush on sheet
+/// B's border (both on the same side of that line, tessellated differently and turned 30°, so
+/// no axis line) leaves the line the obstacle's outer edge — each border lies on the other's
+/// triangles, and both were cut. An underlying sheet that does continue beyond A's border
+/// (A as a decal in the middle of B) removes it.
+#[test]
+fn flush_coplanar_border_stays_an_edge() {
+    let params = ApertureParams::new(LAMBDA);
+    let r = params.search_radius();
+    let h = 40.0;
+    let turn = DQuat::from_rotation_y(30f64.to_radians());
+    let b = quad([
+        turn * DVec3::new(-h, 0., -h),
+        turn * DVec3::new(h, 0., -h),
+        turn * DVec3::new(h, 0., h),
+        turn * DVec3::new(-h, 0., h),
+    ]);
+    let strip = |x0: f64| {
+        sheet(
+            8,
+            8,
+            move |i, j| turn * DVec3::new(x0 + i as f64 * h / 8.0, 0.0, -h + j as f64 * h / 4.0),
+            |_, _| true,
+        )
+    };
+    // Light on B 2σ inside its border x = −h (A covers x ∈ [−h, 0] flush with it).
+    let hit = ScreenFrame::new(
+        turn * DVec3::new(-h + 2.0, 0.0, 0.3),
+        (turn * DVec3::new(0.1, -1.0, 0.2)).normalize(),
+        turn * DVec3::X,
+    );
+    let flush = scene_of(vec![b.clone(), strip(-h)]);
+    let off = |scene: &Scene| {
+        scene
+            .fsd_lobe_with(
+                hit,
+                params,
+                r,
+                &mut FsdRegionScratch::new(),
+                FsdEarlyExit::Off,
+            )
+            .is_some()
+    };
+    assert!(off(&flush), "the outer border of B ∪ A was cut");
+    assert!(flush
+        .fsd_lobe(hit, params, r, &mut FsdRegionScratch::new())
+        .is_some());
+    // A decal in B's middle (x ∈ [−h/2, h/2]): light on it 2σ inside its border sees none.
+    let decal = scene_of(vec![b, strip(-0.5 * h)]);
+    let on_decal = ScreenFrame::new(
+        turn * DVec3::new(-0.5 * h + 2.0, 0.0, 0.3),
+        (turn * DVec3::new(0.1, -1.0, 0.2)).normalize(),
+        turn * DVec3::X,
+    );
+    assert_no_lobe_with_any_early_exit(&decal, on_decal, params, &mut FsdRegionScratch::new());
+}
+
 /// The contacts of `scene::border_partners` need no axis line: a box corner whose walls are
 /// turned 30° about the vertical and tessellated differently (a 2-triangle floor against a
 /// wall of 8 × 8 quads, whose borders share the corner line but no vertices, on a line that is

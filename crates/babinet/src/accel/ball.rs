@@ -35,6 +35,22 @@ impl Bvh {
         });
     }
 
+    /// [`Bvh::ball_query`] that stops once more than `limit` triangles are found: `true` if
+    /// `out` received every triangle meeting the ball, `false` (and some of them) if it stopped.
+    pub fn ball_query_at_most(
+        &self,
+        center: Vec3,
+        radius: f32,
+        limit: usize,
+        out: &mut Vec<u32>,
+    ) -> bool {
+        let start = out.len();
+        !self.ball_visit(center, radius, |id| {
+            out.push(id);
+            out.len() - start > limit
+        })
+    }
+
     /// Whether any triangle meets the closed ball; stops at the first one found. The cheap
     /// "nothing near this hit" test (same predicate as [`Bvh::ball_query`]).
     pub fn ball_intersects_any(&self, center: Vec3, radius: f32) -> bool {

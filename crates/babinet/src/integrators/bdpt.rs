@@ -572,6 +572,14 @@ impl BidirIntegrator {
                 FirstDensity::Solid(pdf) => to_area(pdf, path[prev].p, &v),
                 FirstDensity::ParallelBeam(pdf_pos) => pdf_pos * s.ng.dot(dir).abs(),
             };
+            // After an FSD continuation the ray left from the exit point, but the strategies
+            // that make the FSD vertex a camera end (s = 1) see the path from its hit point:
+            // the density every strategy uses is the lobe's toward this vertex from there. (The
+            // sampled direction's own pdf differs by up to ×13 on the Fig. 8 fringes.)
+            if let (true, Some(ev)) = (path[prev].fsd_label, path[prev].fsd.as_deref()) {
+                let from_hit = (s.p - path[prev].p).normalize();
+                v.pdf_fwd = to_area(fsd.probability * ev.lobe.pdf(from_hit), path[prev].p, &v);
+            }
             // Light side: the FSD event for this incident direction, also needed when the
             // subpath ends here (its connections evaluate the lobe).
             let event = if mode == TransportMode::Importance {
@@ -1660,8 +1668,10 @@ mod tests {
     /// camera ray from the next vertex w meets x at its hit point. The reverse density the
     /// light walk stores for x (the camera side at w generating x) must be the one connections
     /// recompute (`camera_density_of_light_prev`, toward x's hit point): with the exit point's
-    /// direction the two differed by up to 0.38 % on the Fig. 8 double slit (3314 paths), so
-    /// the MIS weights of a path through x did not quite sum to one.
+    /// direction the two differed by up to 0.38 % on the Fig. 8 double slit (3314 paths). So
+    /// must w's forward density (the lobe's pdf toward w, as s = 1 recomputes it from x's hit
+    /// point): the sampled direction's own pdf differed by ×0.43–1.75 (1–99 % quantiles; a
+    /// reviewer's probe). Either way a path's MIS weights did not quite sum to one.
     #[test]
     fn reverse_density_after_an_fsd_continuation_is_the_connections_one() {
         let path = std::path::Path::new(env!("CARGO_MANIFEST_DIR"))
@@ -1686,6 +1696,20 @@ mod tests {
             let recomputed = BidirIntegrator::camera_density_of_light_prev(
                 &scene, sp, &light, 3, light[3].p, false,
             );
+            // And the density of w that the light walk stores (its lobe pdf along the
+            // sampled direction, from the exit point) is the one s = 1 recomputes with x as
+            // the camera end (`strategy_direct`: from x's hit point).
+            let (x, w) = (&light[1], &light[2]);
+            let lobe_pdf = integrator.light_side_pdf(
+                &scene,
+                sp,
+                x,
+                x.fsd.as_deref(),
+                light[0].p,
+                w.p - x.p,
+                true,
+            );
+            assert_eq!(w.pdf_fwd, to_area(lobe_pdf, x.p, w), "sample {i}");
             let stored = light[1].pdf_rev;
             // The stored density samples toward light[3] along the sampled direction, the
             // recomputed one toward its hit point (≈ 10⁻⁷ apart): equal to 10⁻⁵.

@@ -28,10 +28,13 @@
 //! wall, a box corner of rotated walls tessellated differently, a building's open base on the
 //! ground — is no free edge either: the obstacle continues across it wherever those triangles
 //! face the beam. A border edge with neither a seam nor an overlap whose segment lies, within
-//! [`CONTACT_TOLERANCE`] of the scale, in the planes and inside the (closed) triangles of other
-//! meshes that together cover it is recorded like an overlap, with those triangles as its
-//! partners ([`BorderPartners::build_with_contacts`]; Alg. 1 cannot weld a T-junction: the
-//! other mesh has no edge there).
+//! the f32 rounding of its coordinates ([`CONTACT_TOLERANCE_UNITS`]), in the planes and inside
+//! the (closed) triangles of other triangles that together cover it is recorded like an
+//! overlap, with those triangles as its partners ([`BorderPartners::build_with_contacts`];
+//! Alg. 1 cannot weld a T-junction: the other triangle has no edge there). A partner in the
+//! edge's own plane counts only where it continues beyond the edge: a sheet lying flush on
+//! another's border (both on the same side of it) leaves that border the obstacle's edge.
+//! Partners that never face any beam (slivers, edge-on for every direction) do not count.
 
 use super::render_scene::Scene;
 use crate::geometry::adjacency::EdgeAdjacency;
@@ -39,12 +42,24 @@ use crate::geometry::TriangleMesh;
 use crate::optics::fsd::ScreenFrame;
 use glam::{DVec3, Vec3};
 
-/// Distance from another mesh's triangle — off its plane, and outside its sides — within which
-/// a border edge counts as lying on it, relative to the larger of the edge's and the triangle's
-/// longest side: 10⁻⁶ covers the f32 rounding of transformed vertices (≈ 10⁻⁷ of the
-/// coordinates) and is 0.02 λ for a 1 cm floor at 550 nm — a gap no light goes through in
-/// ray optics, whereas the Fig. 8 screens keep a 5 λ gap to the walls on purpose.
-pub const CONTACT_TOLERANCE: f64 = 1e-6;
+/// How far off another mesh's triangle — off its plane, or outside its sides — a border edge
+/// may lie and still count as lying on it, in units of 2⁻²⁴·M (M: the largest |coordinate| of
+/// the edge's and the triangle's vertices, so ½ f32 ulp ≤ this unit): the rounding of
+/// transformed f32 vertices (½ ulp each) and of the plane through three of them, a few units.
+/// It follows the coordinates, not the triangles' size: 8 units are 0.005 λ at the Fig. 8 box's
+/// 5.5 mm (whose screens keep a 5 λ gap to the walls on purpose) and 1.2 λ at 10⁵ λ from the
+/// origin, where f32 itself resolves only 0.2 λ.
+pub const CONTACT_TOLERANCE_UNITS: f64 = 8.0;
+
+/// Largest `axis_gap` between two triangles' unit normals for them to count as coplanar in a
+/// contact (a partner in the edge's own plane must continue beyond the edge, not overlap it).
+const COPLANAR_NORMAL_GAP: f64 = 1e-6;
+
+/// A ball query around a piece of a border edge that finds more triangles than this stops, and
+/// the piece is split in two (down to [`MAX_SPLIT_DEPTH`]): the candidates then follow the
+/// segment, not the ball around it, whose area grows with the edge's square.
+const SPLIT_CANDIDATES: usize = 64;
+const MAX_SPLIT_DEPTH: u32 = 12;
 
 /// No mesh edge: a contact's partner is a triangle of the other mesh, not one of its edges.
 pub const CONTACT_EDGE: u32 = u32::MAX;
@@ -91,15 +106,16 @@ impl BorderPartners {
     /// Groups the border edges of `shapes` (mesh and its adjacency). O(B log B) for B border
     /// edges in all. No contacts (see [`BorderPartners::build_with_contacts`]).
     pub fn build(shapes: &[(&TriangleMesh, &EdgeAdjacency)]) -> BorderPartners {
-        Self::build_with_contacts(shapes, |_, _, _| {})
+        Self::build_with_contacts(shapes, |_, _, _, _| true)
     }
 
     /// [`BorderPartners::build`] with the contacts of the module docs: `near(center, radius,
-    /// out)` appends (shape, triangle) for at least every triangle within `radius` of `center`
-    /// (a BVH's ball query).
+    /// limit, out)` appends (shape, triangle) for at least every triangle within `radius` of
+    /// `center` (a BVH's ball query) and returns `true`, or may stop after more than `limit`
+    /// and return `false`.
     pub fn build_with_contacts(
         shapes: &[(&TriangleMesh, &EdgeAdjacency)],
-        near: impl FnMut(DVec3, f64, &mut Vec<(u32, u32)>),
+        near: impl FnMut(DVec3, f64, usize, &mut Vec<(u32, u32)>) -> bool,
     ) -> BorderPartners {
         let mut borders: Vec<([[u32; 3]; 2], SeamPartner)> = Vec::new();
         for (s, &(mesh, adjacency)) in shapes.iter().enumerate() {
@@ -341,14 +357,50 @@ fn segment_on_triangle(a: DVec3, b: DVec3, v: [DVec3; 3], tol: f64) -> Option<(f
     (t1 > t0).then_some((t0, t1))
 }
 
+/// Appends (shape, triangle) for at least every triangle within `tol` of segment [a, b]: one
+/// ball query around it, or where that finds more than [`SPLIT_CANDIDATES`] triangles, the two
+/// halves' (recursively; `near(center, radius, limit, out)` may stop after `limit` and say so),
+/// so that the work follows the segment rather than the ball around it.
+fn gather_near(
+    near: &mut impl FnMut(DVec3, f64, usize, &mut Vec<(u32, u32)>) -> bool,
+    a: DVec3,
+    b: DVec3,
+    tol: f64,
+    depth: u32,
+    out: &mut Vec<(u32, u32)>,
+) {
+    let start = out.len();
+    // A point within `tol` of the segment is within half its length + `tol` of its middle.
+    let (center, radius) = (
+        (a + b) * 0.5,
+        0.5 * a.distance(b) * (1.0 + 1e-9) + 2.0 * tol,
+    );
+    if depth >= MAX_SPLIT_DEPTH {
+        near(center, radius, usize::MAX, out);
+    } else if !near(center, radius, SPLIT_CANDIDATES, out) {
+        out.truncate(start);
+        let m = (a + b) * 0.5;
+        gather_near(near, a, m, tol, depth + 1, out);
+        gather_near(near, m, b, tol, depth + 1, out);
+    }
+}
+
+/// Can triangle `v` face some beam? Not if the FSD construction finds it edge-on for every
+/// direction (aperture.rs `EDGE_ON_SINE`: |sin| of its corner angle ≤ 10⁻⁹), or degenerate.
+fn can_face(v: [DVec3; 3]) -> bool {
+    let (e1, e2) = (v[1] - v[0], v[2] - v[0]);
+    let sine = e1.cross(e2).length() / (e1.length() * e2.length());
+    sine > 1e-9 && sine.is_finite()
+}
+
 /// Adds the contacts of the module docs to the overlaps (`overlaps`, `members`: sorted by
 /// (shape, edge) on return): border edges without a seam or an overlap, covered by other
-/// meshes' triangles they lie on.
+/// triangles they lie on.
 fn contacts(
     borders: &[([[u32; 3]; 2], SeamPartner)],
     seams: &[EdgeRange],
     shapes: &[(&TriangleMesh, &EdgeAdjacency)],
-    mut near: impl FnMut(DVec3, f64, &mut Vec<(u32, u32)>),
+    mut near: impl FnMut(DVec3, f64, usize, &mut Vec<(u32, u32)>) -> bool,
     overlaps: &mut Vec<EdgeRange>,
     members: &mut Vec<SeamPartner>,
 ) {
@@ -356,6 +408,8 @@ fn contacts(
         list.binary_search_by_key(&(m.shape, m.edge), |s| s.0)
             .is_ok()
     };
+    let unit = 2f64.powi(-24);
+    let max_abs = |p: &[DVec3]| p.iter().map(|q| q.abs().max_element()).fold(0.0, f64::max);
     let mut found = Vec::new();
     let mut candidates = Vec::new();
     let mut pieces: Vec<(f64, f64, SeamPartner)> = Vec::new();
@@ -365,36 +419,63 @@ fn contacts(
         }
         let [a, b] = border_ends(shapes, m);
         let length = a.distance(b);
+        let own = shapes[m.shape as usize].0.vertices(m.triangle as usize);
+        let Some(own_normal) = (own[1] - own[0]).cross(own[2] - own[0]).try_normalize() else {
+            continue;
+        };
         if !(length > 0.0 && length.is_finite()) {
             continue;
         }
+        // In the own plane, the unit direction across the edge away from the own triangle.
+        let mut across = own_normal.cross(b - a).normalize();
+        let third = own.iter().map(|&p| across.dot(p - a)).fold(0.0, |x, y| {
+            if y.abs() > f64::abs(x) {
+                y
+            } else {
+                x
+            }
+        });
+        if third > 0.0 {
+            across = -across;
+        }
         candidates.clear();
-        // Every triangle within the tolerance of the segment meets this ball (the tolerance
-        // is at most 10⁻⁶ of the triangles' own size, far below the padding).
-        near((a + b) * 0.5, 0.5 * length * (1.0 + 1e-3), &mut candidates);
+        // Candidates within the largest tolerance any of them can have at these coordinates
+        // (a triangle far out has larger coordinates, but then lies farther than that).
+        let reach = CONTACT_TOLERANCE_UNITS * unit * 2.0 * max_abs(&[a, b]).max(length);
+        gather_near(&mut near, a, b, reach, 0, &mut candidates);
         candidates.sort_unstable();
         candidates.dedup();
         pieces.clear();
         for &(s, t) in &candidates {
-            if s == m.shape {
+            if (s, t) == (m.shape, m.triangle) {
                 continue;
             }
             let v = shapes[s as usize].0.vertices(t as usize);
-            let longest = (0..3)
-                .map(|i| v[i].distance(v[(i + 1) % 3]))
-                .fold(length, f64::max);
-            if let Some((t0, t1)) = segment_on_triangle(a, b, v, CONTACT_TOLERANCE * longest) {
-                let partner = SeamPartner {
-                    shape: s,
-                    triangle: t,
-                    edge: CONTACT_EDGE,
-                };
-                pieces.push((t0, t1, partner));
+            if !can_face(v) {
+                continue;
             }
+            let tol = CONTACT_TOLERANCE_UNITS * unit * max_abs(&[a, b, v[0], v[1], v[2]]);
+            let Some((t0, t1)) = segment_on_triangle(a, b, v, tol) else {
+                continue;
+            };
+            // A partner in the own plane must reach beyond the edge (an abutting or underlying
+            // sheet), not only overlap the own triangle's side of it.
+            let n = (v[1] - v[0]).cross(v[2] - v[0]).normalize();
+            let coplanar =
+                (n - own_normal).length().min((n + own_normal).length()) <= COPLANAR_NORMAL_GAP;
+            if coplanar && !v.iter().any(|&p| across.dot(p - a) > tol) {
+                continue;
+            }
+            let partner = SeamPartner {
+                shape: s,
+                triangle: t,
+                edge: CONTACT_EDGE,
+            };
+            pieces.push((t0, t1, partner));
         }
         // Covered: the pieces, by start, leave no gap wider than the tolerance in [0, 1].
         pieces.sort_unstable_by(|x, y| x.0.total_cmp(&y.0));
-        let gap = CONTACT_TOLERANCE;
+        let gap = CONTACT_TOLERANCE_UNITS * unit * max_abs(&[a, b]) / length;
         let mut reached = 0.0f64;
         for &(t0, t1, _) in &pieces {
             if t0 > reached + gap {
@@ -425,15 +506,18 @@ impl Scene {
                 .map(|s| (&self.shapes[s].mesh, self.adjacency(s)))
                 .collect();
             let mut prims = Vec::new();
-            BorderPartners::build_with_contacts(&shapes, |center, radius, out| {
+            BorderPartners::build_with_contacts(&shapes, |center, radius, limit, out| {
                 prims.clear();
                 // f32 ball query: widened by the f32 rounding of the centre and radius.
                 let r = (radius * (1.0 + 1e-5) + center.abs().max_element() * 1e-6) as f32;
-                self.bvh().ball_query(center.as_vec3(), r, &mut prims);
+                let complete =
+                    self.bvh()
+                        .ball_query_at_most(center.as_vec3(), r, limit, &mut prims);
                 out.extend(prims.iter().map(|&p| {
                     let (shape, tri) = self.locate_primitive(p);
                     (shape as u32, tri as u32)
                 }));
+                complete
             })
         })
     }
@@ -659,11 +743,12 @@ mod tests {
     /// Brute-force `near` for the tests: every triangle of every mesh.
     fn all_triangles<'a>(
         meshes: &'a [&'a TriangleMesh],
-    ) -> impl FnMut(DVec3, f64, &mut Vec<(u32, u32)>) + 'a {
-        move |_, _, out| {
+    ) -> impl FnMut(DVec3, f64, usize, &mut Vec<(u32, u32)>) -> bool + 'a {
+        move |_, _, _, out| {
             for (s, m) in meshes.iter().enumerate() {
                 out.extend((0..m.triangle_count() as u32).map(|t| (s as u32, t)));
             }
+            true
         }
     }
 

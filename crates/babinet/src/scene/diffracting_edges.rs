@@ -278,15 +278,15 @@ fn normal_and_margin(v: [DVec3; 3]) -> Option<(DVec3, f64)> {
 /// transformed sheet's normals (≈ 10⁻⁷), and added to the record's edge-on margin.
 const PARTNER_PLANE_GAP: f64 = 1e-6;
 
-/// The triangles that border edge `edge` of `shape` lies on in other meshes
-/// ([`BorderPartners::overlapping`]), if they are all open (two-sided) and coplanar: their
-/// bound, and one normal with an edge-on margin covering all of them.
+/// The triangles that border edge `edge` of `shape` lies on ([`BorderPartners::overlapping`]),
+/// if they are all open (two-sided) and coplanar: one normal with an edge-on margin covering
+/// all of them. (The entry's box stays the own triangle's: the edge is counted only through it.)
 fn coplanar_open_partners(
     shapes: &[(&TriangleMesh, &EdgeAdjacency, &[bool])],
     seams: &BorderPartners,
     shape: usize,
     edge: u32,
-) -> Option<((Vec3, Vec3), (DVec3, f64))> {
+) -> Option<(DVec3, f64)> {
     let partners = seams.overlapping(shape, edge);
     let first = partners.first()?;
     let normal_of = |p: &SeamPartner| {
@@ -296,19 +296,13 @@ fn coplanar_open_partners(
             .flatten()
     };
     let (n, mut margin) = normal_of(first)?;
-    let mut bound = (Vec3::splat(f32::INFINITY), Vec3::splat(f32::NEG_INFINITY));
     let mut spread = 0.0f64;
     for p in partners {
         let (ni, mi) = normal_of(p)?;
         spread = spread.max(axis_gap(n, ni));
         margin = margin.max(mi);
-        let v = shapes[p.shape as usize]
-            .0
-            .vertices(p.triangle as usize)
-            .map(|x| x.as_vec3());
-        bound = union(bound, (v[0].min(v[1]).min(v[2]), v[0].max(v[1]).max(v[2])));
     }
-    (spread <= PARTNER_PLANE_GAP).then_some((bound, (n, margin + spread)))
+    (spread <= PARTNER_PLANE_GAP).then_some((n, margin + spread))
 }
 
 fn union(a: (Vec3, Vec3), b: (Vec3, Vec3)) -> (Vec3, Vec3) {
@@ -419,8 +413,7 @@ impl DiffractingEdges {
                     // the edge where they all face the beam — when they are open sheets like
                     // this one (facing without orientation) and share one plane.
                     if let (&[a], None, true) = (tris, pair, two_sided) {
-                        if let Some((bound, n)) = coplanar_open_partners(shapes, seams, shape, e) {
-                            (lo, hi) = union((lo, hi), bound);
+                        if let Some(n) = coplanar_open_partners(shapes, seams, shape, e) {
                             pair = tri[a as usize].1.zip(Some(n));
                         }
                     }
