@@ -758,6 +758,149 @@ fn flush_coplanar_border_stays_an_edge() {
     assert_no_lobe_with_any_early_exit(&decal, on_decal, params, &mut FsdRegionScratch::new());
 }
 
+/// How many border edges of shape `s` are contacts or overlaps.
+fn contacts_of(scene: &Scene, s: usize) -> usize {
+    let p = scene.border_partners();
+    scene
+        .adjacency(s)
+        .boundary_edges()
+        .filter(|&e| !p.overlapping(s, e).is_empty())
+        .count()
+}
+
+/// A real aperture of one mesh is never closed by its own triangles: a slot 1λ wide and 4σ long
+/// cut from a sheet whose 8 triangles reach from the slot's corners to far corners at ±f. At
+/// f = 10⁵ a tolerance taken from the far corners (0.048 > 1λ = 0.04) made all four slot
+/// borders contacts of the triangles across the slot, and the slot vanished; the rounding
+/// scale at the slot is its own corners'.
+#[test]
+fn a_slot_is_no_contact_of_its_own_sheet() {
+    let (l, w) = (4.0, LAMBDA);
+    for f in [10.0f64, 1e5] {
+        let p = [
+            (-f, -f),
+            (f, -f),
+            (f, f),
+            (-f, f),
+            (-l / 2.0, 0.0),
+            (l / 2.0, 0.0),
+            (l / 2.0, w),
+            (-l / 2.0, w),
+        ];
+        let slotted = TriangleMesh {
+            positions: p
+                .iter()
+                .map(|&(x, y)| Vec3::new(x as f32, y as f32, 0.0))
+                .collect(),
+            indices: vec![
+                [0, 1, 5],
+                [0, 5, 4],
+                [1, 2, 6],
+                [1, 6, 5],
+                [2, 3, 7],
+                [2, 7, 6],
+                [3, 0, 4],
+                [3, 4, 7],
+            ],
+            ..Default::default()
+        };
+        let scene = scene_of(vec![slotted]);
+        assert_eq!(contacts_of(&scene, 0), 0, "f = {f}");
+        let params = ApertureParams::new(LAMBDA);
+        let hit = ScreenFrame::new(
+            DVec3::new(0.3, -0.5, 0.0),
+            DVec3::new(0.1, 0.2, -1.0).normalize(),
+            DVec3::X,
+        );
+        let r = params.search_radius();
+        assert!(scene
+            .fsd_lobe(hit, params, r, &mut FsdRegionScratch::new())
+            .is_some());
+    }
+}
+
+/// A long screen foot on a finely tessellated turned floor (80 × 80 quads): the foot lies within
+/// each small floor triangle's plane where it crosses it, though their f32 rounding tilt,
+/// extrapolated to the foot's far ends, exceeds the tolerance — so the plane is clipped as a
+/// slab along the edge, like the sides (the whole-segment test found no contact at 80 × 80).
+#[test]
+fn a_long_foot_on_a_fine_turned_floor_is_a_contact() {
+    let h = 40.0;
+    let turn = DQuat::from_rotation_y(30f64.to_radians()) * DQuat::from_rotation_x(0.3);
+    for n in [8u32, 80] {
+        let step = 2.0 * h / n as f64;
+        let floor = sheet(
+            n,
+            n,
+            |i, j| turn * DVec3::new(-h + step * i as f64, 0.0, -h + step * j as f64),
+            |_, _| true,
+        );
+        let c = [
+            DVec3::new(0.37, 0.0, -0.9 * h),
+            DVec3::new(0.37, h, -0.9 * h),
+            DVec3::new(0.37, h, 0.9 * h),
+            DVec3::new(0.37, 0.0, 0.9 * h),
+        ];
+        let screen = quad(c.map(|p| turn * p));
+        let scene = scene_of(vec![floor, screen]);
+        assert_eq!(contacts_of(&scene, 1), 1, "n = {n}: the foot");
+    }
+}
+
+/// The flush sheets of `flush_coplanar_border_stays_an_edge`, finely and differently tessellated
+/// (80 × 80 against 31 × 54 quads), tilted and moved 10³ σ off the origin, where the f32
+/// rounding of the small triangles' normals (≈ 2⁻²⁴·M / their size) exceeded the first
+/// coplanarity threshold (10⁻⁶): every border on the shared line became a contact. Only A's
+/// inner border (inside B) is one.
+#[test]
+fn fine_flush_sheets_off_the_origin_keep_their_border() {
+    let h = 40.0;
+    let turn = DQuat::from_rotation_y(30f64.to_radians()) * DQuat::from_rotation_x(0.3);
+    let offset = DVec3::new(1000.0, 500.0, 700.0);
+    let place = move |x: f64, z: f64| offset + turn * DVec3::new(x, 0.0, z);
+    let n = 80;
+    let b = sheet(
+        n,
+        n,
+        |i, j| {
+            place(
+                -h + 2.0 * h * i as f64 / n as f64,
+                -h + 2.0 * h * j as f64 / n as f64,
+            )
+        },
+        |_, _| true,
+    );
+    let (ax, az) = (31, 54);
+    let a = sheet(
+        ax,
+        az,
+        |i, j| {
+            place(
+                -h + h * i as f64 / ax as f64,
+                -h + 2.0 * h * j as f64 / az as f64,
+            )
+        },
+        |_, _| true,
+    );
+    let scene = scene_of(vec![b, a]);
+    assert_eq!(contacts_of(&scene, 0), 0, "B's borders");
+    assert_eq!(contacts_of(&scene, 1), az as usize, "A's inner border only");
+    let params = ApertureParams::new(LAMBDA);
+    let hit = ScreenFrame::new(
+        place(-h + 2.0, 0.3),
+        (turn * DVec3::new(0.1, -1.0, 0.2)).normalize(),
+        turn * DVec3::X,
+    );
+    let lobe = scene.fsd_lobe_with(
+        hit,
+        params,
+        params.search_radius(),
+        &mut FsdRegionScratch::new(),
+        FsdEarlyExit::Off,
+    );
+    assert!(lobe.is_some(), "the shared outer border diffracts");
+}
+
 /// The contacts of `scene::border_partners` need no axis line: a box corner whose walls are
 /// turned 30° about the vertical and tessellated differently (a 2-triangle floor against a
 /// wall of 8 × 8 quads, whose borders share the corner line but no vertices, on a line that is

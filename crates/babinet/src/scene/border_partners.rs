@@ -42,18 +42,22 @@ use crate::geometry::TriangleMesh;
 use crate::optics::fsd::ScreenFrame;
 use glam::{DVec3, Vec3};
 
-/// How far off another mesh's triangle — off its plane, or outside its sides — a border edge
-/// may lie and still count as lying on it, in units of 2⁻²⁴·M (M: the largest |coordinate| of
-/// the edge's and the triangle's vertices, so ½ f32 ulp ≤ this unit): the rounding of
-/// transformed f32 vertices (½ ulp each) and of the plane through three of them, a few units.
-/// It follows the coordinates, not the triangles' size: 8 units are 0.005 λ at the Fig. 8 box's
-/// 5.5 mm (whose screens keep a 5 λ gap to the walls on purpose) and 1.2 λ at 10⁵ λ from the
-/// origin, where f32 itself resolves only 0.2 λ.
+/// How far off another triangle — off its plane, or outside its sides — a border edge may lie
+/// and still count as lying on it, in units of 2⁻²⁴·M (½ f32 ulp ≤ this unit), M the rounding
+/// scale there: the larger of the edge's ends' max |coordinate| and the triangle's vertices'
+/// max |coordinate| mixed by the ends' barycentric weights ([`rounding_scale`]). That covers the
+/// rounding of transformed f32 vertices (½ ulp each) and of the plane through three of them.
+/// It follows the coordinates, not the triangles' size: 8 units are 0.005 λ in the Fig. 8 box
+/// (5.5 mm; its screens keep a 5 λ gap to the walls on purpose), and 0.048 (1.2 λ at λ = 0.04)
+/// inside a floor triangle with corners 10⁵ from the origin, whose f32 corners are 0.008 apart.
 pub const CONTACT_TOLERANCE_UNITS: f64 = 8.0;
 
 /// Largest `axis_gap` between two triangles' unit normals for them to count as coplanar in a
-/// contact (a partner in the edge's own plane must continue beyond the edge, not overlap it).
-const COPLANAR_NORMAL_GAP: f64 = 1e-6;
+/// contact (a partner in the edge's own plane must continue beyond the edge, not overlap it):
+/// 10⁻³ ≈ 0.06°, as the edge index's `FLAT_BAND` — far above the f32 rounding of a small
+/// triangle's normal far from the origin (2⁻²⁴·M / its size: 10⁻⁶ was exceeded by 80 × 80
+/// quads 10³ from it, and their flush borders were cut), far below a real crease.
+const COPLANAR_NORMAL_GAP: f64 = 1e-3;
 
 /// A ball query around a piece of a border edge that finds more triangles than this stops, and
 /// the piece is split in two (down to [`MAX_SPLIT_DEPTH`]): the candidates then follow the
@@ -336,25 +340,60 @@ fn border_ends(shapes: &[(&TriangleMesh, &EdgeAdjacency)], m: &SeamPartner) -> [
 }
 
 /// The parameter interval of segment a + t(b − a), t ∈ [0, 1], that lies within `tol` of
-/// triangle `v` — in its plane and inside its sides widened by `tol` — or `None`.
+/// triangle `v` — within `tol` of its plane and inside its sides widened by `tol` — or `None`.
+/// The plane is a slab clipped like the sides: a long edge crossing many small triangles lies
+/// within their planes only where it crosses them (their rounding tilt, extrapolated to its far
+/// ends, would exceed the tolerance).
 fn segment_on_triangle(a: DVec3, b: DVec3, v: [DVec3; 3], tol: f64) -> Option<(f64, f64)> {
     let n = (v[1] - v[0]).cross(v[2] - v[0]).try_normalize()?;
-    if n.dot(a - v[0]).abs() > tol || n.dot(b - v[0]).abs() > tol {
+    let (mut t0, mut t1) = (0.0f64, 1.0f64);
+    // Each constraint g(t) = g_a + t (g_b − g_a) ≥ 0 keeps the part of [t0, t1] where it holds.
+    let mut keep = |ga: f64, gb: f64| match (ga >= 0.0, gb >= 0.0) {
+        (true, true) => true,
+        (false, false) => false,
+        (false, true) => {
+            t0 = t0.max(ga / (ga - gb));
+            true
+        }
+        (true, false) => {
+            t1 = t1.min(ga / (ga - gb));
+            true
+        }
+    };
+    let (ha, hb) = (n.dot(a - v[0]), n.dot(b - v[0]));
+    if !(keep(tol - ha, tol - hb) && keep(tol + ha, tol + hb)) {
         return None;
     }
-    let (mut t0, mut t1) = (0.0f64, 1.0f64);
     for i in 0..3 {
         // Inward in-plane normal of side i (n × side points into the triangle).
         let inward = n.cross(v[(i + 1) % 3] - v[i]).try_normalize()?;
-        let (fa, fb) = (inward.dot(a - v[i]) + tol, inward.dot(b - v[i]) + tol);
-        match (fa >= 0.0, fb >= 0.0) {
-            (true, true) => {}
-            (false, false) => return None,
-            (false, true) => t0 = t0.max(fa / (fa - fb)),
-            (true, false) => t1 = t1.min(fa / (fa - fb)),
+        if !keep(inward.dot(a - v[i]) + tol, inward.dot(b - v[i]) + tol) {
+            return None;
         }
     }
     (t1 > t0).then_some((t0, t1))
+}
+
+/// The f32 rounding scale of triangle `v` at point `p` (near it): Σᵢ λᵢ·max|vᵢ| with p's
+/// barycentric coordinates λ clamped to [0, 1] — the rounding of the plane through the
+/// vertices, mixed as p mixes them (a point near a small-coordinate corner of a huge triangle
+/// is not held to the far corners' rounding) — and at least p's own max|p|.
+fn rounding_scale(v: [DVec3; 3], p: DVec3) -> f64 {
+    let n = (v[1] - v[0]).cross(v[2] - v[0]);
+    let n2 = n.length_squared();
+    let m = v.map(|q| q.abs().max_element());
+    let mix = if n2 > 0.0 && n2.is_finite() {
+        (0..3)
+            .map(|i| {
+                let (b, c) = (v[(i + 1) % 3], v[(i + 2) % 3]);
+                let lambda = (b - p).cross(c - p).dot(n) / n2;
+                lambda.clamp(0.0, 1.0) * m[i]
+            })
+            .sum::<f64>()
+    } else {
+        m[0].max(m[1]).max(m[2])
+    };
+    mix.max(p.abs().max_element())
 }
 
 /// Appends (shape, triangle) for at least every triangle within `tol` of segment [a, b]: one
@@ -454,7 +493,8 @@ fn contacts(
             if !can_face(v) {
                 continue;
             }
-            let tol = CONTACT_TOLERANCE_UNITS * unit * max_abs(&[a, b, v[0], v[1], v[2]]);
+            let tol =
+                CONTACT_TOLERANCE_UNITS * unit * rounding_scale(v, a).max(rounding_scale(v, b));
             let Some((t0, t1)) = segment_on_triangle(a, b, v, tol) else {
                 continue;
             };
