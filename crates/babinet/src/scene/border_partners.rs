@@ -45,7 +45,7 @@ use glam::{DVec3, Vec3};
 /// How far off another triangle — off its plane, or outside its sides — a border edge may lie
 /// and still count as lying on it, in units of 2⁻²⁴·M (½ f32 ulp ≤ this unit), M the rounding
 /// scale there: the larger of the edge's ends' max |coordinate| and the triangle's vertices'
-/// max |coordinate| mixed by the ends' barycentric weights ([`rounding_scale`]). That covers the
+/// max |coordinate| mixed by the ends' barycentric weights (`rounding_scale`). That covers the
 /// rounding of transformed f32 vertices (½ ulp each) and of the plane through three of them.
 /// It follows the coordinates, not the triangles' size: 8 units are 0.005 λ in the Fig. 8 box
 /// (5.5 mm; its screens keep a 5 λ gap to the walls on purpose), and 0.048 (1.2 λ at λ = 0.04)
