@@ -240,12 +240,11 @@ type LineEdge = ((u8, [u32; 2]), (f32, f32), SeamPartner);
 /// The overlaps of axis-parallel border edges (module docs): for each edge without an exact
 /// seam, the edges of other meshes on its line that overlap it by a positive length, kept when
 /// their union covers it.
-#[allow(clippy::type_complexity)]
 fn collinear_overlaps(
     borders: &[([[u32; 3]; 2], SeamPartner)],
-    seams: &[((u32, u32), (u32, u32))],
+    seams: &[EdgeRange],
     shapes: &[(&TriangleMesh, &EdgeAdjacency)],
-) -> (Vec<((u32, u32), (u32, u32))>, Vec<SeamPartner>) {
+) -> (Vec<EdgeRange>, Vec<SeamPartner>) {
     let mut lines: Vec<LineEdge> = Vec::new();
     for &(key, m) in borders {
         let [a, b] = key;
@@ -254,17 +253,7 @@ fn collinear_overlaps(
             continue;
         };
         let (j, k) = ((axis + 1) % 3, (axis + 2) % 3);
-        let (mesh, adjacency) = shapes[m.shape as usize];
-        let idx = mesh.indices[m.triangle as usize];
-        let e = adjacency
-            .edges_of_triangle(m.triangle)
-            .iter()
-            .position(|&x| x == m.edge)
-            .expect("a boundary edge is an edge of its triangle");
-        let (p, q) = (
-            mesh.positions[idx[e] as usize][axis],
-            mesh.positions[idx[(e + 1) % 3] as usize][axis],
-        );
+        let [p, q] = border_corners(shapes, &m).map(|c| c[axis]);
         lines.push(((axis as u8, [a[j], a[k]]), (p.min(q), p.max(q)), m));
     }
     lines.sort_unstable_by(|x, y| {
@@ -328,7 +317,7 @@ fn collinear_overlaps(
 }
 
 /// The endpoints of border edge `m` (as its triangle runs it).
-fn border_ends(shapes: &[(&TriangleMesh, &EdgeAdjacency)], m: &SeamPartner) -> [DVec3; 2] {
+fn border_corners(shapes: &[(&TriangleMesh, &EdgeAdjacency)], m: &SeamPartner) -> [Vec3; 2] {
     let (mesh, adjacency) = shapes[m.shape as usize];
     let idx = mesh.indices[m.triangle as usize];
     let k = adjacency
@@ -336,7 +325,7 @@ fn border_ends(shapes: &[(&TriangleMesh, &EdgeAdjacency)], m: &SeamPartner) -> [
         .iter()
         .position(|&x| x == m.edge)
         .expect("a boundary edge is an edge of its triangle");
-    [idx[k], idx[(k + 1) % 3]].map(|v| mesh.positions[v as usize].as_dvec3())
+    [idx[k], idx[(k + 1) % 3]].map(|v| mesh.positions[v as usize])
 }
 
 /// The parameter interval of segment a + t(b − a), t ∈ [0, 1], that lies within `tol` of
@@ -456,7 +445,7 @@ fn contacts(
         if known(seams, m) || known(overlaps, m) {
             continue;
         }
-        let [a, b] = border_ends(shapes, m);
+        let [a, b] = border_corners(shapes, m).map(|c| c.as_dvec3());
         let length = a.distance(b);
         let own = shapes[m.shape as usize].0.vertices(m.triangle as usize);
         let Some(own_normal) = (own[1] - own[0]).cross(own[2] - own[0]).try_normalize() else {
