@@ -337,6 +337,12 @@ class Scene:
         """Per sensor: id, kind, width, height, wavelength_nm (None = RGB), measure, spp, seed."""
         return self._native_scene().sensors()
 
+    @property
+    def caveats(self) -> List[str]:
+        """What the scene's integrator cannot render here, one sentence each (e.g. the path
+        tracer with point lights and mirrors: caustics are missing); empty when nothing is."""
+        return self._native_scene().caveats
+
     def __repr__(self) -> str:
         return repr(self._native_scene())
 

@@ -111,6 +111,12 @@ def test_bsdf_variants_and_lights_render():
     img = s.render().image
     assert img.shape == (8, 12, 3) and np.isfinite(img).all() and img.mean() > 0
     assert s.sensors[0]["width"] == 12 and s.sensors[0]["height"] == 8
+    # Spot and directional light with mirrors and glass: the path tracer says what it misses
+    # (their caustics); BDPT has nothing to add.
+    [caveat] = s.caveats
+    assert "bdpt or ptracer" in caveat and "shape_1" in caveat, caveat
+    s.set_integrator(kind="bdpt", max_depth=6)
+    assert s.caveats == []
 
 
 def test_max_depth_one_sees_only_emitters():

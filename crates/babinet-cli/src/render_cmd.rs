@@ -149,6 +149,11 @@ pub fn run(args: RenderArgs) -> Result<ExitCode> {
             t_load.elapsed().as_secs_f64()
         );
     }
+    if !args.quiet {
+        for caveat in babinet::render::caveats(&scene) {
+            eprintln!("warning: {caveat}");
+        }
+    }
     std::fs::create_dir_all(&args.output)
         .with_context(|| format!("creating {}", args.output.display()))?;
 

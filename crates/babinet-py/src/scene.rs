@@ -74,6 +74,13 @@ impl Scene {
         self.inner.emitters.len()
     }
 
+    /// What the scene's integrator cannot render here (e.g. caveats of the path tracer with
+    /// point lights and mirrors), one sentence each; empty when nothing is known to be missing.
+    #[getter]
+    fn caveats(&self) -> Vec<String> {
+        babinet::render::caveats(&self.inner)
+    }
+
     /// One dict per sensor: id, kind ("perspective" | "irradiancemeter" | "irradianceplane"),
     /// width, height, wavelength_nm (None for RGB), measure ("radiance" | "irradiance"), spp, seed.
     fn sensors<'py>(&self, py: Python<'py>) -> PyResult<Vec<Bound<'py, PyDict>>> {

@@ -22,7 +22,9 @@
 //! **Non-imaging sensors.** For a plane sensor the camera subpath starts at a point x sampled
 //! uniformly in the pixel (area density 1/|P|, importance 1/|P|): a pixel value is the mean
 //! irradiance over the pixel. Light-subpath vertices connect to this x (t = 1) for their own
-//! pixel; the light tracer instead samples x over the whole sensor and splats.
+//! pixel; the light tracer instead samples x over the whole sensor and splats. After a Dirac
+//! vertex, where no connection exists, a light subpath that reaches the sensor splats there
+//! itself (t = 0, `BidirIntegrator::strategy_sensor_hit`).
 
 use super::fsd_event::{FsdEvent, FsdSettings};
 use crate::emitters::{Emitter, SceneSphere};
@@ -162,6 +164,11 @@ struct MisPath {
     /// connected to the pinhole (`strategy_direct`), so no weight may count it — the camera ray
     /// that hits the emitter, (0, 2), carries that light alone. (The light tracer evaluates it.)
     pinhole: bool,
+    /// Plane sensors: the pixel count W·H, the number of light subpaths per sample of one pixel
+    /// that may land on its sensor (strategy t = 0: every sample of every pixel traces one,
+    /// while the pixel's own strategies draw only its samples); 0 where no light path can hit
+    /// the sensor (a pinhole). See [`mis_weight`].
+    sensor_hits: f64,
 }
 
 impl MisPath {
@@ -189,12 +196,21 @@ fn strategy_allowed(fsd: &[bool], j: usize) -> bool {
 }
 
 /// Power-heuristic weight of strategy s (light vertices x₀ … x_{s−1}) of the path in `m`
-/// (pbrt-v3 `MISWeight` with β = 2), skipping strategies with t = 0 (sensors are never hit),
-/// every strategy that would make an FSD-labelled vertex an interior camera vertex, and those
-/// [`strategy_allowed`] rules out. Strategy s itself must be allowed.
+/// (pbrt-v3 `MISWeight` with β = 2), skipping every strategy that would make an FSD-labelled
+/// vertex an interior camera vertex, those [`strategy_allowed`] rules out, and t = 0 (the light
+/// subpath landing on the sensor) except after a Dirac vertex: where x_{n−2} scattered
+/// specularly — the only case in which no connection to the sensor point (t = 1) exists — a
+/// plane sensor's t = 0 is a strategy ([`BidirIntegrator::strategy_sensor_hit`]). It has
+/// `m.sensor_hits` tries per sample of the pixel (every pixel's light subpaths may land in
+/// it), so its density counts that many times (Veach 1997 §9.2.2, the balance and power
+/// heuristics with sample counts). Strategy s itself must be allowed; s = n is t = 0.
 fn mis_weight(m: &MisPath, s: usize, light_delta: bool) -> f64 {
     let n = m.fwd.len();
     debug_assert!(m.allowed(s));
+    // t = 0 exists for this path: a sensor that light reaches, after a Dirac vertex x_{n−2}.
+    // Its ratio to t = 1 is sensor_hits · p_light(x_{n−1}) / p_camera(x_{n−1}).
+    let sensor_hit = m.sensor_hits > 0.0 && n >= 3 && m.delta[n - 2];
+    let hit_ratio = |n: usize| m.sensor_hits * remap0(m.fwd[n - 1]) / remap0(m.rev[n - 1]);
     let mut sum = 1.0;
     // Camera vertices x_s … x_{n−2} moved to the light side: strategies (i + 1, n − i − 1).
     let mut r = 1.0;
@@ -204,13 +220,18 @@ fn mis_weight(m: &MisPath, s: usize, light_delta: bool) -> f64 {
             sum += r * r;
         }
     }
+    // And x_{n−1}, the sensor point: t = 0.
+    if sensor_hit && s < n {
+        r *= hit_ratio(n);
+        sum += r * r;
+    }
     // Light vertices x_{s−1} … x₀ moved to the camera side: strategies (i, n − i).
     let mut r = 1.0;
     for i in (0..s).rev() {
         // Strategy i makes x_{i+1} an interior camera vertex: impossible if it is FSD (the
         // camera side cannot sample the lobe, which is not reciprocal). x_i itself may be FSD:
         // it becomes the camera end of the connection, where the lobe is evaluated.
-        if m.fsd[i + 1] {
+        if i + 1 < n && m.fsd[i + 1] {
             break;
         }
         // Strategy i makes x_i the camera end: impossible where no camera ray reaches it, for
@@ -219,7 +240,11 @@ fn mis_weight(m: &MisPath, s: usize, light_delta: bool) -> f64 {
         if m.fsd[i] && m.unreachable[i] {
             break;
         }
-        r *= remap0(m.rev[i]) / remap0(m.fwd[i]);
+        r *= if i + 1 == n {
+            1.0 / hit_ratio(n) // from t = 0 to t = 1
+        } else {
+            remap0(m.rev[i]) / remap0(m.fwd[i])
+        };
         let delta_prev = if i > 0 { m.delta[i - 1] } else { light_delta };
         if !m.delta[i] && !delta_prev && m.allowed(i) {
             sum += r * r;
@@ -248,6 +273,9 @@ pub struct BidirScratch {
     rays: u64,
     /// FSD lobes built (FSD events that passed the early exit) since then.
     fsd_lobes: u64,
+    /// The light subpath's last ray, where it left the scene: origin, direction and the
+    /// throughput it carried (a virtual plane sensor may lie across it: t = 0).
+    escape: Option<(DVec3, DVec3, f64)>,
 }
 
 impl BidirScratch {
@@ -323,6 +351,13 @@ impl BidirIntegrator {
     ) -> f64 {
         let sp = Spectral { lambda, measure };
         scratch.mis.pinhole = matches!(sensor, Sensor::Perspective(_)) && !self.light_only;
+        scratch.mis.sensor_hits = match sensor {
+            Sensor::Plane(ps) => {
+                let (w, h) = ps.resolution();
+                w as f64 * h as f64
+            }
+            Sensor::Perspective(_) => 0.0,
+        };
         let mut light = std::mem::take(&mut scratch.light);
         let mut camera = std::mem::take(&mut scratch.camera);
         light.clear();
@@ -336,6 +371,9 @@ impl BidirIntegrator {
             self.trace_light(scene, sp, rng, scratch, &mut light);
             self.connect_all(scene, sensor, sp, rng, &light, &camera, splats, scratch)
         };
+        if let Sensor::Plane(ps) = sensor {
+            self.strategy_sensor_hit(ps, &light, !self.light_only, splats, scratch);
+        }
         scratch.light = light;
         scratch.camera = camera;
         value
@@ -354,6 +392,7 @@ impl BidirIntegrator {
         path: &mut Vec<Vertex>,
     ) {
         let max_vertices = self.max_vertices().saturating_sub(1); // t ≥ 1
+        scratch.escape = None;
         let pmf = Self::light_pmf(scene);
         let u_light = rng.next_f64();
         let u_pos = rng.next_2d();
@@ -545,6 +584,9 @@ impl BidirIntegrator {
                 f64::INFINITY
             };
             let Some(hit) = scene.intersect(origin, dir, reach) else {
+                if mode == TransportMode::Importance {
+                    scratch.escape = Some((origin, dir, beta));
+                }
                 break;
             };
             let s = hit.point;
@@ -1397,6 +1439,83 @@ impl BidirIntegrator {
         c * mis_weight(m, s, light_is_delta(&light[0]))
     }
 
+    /// t = 0: the light subpath itself reaches the sensor. Used after a Dirac vertex only — a
+    /// mirror, glass — whose next segment lands on the sensor's shape or crosses a virtual
+    /// plane sensor, from its measured side: no connection can end such a path (t = 1 needs a
+    /// finite kernel toward the sensor point; a camera subpath meets the same Dirac vertex and
+    /// must then hit a point or spot light, or a collimated beam's exact direction), so
+    /// without it a sensor lit by a specular bounce from such a source read 0. Each sample of
+    /// each pixel traces one light subpath, so a hit splats β·W/(W·H) = β/|sensor| into its
+    /// pixel (importance W = 1/|P|), weighted by MIS in BDPT (`mis`, [`mis_weight`]); the
+    /// light tracer has no other strategy for these paths (weight 1).
+    fn strategy_sensor_hit(
+        &self,
+        ps: &PlaneSensor,
+        light: &[Vertex],
+        mis: bool,
+        splats: &mut Vec<Splat>,
+        scratch: &mut BidirScratch,
+    ) {
+        let n_sensor = ps.normal();
+        for j in 1..light.len() {
+            let v = &light[j];
+            if !(v.delta && matches!(v.kind, Kind::Surface { .. })) || j + 2 > self.max_vertices() {
+                continue;
+            }
+            // The segment after v: to the next vertex, or the ray that left the scene.
+            let (origin, dir, reach, beta, next) = match light.get(j + 1) {
+                Some(next) => {
+                    let d = next.p - v.exit;
+                    let len = d.length();
+                    (v.exit, d / len, len, next.beta, Some(next))
+                }
+                None => match scratch.escape {
+                    Some((o, d, b)) if j + 1 == light.len() => (o, d, f64::INFINITY, b, None),
+                    _ => continue,
+                },
+            };
+            // Light travelling against the normal arrives on the measured side.
+            let facing = dir.dot(n_sensor);
+            if !(facing < 0.0 && beta.is_finite() && beta != 0.0) {
+                continue;
+            }
+            let x = match ps.shape() {
+                Some(shape) => match next {
+                    Some(w) if w.kind == (Kind::Surface { shape }) => w.p,
+                    _ => continue,
+                },
+                None => {
+                    let t = (ps.corner() - origin).dot(n_sensor) / facing;
+                    if !(t > 0.0 && t < reach) {
+                        continue;
+                    }
+                    origin + dir * t
+                }
+            };
+            let Some(pixel) = ps.pixel_of(x) else {
+                continue;
+            };
+            let mut value = beta / ps.area();
+            if mis {
+                let m = &mut scratch.mis;
+                Self::fill_mis(m, light, j + 1, &[], 0);
+                // x: after a Dirac vertex (light side, remapped), or the pixel's own point.
+                m.fwd.push(0.0);
+                m.rev.push(1.0 / ps.pixel_area());
+                m.delta.push(false);
+                m.fsd.push(false);
+                m.unreachable.push(false);
+                // v from x by the camera side: the sensor's cosine-weighted first direction.
+                let cos_x = n_sensor.dot((v.p - x).normalize());
+                m.rev[j] = to_area(cosine_hemisphere_pdf(cos_x), x, v);
+                value *= mis_weight(m, j + 2, light_is_delta(&light[0]));
+            }
+            if value.is_finite() && value != 0.0 {
+                splats.push(Splat { pixel, value });
+            }
+        }
+    }
+
     // ----------------------------------------------------------------------------------------
     // Light tracer
 
@@ -1556,6 +1675,7 @@ mod tests {
                 fsd: vec![false; 3],
                 unreachable: vec![false; 3],
                 pinhole: false,
+                sensor_hits: 0.0,
             };
             mis_weight(&mp, s, false)
         };
@@ -1576,6 +1696,7 @@ mod tests {
             fsd: vec![false, true, false, false, false],
             unreachable: vec![false; 5],
             pinhole: false,
+            sensor_hits: 0.0,
         };
         let allowed: Vec<bool> = (0..5).map(|j| strategy_allowed(&mp.fsd, j)).collect();
         assert_eq!(allowed, [true, true, false, true, true]);
@@ -1596,9 +1717,40 @@ mod tests {
             fsd: vec![false, false, true, false],
             unreachable: vec![false; 4],
             pinhole: false,
+            sensor_hits: 0.0,
         };
         assert!(!strategy_allowed(&mp.fsd, 2) && strategy_allowed(&mp.fsd, 3));
         assert!((mis_weight(&mp, 3, false) - 1.0).abs() < 1e-15);
+    }
+
+    /// A path x₀ (emitter) … x₄ (plane sensor) whose x₃ scattered specularly: t = 1 (x₃ to the
+    /// sensor point) and s = 3 (x₂ to the camera end x₃) do not exist, t = 0 (s = 5, the light
+    /// subpath landing on the sensor) does, with the pixel count as its number of tries. The
+    /// weights of the strategies that exist sum to one, whichever generated the path; without
+    /// a hittable sensor (a pinhole: `sensor_hits` 0) t = 0 drops out and the rest sum to one.
+    #[test]
+    fn a_sensor_hit_after_a_dirac_vertex_shares_the_path_with_the_connections() {
+        let mut mp = MisPath {
+            // x₄'s light-side density after the Dirac x₃ is 0 (remapped to 1, as the walk
+            // stores it); rev[4] is the pixel's own density 1/|P|.
+            fwd: vec![0.3, 2.0, 5.0, 0.5, 0.0],
+            rev: vec![0.7, 1.5, 0.25, 4.0, 16.0],
+            delta: vec![false, false, false, true, false],
+            fsd: vec![false; 5],
+            unreachable: vec![false; 5],
+            pinhole: false,
+            sensor_hits: 64.0,
+        };
+        let w: Vec<f64> = [0, 1, 2, 5].map(|s| mis_weight(&mp, s, false)).to_vec();
+        let sum: f64 = w.iter().sum();
+        assert!((sum - 1.0).abs() < 1e-12, "{w:?}");
+        // t = 0 against s = 2 (s = 3 and 4 skipped, their ratios kept):
+        // (fwd[2]/rev[2])·(fwd[3]/rev[3])·(64·1/rev[4]) = 20 · 0.125 · 4 = 10 in density.
+        let r = (5.0 / 0.25) * (0.5 / 4.0) * (64.0 / 16.0);
+        assert!((w[3] / w[2] - r * r).abs() < 1e-12, "{w:?}");
+        mp.sensor_hits = 0.0;
+        let w: Vec<f64> = [0, 1, 2].map(|s| mis_weight(&mp, s, false)).to_vec();
+        assert!((w.iter().sum::<f64>() - 1.0).abs() < 1e-12, "{w:?}");
     }
 
     /// A surface vertex at `p` with geometric normal `ng` and its solid's outward normal

@@ -205,6 +205,32 @@ fn check_fsd_precision(scene: &Scene, response: SensorResponse) -> Result<()> {
 /// Called from worker threads with (samples done, samples total).
 pub type ProgressFn<'a> = dyn Fn(u64, u64) + Sync + 'a;
 
+/// What the scene's integrator cannot render in this scene, one sentence each (the CLI prints
+/// them as warnings, Python returns them): empty when nothing is known to be missing. The path
+/// tracer starts at the sensor, so light from a point, spot or collimated emitter that reaches
+/// a diffuse surface or the sensor by a mirror or glass (a caustic) needs its rays to hit the
+/// emitter's one point or direction: such light is absent from its images.
+pub fn caveats(scene: &Scene) -> Vec<String> {
+    let mut out = Vec::new();
+    if scene.integrator.kind != IntegratorKind::Path || !scene.emitters.iter().any(|e| e.is_delta())
+    {
+        return out;
+    }
+    if let Some(shape) = scene
+        .shapes
+        .iter()
+        .find(|s| scene.bsdfs[s.bsdf].has_delta_lobe())
+    {
+        out.push(format!(
+            "the path tracer misses light from point, spot and collimated emitters that reaches \
+             a surface or the sensor through a mirror or glass (shape '{}' has a specular \
+             material): render with bdpt or ptracer to include it",
+            shape.id
+        ));
+    }
+    out
+}
+
 /// Renders sensor `sensor` of `scene`: one match arm per (sensor, integrator) pair, each giving
 /// the per-sample estimate that the shared pass loop accumulates.
 pub fn render(

@@ -169,6 +169,14 @@ impl Bsdf {
             Bsdf::TwoSided { front, back } => front.is_delta() && back.is_delta(),
         }
     }
+
+    /// True if some side scatters by a Dirac delta (a mirror or glass face).
+    pub fn has_delta_lobe(&self) -> bool {
+        match self {
+            Bsdf::TwoSided { front, back } => front.has_delta_lobe() || back.has_delta_lobe(),
+            b => b.is_delta(),
+        }
+    }
 }
 
 /// Diffuse reflectance at λ, clamped to [0, 1] so that no spectrum can create energy.
