@@ -20,9 +20,16 @@ const RES: usize = 16;
 
 /// The mirror (a perfect conductor, 0.6 m square, normal (1, 0, 1)/√2) at the origin reflects
 /// light going down −z into +x, onto the wall x = 1 (2 m square, facing −x) that carries the
-/// sensor. `light` is the emitter XML; `extra` more shapes; `sensor` the sensor element (nested
-/// in the wall for an irradiancemeter, "" for a virtual plane given in `extra`).
-fn mirror_scene(integrator: &str, light: &str, extra: &str, wall_sensor: bool) -> Scene {
+/// sensor. `light` is the emitter XML; `extra` more shapes (or a virtual plane sensor, then
+/// `wall_sensor` false). Paths of exactly `max_depth` segments are the length limit's: the light
+/// subpath's last vertex stores no continuation, so t = 0 must trace it apart.
+fn mirror_scene(
+    integrator: &str,
+    max_depth: u32,
+    light: &str,
+    extra: &str,
+    wall_sensor: bool,
+) -> Scene {
     let sensor = format!(
         r#"<sensor type="irradiancemeter">
       <film type="hdrfilm"><integer name="width" value="{RES}"/><integer name="height" value="{RES}"/>
@@ -32,7 +39,7 @@ fn mirror_scene(integrator: &str, light: &str, extra: &str, wall_sensor: bool) -
     );
     let xml = format!(
         r#"<scene version="3.0.0">
-  <integrator type="{integrator}"><integer name="max_depth" value="4"/></integrator>
+  <integrator type="{integrator}"><integer name="max_depth" value="{max_depth}"/></integrator>
   {light}
   <shape type="rectangle" id="mirror">
     <transform name="to_world"><scale value="0.3"/><rotate y="1" angle="45"/></transform>
@@ -109,9 +116,11 @@ fn inner_pixels() -> Vec<(usize, usize)> {
 fn a_spot_seen_in_a_mirror_lights_the_sensor_like_its_image() {
     let inner = inner_pixels();
     assert_eq!(inner.len(), 4, "the four central pixels");
-    for integrator in ["bdpt", "ptracer"] {
-        let scene = mirror_scene(integrator, SPOT, "", true);
+    // Spot, mirror, sensor: 2 segments, the length limit at max_depth 2.
+    for (integrator, max_depth) in [("bdpt", 2), ("bdpt", 4), ("ptracer", 2), ("ptracer", 4)] {
+        let scene = mirror_scene(integrator, max_depth, SPOT, "", true);
         let m = means(&scene, 2048, 1);
+        let integrator = format!("{integrator} (max_depth {max_depth})");
         for &(col, row) in &inner {
             let got = m[row * RES + col];
             let want = image_irradiance(wall_pixel_centre(col, row));
@@ -143,9 +152,10 @@ fn a_virtual_plane_across_the_reflected_beam_reads_it_too() {
     <sampler type="independent"><integer name="sample_count" value="64"/></sampler>
   </sensor>"#
     );
-    for integrator in ["bdpt", "ptracer"] {
-        let scene = mirror_scene(integrator, SPOT, &plane, false);
+    for (integrator, max_depth) in [("bdpt", 2), ("bdpt", 4), ("ptracer", 2), ("ptracer", 4)] {
+        let scene = mirror_scene(integrator, max_depth, SPOT, &plane, false);
         let m = means(&scene, 2048, 2);
+        let integrator = format!("{integrator} (max_depth {max_depth})");
         // The plane's pixel centres, as the wall's but at x = 0.5 (image source 1.5 m away).
         let h = 2.0 / RES as f64;
         for (col, row) in [(7, 7), (8, 8), (7, 8), (8, 7)] {
@@ -175,9 +185,10 @@ fn bdpt_through_a_mirror_matches_the_path_tracer_for_an_area_light() {
     <transform name="to_world"><scale value="0.25"/><rotate x="1" angle="180"/><translate z="1"/></transform>
     <emitter type="area"><spectrum name="radiance" value="2"/></emitter>
   </shape>"#;
-    let bdpt = means(&mirror_scene("bdpt", area, "", true), 512, 3);
-    let light = means(&mirror_scene("ptracer", area, "", true), 512, 4);
-    let path = means(&mirror_scene("path", area, "", true), 4096, 5);
+    // Disk, mirror, sensor at the length limit (max_depth 2).
+    let bdpt = means(&mirror_scene("bdpt", 2, area, "", true), 512, 3);
+    let light = means(&mirror_scene("ptracer", 2, area, "", true), 512, 4);
+    let path = means(&mirror_scene("path", 2, area, "", true), 4096, 5);
     // The central 4 × 4 pixels, where the mirror image adds ≈ half of the irradiance.
     let centre = |m: &[f64]| -> f64 {
         (6..10)
@@ -199,48 +210,63 @@ fn bdpt_through_a_mirror_matches_the_path_tracer_for_an_area_light() {
     }
 }
 
-/// A diffuse floor lit by the spot, seen by the wall through the mirror: such paths come from
-/// a connection after the floor (s = 1, the camera subpath through the mirror) and from t = 0;
-/// BDPT must agree with the light tracer, where t = 0 is alone.
+/// A diffuse ceiling lit by the spot, seen by the wall through the mirror: such paths come
+/// from a connection after the ceiling (s = 1: the camera subpath reflects off the mirror onto
+/// the ceiling and connects to the spot) and from t = 0; BDPT must agree with the light tracer,
+/// where t = 0 is alone. At max_depth 3 they are the longest paths (spot, ceiling, mirror,
+/// sensor): the light subpath's last vertex is the mirror, whose continuation t = 0 traces
+/// apart — without it BDPT gave t = 0 a share of these paths it never delivered (a reviewer's
+/// probe: −8 % on a similar scene, against the path tracer).
 #[test]
-fn bdpt_and_the_light_tracer_agree_on_light_bounced_into_the_mirror() {
-    // The spot now points at a floor below the mirror, out of the wall's direct view of it
-    // (the floor faces +z at z = −0.6, x ∈ [−0.8, −0.2]; the beam misses the mirror).
+fn bdpt_and_the_light_tracer_agree_on_a_ceiling_seen_in_the_mirror() {
+    // The spot at (−0.5, 0, 0) points up at the ceiling (z = 0.8, facing down, x ∈ [−0.8, 0.2]);
+    // its 8° cone misses the mirror (x ≥ −0.21).
     let spot = r#"<emitter type="spot">
-    <transform name="to_world"><lookat origin="-0.5, 0, 0.9" target="-0.5, 0, -0.6" up="0, 1, 0"/></transform>
+    <transform name="to_world"><lookat origin="-0.5, 0, 0" target="-0.5, 0, 0.8" up="0, 1, 0"/></transform>
     <float name="cutoff_angle" value="8"/><float name="beam_width" value="8"/>
     <spectrum name="intensity" type="uniform"><float name="value" value="1"/></spectrum>
   </emitter>"#;
-    let floor = r#"<shape type="rectangle">
-    <transform name="to_world"><scale x="0.3" y="0.6"/><translate x="-0.5" z="-0.6"/></transform>
+    let ceiling = r#"<shape type="rectangle">
+    <transform name="to_world"><scale x="0.5" y="0.6"/><rotate x="1" angle="180"/><translate x="-0.3" z="0.8"/></transform>
     <bsdf type="diffuse"><float name="reflectance" value="0.8"/></bsdf>
   </shape>"#;
-    let bdpt = means(&mirror_scene("bdpt", spot, floor, true), 512, 5);
-    let light = means(&mirror_scene("ptracer", spot, floor, true), 512, 6);
-    let (b, l): (f64, f64) = (bdpt.iter().sum(), light.iter().sum());
-    assert!(l > 0.0);
-    assert!(
-        (b / l - 1.0).abs() < 0.03,
-        "BDPT {b} against the light tracer's {l}"
-    );
+    for max_depth in [3, 5] {
+        let bdpt = means(
+            &mirror_scene("bdpt", max_depth, spot, ceiling, true),
+            1024,
+            5,
+        );
+        let light = means(
+            &mirror_scene("ptracer", max_depth, spot, ceiling, true),
+            1024,
+            6,
+        );
+        let (b, l): (f64, f64) = (bdpt.iter().sum(), light.iter().sum());
+        // The wall sees the ceiling directly too (≈ 0.33 of the ≈ 0.42 here).
+        assert!(l > 0.4, "max_depth {max_depth}: light tracer {l}");
+        assert!(
+            (b / l - 1.0).abs() < 0.015,
+            "max_depth {max_depth}: BDPT {b} against the light tracer's {l}"
+        );
+    }
 }
 
 /// The path tracer cannot sample these paths at all; it says so instead of rendering a dark
 /// sensor silently, and only where it applies.
 #[test]
 fn the_path_tracer_names_what_it_misses() {
-    let path = mirror_scene("path", SPOT, "", true);
+    let path = mirror_scene("path", 4, SPOT, "", true);
     let caveats = babinet::render::caveats(&path);
     assert_eq!(caveats.len(), 1, "{caveats:?}");
     assert!(
         caveats[0].contains("'mirror'") && caveats[0].contains("bdpt or ptracer"),
         "{caveats:?}"
     );
-    assert!(babinet::render::caveats(&mirror_scene("bdpt", SPOT, "", true)).is_empty());
+    assert!(babinet::render::caveats(&mirror_scene("bdpt", 4, SPOT, "", true)).is_empty());
     // An area light is found through the mirror by the path tracer itself.
     let area = r#"<shape type="disk">
     <transform name="to_world"><scale value="0.25"/><rotate x="1" angle="180"/><translate z="1"/></transform>
     <emitter type="area"><spectrum name="radiance" value="2"/></emitter>
   </shape>"#;
-    assert!(babinet::render::caveats(&mirror_scene("path", area, "", true)).is_empty());
+    assert!(babinet::render::caveats(&mirror_scene("path", 4, area, "", true)).is_empty());
 }

@@ -273,9 +273,21 @@ pub struct BidirScratch {
     rays: u64,
     /// FSD lobes built (FSD events that passed the early exit) since then.
     fsd_lobes: u64,
-    /// The light subpath's last ray, where it left the scene: origin, direction and the
-    /// throughput it carried (a virtual plane sensor may lie across it: t = 0).
-    escape: Option<(DVec3, DVec3, f64)>,
+    /// The segment after the light subpath's last vertex, where one was traced: the ray that
+    /// left the scene, or the Dirac continuation of a last vertex at the length limit — what
+    /// t = 0 needs beyond the stored vertices ([`LightTail`]).
+    tail: Option<LightTail>,
+}
+
+/// A light-subpath segment after its last vertex (for t = 0 only: no vertex is stored for it).
+#[derive(Debug, Clone, Copy)]
+struct LightTail {
+    origin: DVec3,
+    dir: DVec3,
+    /// Throughput carried along the segment.
+    beta: f64,
+    /// What it hit: shape and point; `None` when it left the scene.
+    hit: Option<(usize, DVec3)>,
 }
 
 impl BidirScratch {
@@ -392,7 +404,7 @@ impl BidirIntegrator {
         path: &mut Vec<Vertex>,
     ) {
         let max_vertices = self.max_vertices().saturating_sub(1); // t ≥ 1
-        scratch.escape = None;
+        scratch.tail = None;
         let pmf = Self::light_pmf(scene);
         let u_light = rng.next_f64();
         let u_pos = rng.next_2d();
@@ -585,7 +597,12 @@ impl BidirIntegrator {
             };
             let Some(hit) = scene.intersect(origin, dir, reach) else {
                 if mode == TransportMode::Importance {
-                    scratch.escape = Some((origin, dir, beta));
+                    scratch.tail = Some(LightTail {
+                        origin,
+                        dir,
+                        beta,
+                        hit: None,
+                    });
                 }
                 break;
             };
@@ -635,6 +652,28 @@ impl BidirIntegrator {
                     ev.exit_point(scene, &mut scratch.fsd, rng, fallback, &mut scratch.rays);
             }
             if path.len() + 1 >= max_vertices {
+                // At the length limit only t = 0 can use a continuation, and only a Dirac one
+                // (`strategy_sensor_hit`): trace that one segment, storing no vertex.
+                if mode == TransportMode::Importance {
+                    let bsdf = &scene.bsdfs[scene.shapes[hit.shape].bsdf];
+                    if bsdf.has_delta_lobe() {
+                        let p_fsd = if event.is_some() {
+                            fsd.probability
+                        } else {
+                            0.0
+                        };
+                        v.delta = Self::dirac_tail(
+                            scene,
+                            sp,
+                            rng,
+                            scratch,
+                            &v,
+                            (event.as_deref(), p_fsd),
+                            dir,
+                            beta,
+                        );
+                    }
+                }
                 v.fsd = event;
                 path.push(v);
                 break;
@@ -745,6 +784,61 @@ impl BidirIntegrator {
             dir = next_dir;
             density = FirstDensity::Solid(pdf_solid);
         }
+    }
+
+    /// The continuation of light vertex `v` (arrived along `dir` with throughput `beta`) where
+    /// the subpath stops at the length limit, if it is a Dirac sample: traced into
+    /// `scratch.tail` for t = 0. Selects FSD (probability `p_fsd`, where `event` exists) or the
+    /// material as the walk does (an FSD label has no Dirac continuation). True if a Dirac
+    /// continuation was traced.
+    #[allow(clippy::too_many_arguments)]
+    fn dirac_tail(
+        scene: &Scene,
+        sp: Spectral,
+        rng: &mut SampleStream,
+        scratch: &mut BidirScratch,
+        v: &Vertex,
+        (event, p_fsd): (Option<&FsdEvent>, f64),
+        dir: DVec3,
+        beta: f64,
+    ) -> bool {
+        let Kind::Surface { shape } = v.kind else {
+            return false;
+        };
+        let u_sel = rng.next_f64();
+        let u_lobe = rng.next_f64();
+        let u_dir = rng.next_2d();
+        if u_sel < p_fsd {
+            return false;
+        }
+        let bsdf = &scene.bsdfs[scene.shapes[shape].bsdf];
+        let wo = v.frame.to_local(-dir);
+        let Some(bs) = bsdf.sample_mode(sp.lambda, wo, u_lobe, u_dir, TransportMode::Importance)
+        else {
+            return false;
+        };
+        if !bs.delta {
+            return false;
+        }
+        let next_dir = v.frame.to_world(bs.wi);
+        let w = bs.weight * shading_correction(v, -dir, next_dir);
+        let weight = event.map_or(w, |e| e.material_term(w)) / (1.0 - p_fsd);
+        let beta = beta * weight;
+        if !(beta.is_finite() && beta != 0.0) {
+            return false;
+        }
+        let origin = scene.spawn_origin(v.p, v.ng, next_dir);
+        scratch.rays += 1;
+        let hit = scene
+            .intersect(origin, next_dir, f64::INFINITY)
+            .map(|h| (h.shape, h.point.p));
+        scratch.tail = Some(LightTail {
+            origin,
+            dir: next_dir,
+            beta,
+            hit,
+        });
+        true
     }
 
     /// [`FsdEvent::at`], counting the lobes built and the exit point's rays.
@@ -1245,7 +1339,7 @@ impl BidirIntegrator {
             m.rev[s - 1] = to_area(cosine_hemisphere_pdf(cos_x), x.p, y);
             // light[s−2] generated from y by the camera side (arriving from x).
             m.rev[s - 2] = Self::camera_density_of_light_prev(scene, sp, light, s, x.p, label);
-            // x generated by the light side from y (t = 0; never used as a strategy).
+            // x generated by the light side from y (t = 0: a strategy only after a Dirac y).
             m.fwd[s] = 0.0;
             total += c * mis_weight(m, s, light_is_delta(&light[0]));
         }
@@ -1462,15 +1556,17 @@ impl BidirIntegrator {
             if !(v.delta && matches!(v.kind, Kind::Surface { .. })) || j + 2 > self.max_vertices() {
                 continue;
             }
-            // The segment after v: to the next vertex, or the ray that left the scene.
-            let (origin, dir, reach, beta, next) = match light.get(j + 1) {
+            // The segment after v: to the next vertex, or (after the last one) the traced tail.
+            let (origin, dir, beta, hit) = match light.get(j + 1) {
                 Some(next) => {
+                    let Kind::Surface { shape } = next.kind else {
+                        continue;
+                    };
                     let d = next.p - v.exit;
-                    let len = d.length();
-                    (v.exit, d / len, len, next.beta, Some(next))
+                    (v.exit, d / d.length(), next.beta, Some((shape, next.p)))
                 }
-                None => match scratch.escape {
-                    Some((o, d, b)) if j + 1 == light.len() => (o, d, f64::INFINITY, b, None),
+                None => match scratch.tail {
+                    Some(t) if j + 1 == light.len() => (t.origin, t.dir, t.beta, t.hit),
                     _ => continue,
                 },
             };
@@ -1480,11 +1576,13 @@ impl BidirIntegrator {
                 continue;
             }
             let x = match ps.shape() {
-                Some(shape) => match next {
-                    Some(w) if w.kind == (Kind::Surface { shape }) => w.p,
+                Some(shape) => match hit {
+                    Some((h, p)) if h == shape => p,
                     _ => continue,
                 },
                 None => {
+                    // Before the segment's hit (the plane is not geometry).
+                    let reach = hit.map_or(f64::INFINITY, |(_, p)| (p - origin).length());
                     let t = (ps.corner() - origin).dot(n_sensor) / facing;
                     if !(t > 0.0 && t < reach) {
                         continue;
