@@ -270,3 +270,62 @@ fn the_path_tracer_names_what_it_misses() {
   </shape>"#;
     assert!(babinet::render::caveats(&mirror_scene("path", 4, area, "", true)).is_empty());
 }
+
+/// A spot through a glass slab (two Dirac vertices in a row) onto a floor sensor: at normal
+/// incidence each face passes T = 1 − ((n − 1)/(n + 1))² and the slab moves the spot's
+/// paraxial image by t(1 − 1/n) toward it, so the floor's central irradiance is
+/// I·T²/(d − t + t/n)² and the flux P·T² (light reflected inside the slab needs two more
+/// segments than max_depth 3 allows, and within the 10° cone T changes by < 0.1 %).
+#[test]
+fn a_spot_through_a_glass_slab_lights_the_floor_like_its_image() {
+    let (n, d, t) = (1.5f64, 2.0f64, 0.2f64);
+    let transmit = 1.0 - ((n - 1.0) / (n + 1.0)).powi(2);
+    for (integrator, max_depth) in [("bdpt", 3), ("ptracer", 3), ("bdpt", 5)] {
+        // Floor (1 m square, facing +z) under a 1.2 × 1.2 × 0.2 m slab at z = 0.9 … 1.1; the
+        // spot 2 m up, aimed down.
+        let xml = format!(
+            r#"<scene version="3.0.0">
+  <integrator type="{integrator}"><integer name="max_depth" value="{max_depth}"/></integrator>
+  <emitter type="spot">
+    <transform name="to_world"><lookat origin="0, 0, {d}" target="0, 0, 0" up="0, 1, 0"/></transform>
+    <float name="cutoff_angle" value="10"/><float name="beam_width" value="10"/>
+    <spectrum name="intensity" type="uniform"><float name="value" value="1"/></spectrum>
+  </emitter>
+  <shape type="cube">
+    <transform name="to_world"><scale x="0.6" y="0.6" z="{h}"/><translate z="1"/></transform>
+    <bsdf type="dielectric"><float name="int_ior" value="{n}"/><float name="ext_ior" value="1"/></bsdf>
+  </shape>
+  <shape type="rectangle">
+    <transform name="to_world"><scale value="0.5"/></transform>
+    <bsdf type="diffuse"><float name="reflectance" value="0.5"/></bsdf>
+    <sensor type="irradiancemeter">
+      <film type="hdrfilm"><integer name="width" value="{RES}"/><integer name="height" value="{RES}"/>
+        <string name="wavelength" value="550nm"/></film>
+      <sampler type="independent"><integer name="sample_count" value="64"/></sampler>
+    </sensor>
+  </shape>
+</scene>"#,
+            h = t / 2.0
+        );
+        let scene = load_scene_str(&xml, Path::new("slab.xml"), &[])
+            .and_then(Scene::new)
+            .expect("slab scene");
+        let m = means(&scene, 2048, 7);
+        let label = format!("{integrator} (max_depth {max_depth})");
+        let want = transmit * transmit / (d - t + t / n).powi(2);
+        let h = RES / 2;
+        let centre =
+            (m[(h - 1) * RES + h - 1] + m[(h - 1) * RES + h] + m[h * RES + h - 1] + m[h * RES + h])
+                / 4.0;
+        assert!(
+            (centre / want - 1.0).abs() < 0.015,
+            "{label}: centre {centre} against the image's {want}"
+        );
+        let flux = m.iter().sum::<f64>() * (1.0 / RES as f64).powi(2);
+        let power = std::f64::consts::TAU * (1.0 - 10f64.to_radians().cos()) * transmit.powi(2);
+        assert!(
+            (flux / power - 1.0).abs() < 0.005,
+            "{label}: flux {flux} against P·T² = {power}"
+        );
+    }
+}
