@@ -207,9 +207,7 @@ fn strategy_allowed(fsd: &[bool], j: usize) -> bool {
 fn mis_weight(m: &MisPath, s: usize, light_delta: bool) -> f64 {
     let n = m.fwd.len();
     debug_assert!(m.allowed(s));
-    // t = 0 exists for this path: a sensor that light reaches, after a Dirac vertex x_{n−2}.
-    // Its ratio to t = 1 is sensor_hits · p_light(x_{n−1}) / p_camera(x_{n−1}).
-    let sensor_hit = m.sensor_hits > 0.0 && n >= 3 && m.delta[n - 2];
+    // t = 0's ratio to t = 1: sensor_hits · p_light(x_{n−1}) / p_camera(x_{n−1}).
     let hit_ratio = |n: usize| m.sensor_hits * remap0(m.fwd[n - 1]) / remap0(m.rev[n - 1]);
     let mut sum = 1.0;
     // Camera vertices x_s … x_{n−2} moved to the light side: strategies (i + 1, n − i − 1).
@@ -220,18 +218,24 @@ fn mis_weight(m: &MisPath, s: usize, light_delta: bool) -> f64 {
             sum += r * r;
         }
     }
-    // And x_{n−1}, the sensor point: t = 0.
-    if sensor_hit && s < n {
+    // And x_{n−1}, the sensor point: t = 0, where it exists — a sensor that light reaches,
+    // after a Dirac vertex x_{n−2}.
+    if s < n && m.sensor_hits > 0.0 && n >= 3 && m.delta[n - 2] {
         r *= hit_ratio(n);
         sum += r * r;
     }
     // Light vertices x_{s−1} … x₀ moved to the camera side: strategies (i, n − i).
-    let mut r = 1.0;
-    for i in (0..s).rev() {
+    let (mut r, mut top) = (1.0, s);
+    if s == n {
+        // t = 0's own weight: first x_{n−1}, the sensor point, to t = 1 — never a strategy
+        // here (its light end x_{n−2} is a Dirac vertex); the rest as for any s.
+        (r, top) = (1.0 / hit_ratio(n), n - 1);
+    }
+    for i in (0..top).rev() {
         // Strategy i makes x_{i+1} an interior camera vertex: impossible if it is FSD (the
         // camera side cannot sample the lobe, which is not reciprocal). x_i itself may be FSD:
         // it becomes the camera end of the connection, where the lobe is evaluated.
-        if i + 1 < n && m.fsd[i + 1] {
+        if m.fsd[i + 1] {
             break;
         }
         // Strategy i makes x_i the camera end: impossible where no camera ray reaches it, for
@@ -240,11 +244,7 @@ fn mis_weight(m: &MisPath, s: usize, light_delta: bool) -> f64 {
         if m.fsd[i] && m.unreachable[i] {
             break;
         }
-        r *= if i + 1 == n {
-            1.0 / hit_ratio(n) // from t = 0 to t = 1
-        } else {
-            remap0(m.rev[i]) / remap0(m.fwd[i])
-        };
+        r *= remap0(m.rev[i]) / remap0(m.fwd[i]);
         let delta_prev = if i > 0 { m.delta[i - 1] } else { light_delta };
         if !m.delta[i] && !delta_prev && m.allowed(i) {
             sum += r * r;
