@@ -167,7 +167,8 @@ struct MisPath {
     /// Plane sensors: the pixel count W·H, the number of light subpaths per sample of one pixel
     /// that may land on its sensor (strategy t = 0: every sample of every pixel traces one,
     /// while the pixel's own strategies draw only its samples); 0 where no light path can hit
-    /// the sensor (a pinhole). See [`mis_weight`].
+    /// the sensor (a pinhole). See [`mis_weight`]; the light walk traces its length-limit tail
+    /// for t = 0 ([`LightTail`]) only where this is nonzero.
     sensor_hits: f64,
 }
 
@@ -653,8 +654,9 @@ impl BidirIntegrator {
             }
             if path.len() + 1 >= max_vertices {
                 // At the length limit only t = 0 can use a continuation, and only a Dirac one
-                // (`strategy_sensor_hit`): trace that one segment, storing no vertex.
-                if mode == TransportMode::Importance {
+                // (`strategy_sensor_hit`, plane sensors): trace that one segment, storing no
+                // vertex.
+                if mode == TransportMode::Importance && scratch.mis.sensor_hits > 0.0 {
                     let bsdf = &scene.bsdfs[scene.shapes[hit.shape].bsdf];
                     if bsdf.has_delta_lobe() {
                         let p_fsd = if event.is_some() {
@@ -1553,9 +1555,11 @@ impl BidirIntegrator {
         let n_sensor = ps.normal();
         for j in 1..light.len() {
             let v = &light[j];
-            if !(v.delta && matches!(v.kind, Kind::Surface { .. })) || j + 2 > self.max_vertices() {
+            if !(v.delta && matches!(v.kind, Kind::Surface { .. })) {
                 continue;
             }
+            // The light walk stops at max_vertices − 1 vertices: x₀ … x_j and x fit.
+            debug_assert!(j + 2 <= self.max_vertices());
             // The segment after v: to the next vertex, or (after the last one) the traced tail.
             let (origin, dir, beta, hit) = match light.get(j + 1) {
                 Some(next) => {
