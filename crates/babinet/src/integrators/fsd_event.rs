@@ -28,6 +28,18 @@ fn unit_disc_point(rng: &mut SampleStream) -> Option<(DVec2, f64)> {
     })
 }
 
+/// `u < exp(−x)` for x ≥ 0, without the exp where u < 1 − x settles it (e^{−x} ≥ 1 − x; the
+/// margin covers the rounding of both sides, so the answer is always the comparison's): a
+/// proposal near the beam's axis is thinned by a factor close to 1.
+#[inline]
+fn below_exp_neg(u: f64, x: f64) -> bool {
+    u < (1.0 - x) - SQUEEZE_MARGIN || u < (-x).exp()
+}
+
+/// Margin of [`below_exp_neg`]'s squeeze: 1 − x is rounded by half an ulp of 1, and libm's exp
+/// errs by less than one ulp (≤ 2⁻⁵² near 1).
+const SQUEEZE_MARGIN: f64 = 4.0 * f64::EPSILON;
+
 /// One axis [lo, hi] of the exit point's box proposal, for the density ∝ exp(−x²/σ²) there:
 /// uniform proposals thinned to it relative to its largest value on the interval (mass per
 /// accepted point: the length times that value), or the normal law of that density (std σ/√2)
@@ -64,7 +76,7 @@ impl BoxAxis {
             BoxAxis::Uniform => {
                 let near = 0.0f64.clamp(lo, hi);
                 let x = lo + (hi - lo) * rng.next_f64();
-                (rng.next_f64() < (-(x * x - near * near) * inv_s2).exp()).then_some(x)
+                below_exp_neg(rng.next_f64(), (x * x - near * near) * inv_s2).then_some(x)
             }
             BoxAxis::Normal => {
                 let n = match spare.take() {
@@ -299,7 +311,7 @@ impl FsdEvent {
                 if axes == [BoxAxis::Uniform; 2] {
                     let q = lo + (hi - lo) * rng.next_2d();
                     let r2 = q.length_squared();
-                    if r2 > reach * reach || rng.next_f64() >= (-(r2 - d2) * inv_s2).exp() {
+                    if r2 > reach * reach || !below_exp_neg(rng.next_f64(), (r2 - d2) * inv_s2) {
                         continue;
                     }
                     q

@@ -116,7 +116,7 @@ pub fn last_opening(
     scratch: &mut FsdRegionScratch,
     radius: f64,
 ) -> (&[ScreenObstacle], Option<(DVec2, DVec2)>, BoxAxes) {
-    let (aperture, out) = scratch.aperture_and_obstacle();
+    let (aperture, out, hints) = scratch.aperture_and_obstacle();
     out.clear();
     out.extend(
         aperture
@@ -125,19 +125,20 @@ pub fn last_opening(
     );
     let disc = radius * (1.0 + BOX_SLACK);
     let mut axes = BoxAxes::SCREEN;
-    let mut boxed = opening_box(out, radius, aperture.obstacle_transitions());
-    // The longest transition entering the disc: if it is oblique, the box along it.
-    let longest = aperture
-        .obstacle_transitions()
-        .filter(|&(a, b)| meets_disc(a, b, disc))
-        .map(|(a, b)| b - a)
-        .fold(DVec2::ZERO, |m, d| {
-            if d.length_squared() > m.length_squared() {
-                d
-            } else {
-                m
-            }
-        });
+    // One pass over the transitions that enter the disc: the box's bound and the longest.
+    let mut bound = ClipBound::EMPTY;
+    let mut longest = DVec2::ZERO;
+    for (a, b) in aperture.obstacle_transitions() {
+        if !meets_disc(a, b, disc) {
+            continue;
+        }
+        let d = b - a;
+        if d.length_squared() > longest.length_squared() {
+            longest = d;
+        }
+        bound.add(a, b, radius);
+    }
+    let mut boxed = bound.opening_box(out, radius, hints);
     let l2 = longest.length_squared();
     let area = |b: Option<(DVec2, DVec2)>| {
         b.map_or(4.0 * radius * radius, |(lo, hi)| {
@@ -210,42 +211,75 @@ pub fn opening_box(
     radius: f64,
     transitions: impl Iterator<Item = (DVec2, DVec2)>,
 ) -> Option<(DVec2, DVec2)> {
-    let (mut lo, mut hi) = (DVec2::splat(f64::INFINITY), DVec2::splat(f64::NEG_INFINITY));
     let disc = radius * (1.0 + BOX_SLACK);
+    let mut bound = ClipBound::EMPTY;
     for (a, b) in transitions {
         // A transition that does not enter the disc partitions nothing of it (the square's
         // corners beyond the disc are not sampled): a region whose edges lie beyond the disc
         // but within the edges' reach (5.26σ) is covered or open throughout.
-        if !meets_disc(a, b, disc) {
-            continue;
+        if meets_disc(a, b, disc) {
+            bound.add(a, b, radius);
         }
+    }
+    bound.opening_box(obstacle, radius, &mut [0; 4])
+}
+
+/// The bound of the transitions entering the disc, clipped to the square |qₓ|, |q_y| ≤ R
+/// ([`opening_box`]'s first step).
+#[derive(Debug, Clone, Copy)]
+struct ClipBound {
+    lo: DVec2,
+    hi: DVec2,
+}
+
+impl ClipBound {
+    const EMPTY: ClipBound = ClipBound {
+        lo: DVec2::splat(f64::INFINITY),
+        hi: DVec2::splat(f64::NEG_INFINITY),
+    };
+
+    /// Adds the part of transition [a, b] inside the square of half-side `radius`.
+    #[inline]
+    fn add(&mut self, a: DVec2, b: DVec2, radius: f64) {
         if let Some((p, q)) = clip_to_square(a, b, radius) {
-            (lo, hi) = (lo.min(p).min(q), hi.max(p).max(q));
+            (self.lo, self.hi) = (self.lo.min(p).min(q), self.hi.max(p).max(q));
         }
     }
-    let slack = BOX_SLACK * radius;
-    let (lo, hi) = (
-        (lo - slack).max(DVec2::splat(-radius)),
-        (hi + slack).min(DVec2::splat(radius)),
-    );
-    if lo.x > hi.x || lo.y > hi.y {
-        // No edge crosses the square: the disc is covered throughout or not at all.
-        return covered(obstacle, 0, DVec2::ZERO)
-            .map(|_| (DVec2::splat(radius), DVec2::splat(-radius)));
+
+    /// [`opening_box`] from this bound: the parts of the disc beyond it are tested for
+    /// coverage, each first by the triangle of `obstacle` in its slot of `hints` (updated to
+    /// the one that covered it). The hints change which triangle is found, never whether one is.
+    fn opening_box(
+        self,
+        obstacle: &[ScreenObstacle],
+        radius: f64,
+        hints: &mut [usize; 4],
+    ) -> Option<(DVec2, DVec2)> {
+        let slack = BOX_SLACK * radius;
+        let (lo, hi) = (
+            (self.lo - slack).max(DVec2::splat(-radius)),
+            (self.hi + slack).min(DVec2::splat(radius)),
+        );
+        if lo.x > hi.x || lo.y > hi.y {
+            // No edge crosses the square: the disc is covered throughout or not at all.
+            return covered(obstacle, 0, DVec2::ZERO)
+                .map(|_| (DVec2::splat(radius), DVec2::splat(-radius)));
+        }
+        // One point inside each part of the disc beyond a side of the box (parts that exist).
+        let m = |a: f64, b: f64| 0.5 * (a + b);
+        let parts = [
+            (lo.x > -radius).then(|| DVec2::new(m(-radius, lo.x), 0.0)),
+            (hi.x < radius).then(|| DVec2::new(m(hi.x, radius), 0.0)),
+            (lo.y > -radius).then(|| DVec2::new(0.0, m(-radius, lo.y))),
+            (hi.y < radius).then(|| DVec2::new(0.0, m(hi.y, radius))),
+        ];
+        for (p, hint) in parts.into_iter().zip(hints.iter_mut()) {
+            if let Some(p) = p {
+                *hint = covered(obstacle, *hint, p)?;
+            }
+        }
+        Some((lo, hi))
     }
-    // One point inside each part of the disc beyond a side of the box (parts that exist).
-    let m = |a: f64, b: f64| 0.5 * (a + b);
-    let parts = [
-        (lo.x > -radius).then(|| DVec2::new(m(-radius, lo.x), 0.0)),
-        (hi.x < radius).then(|| DVec2::new(m(hi.x, radius), 0.0)),
-        (lo.y > -radius).then(|| DVec2::new(0.0, m(-radius, lo.y))),
-        (hi.y < radius).then(|| DVec2::new(0.0, m(hi.y, radius))),
-    ];
-    let mut hint = 0;
-    for p in parts.into_iter().flatten() {
-        hint = covered(obstacle, hint, p)?;
-    }
-    Some((lo, hi))
 }
 
 /// Does segment [a, b] come within `r` of the origin? Squared, without a division: an end

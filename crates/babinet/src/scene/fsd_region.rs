@@ -53,6 +53,14 @@ struct RegionSlot {
     center: DVec3,
     radius: f32,
     stable: f64,
+    /// Whether the slot's last construction found diffracting edges, and for which direction
+    /// (the edge index is skipped for hits in its stable radius at nearly that direction).
+    built: bool,
+    built_z: DVec3,
+    /// Per part of the disc beyond the exit point's opening box, the obstacle triangle that
+    /// covered it last (a hint: the next hit on this region is usually covered there by the
+    /// same one; `scene::fsd_opening`).
+    part_hints: [usize; 4],
     /// Hits that skipped the query since `stable` was found: a kept hit beyond it finds a new
     /// one around itself only if the last one paid (regions of fine tessellations, whose
     /// stability radii are tiny, do not pay twice for their ball queries).
@@ -90,16 +98,26 @@ impl FsdRegionScratch {
 
     pub(super) fn aperture_and_obstacle(
         &mut self,
-    ) -> (&ApertureScratch, &mut Vec<super::ScreenObstacle>) {
+    ) -> (
+        &ApertureScratch,
+        &mut Vec<super::ScreenObstacle>,
+        &mut [usize; 4],
+    ) {
+        let slot = &mut self.slots[self.recent[0] as usize];
         (
-            self.slots[self.recent[0] as usize].fsd.aperture(),
+            slot.fsd.aperture(),
             &mut self.obstacle,
+            &mut slot.part_hints,
         )
     }
 }
 
 /// The ball query runs in f32: pad its radius so no triangle the f64 region touches is missed.
 const BALL_RADIUS_PADDING: f64 = 1.0 + 1e-5;
+/// cos of the largest turn of the beam from a stable slot's last construction with edges for
+/// which the edge index is not asked first (≈ 2.6°: the spread of a spot's rays at a screen).
+/// Only the cost depends on it: Alg. 1 decides every hit the index would pass.
+const SAME_DIRECTION_COS: f64 = 0.999;
 /// Reach of the stability radius's wider query, in ball radii (so the stability radius is at
 /// most half the ball's).
 const STABILITY_REACH: f64 = 1.5;
@@ -151,17 +169,6 @@ impl Scene {
         scratch: &mut FsdRegionScratch,
         early_exit: FsdEarlyExit,
     ) -> Option<FsdLobe> {
-        if early_exit == FsdEarlyExit::EdgeIndex
-            && !self.fsd_edges_within_reach(&frame, &params, search_radius)
-        {
-            return None;
-        }
-        let FsdRegionScratch {
-            region,
-            slots,
-            recent,
-            ..
-        } = scratch;
         let (center, radius) = (
             frame.origin.as_vec3(),
             (search_radius * BALL_RADIUS_PADDING) as f32,
@@ -169,13 +176,35 @@ impl Scene {
         let c = center.as_dvec3();
         // Within a kept region's stability radius the ball query is known to give that region
         // (the Fig. 8 spot's hits on the screen all are): it is not run.
-        let stable = (0..REGION_SLOTS).map(|i| recent[i] as usize).find(|&k| {
-            let s = &slots[k];
+        let stable_in = |s: &RegionSlot| {
             s.scene == self.uid()
                 && s.radius == radius
                 && s.stable >= 0.0
                 && c.distance_squared(s.center) <= s.stable * s.stable
-        });
+        };
+        // The edge index only skips hits where Alg. 1 finds no edge, so where it would say
+        // "maybe" anyway — in a stable region whose last construction, for nearly this
+        // direction, found edges (the light's hits at a screen) — it is not asked: Alg. 1
+        // decides alike. (The cheap flag first: most hits are far from every kept region.)
+        let diffracted_here = scratch
+            .slots
+            .iter()
+            .any(|s| s.built && s.built_z.dot(frame.z) >= SAME_DIRECTION_COS && stable_in(s));
+        if early_exit == FsdEarlyExit::EdgeIndex
+            && !diffracted_here
+            && !self.fsd_edges_within_reach(&frame, &params, search_radius)
+        {
+            return None;
+        }
+        let stable = (0..REGION_SLOTS)
+            .map(|i| scratch.recent[i] as usize)
+            .find(|&k| stable_in(&scratch.slots[k]));
+        let FsdRegionScratch {
+            region,
+            slots,
+            recent,
+            ..
+        } = scratch;
         region.clear();
         if let Some(k) = stable {
             region.extend_from_slice(&slots[k].region);
@@ -217,7 +246,9 @@ impl Scene {
                 slot.stable = self.region_stability(center, radius, &mut scratch.wide);
                 slot.skips = 0;
             }
-            return construct_from_candidates(frame, params, &mut slot.fsd);
+            let lobe = construct_from_candidates(frame, params, &mut slot.fsd);
+            (slot.built, slot.built_z) = (lobe.is_some(), frame.z);
+            return lobe;
         }
         slot.scene = 0;
         slot.stable = f64::NAN;
@@ -239,6 +270,7 @@ impl Scene {
         slot.region.clear();
         slot.region.extend_from_slice(region);
         slot.scene = self.uid();
+        (slot.built, slot.built_z) = (lobe.is_some(), frame.z);
         lobe
     }
 

@@ -189,15 +189,39 @@ pub(super) fn project_front_facing(
 /// The facing test of [`project_front_facing`]: neither edge-on nor a back face.
 #[inline]
 fn faces_front(frame: &ScreenFrame, t: &CandidateTriangle) -> bool {
-    let (e1, e2) = (t.vertices[1] - t.vertices[0], t.vertices[2] - t.vertices[0]);
-    let facing = e1.cross(e2).dot(frame.z);
-    // |n·ẑ| ≤ sin θ_edge-on·|e₁||e₂|, squared: no square roots (both sides are ≥ 0).
-    let scale2 = e1.length_squared() * e2.length_squared();
-    if facing * facing <= EDGE_ON_SINE * EDGE_ON_SINE * scale2 || !facing.is_finite() {
-        return false;
+    FacingTest::new(t).faces_front(frame, t.two_sided)
+}
+
+/// The frame-independent part of [`faces_front`] for one candidate: its (unnormalised) normal
+/// e₁ × e₂ and the edge-on bound on (n·ẑ)², kept with a topology so that re-projecting it for
+/// another direction costs one dot product per candidate (bitwise the same decision).
+#[derive(Debug, Clone, Copy)]
+struct FacingTest {
+    normal: DVec3,
+    edge_on2: f64,
+}
+
+impl FacingTest {
+    #[inline]
+    fn new(t: &CandidateTriangle) -> Self {
+        let (e1, e2) = (t.vertices[1] - t.vertices[0], t.vertices[2] - t.vertices[0]);
+        // |n·ẑ| ≤ sin θ_edge-on·|e₁||e₂|, squared: no square roots (both sides are ≥ 0).
+        let scale2 = e1.length_squared() * e2.length_squared();
+        FacingTest {
+            normal: e1.cross(e2),
+            edge_on2: EDGE_ON_SINE * EDGE_ON_SINE * scale2,
+        }
     }
-    // Front-facing: the geometric normal faces the incoming ray (n·ẑ < 0).
-    facing <= 0.0 || t.two_sided
+
+    #[inline]
+    fn faces_front(&self, frame: &ScreenFrame, two_sided: bool) -> bool {
+        let facing = self.normal.dot(frame.z);
+        if facing * facing <= self.edge_on2 || !facing.is_finite() {
+            return false;
+        }
+        // Front-facing: the geometric normal faces the incoming ray (n·ẑ < 0).
+        facing <= 0.0 || two_sided
+    }
 }
 
 /// The triangle on the screen.
@@ -272,11 +296,23 @@ pub struct ApertureScratch {
     /// depends on the direction).
     pairs: Vec<(u64, u64)>,
     /// The net edges as positive-count directed segments linked into collinear runs, per welded
-    /// id the first run starting there, and per run the next one with the same start (the
-    /// obstacle integrals of `finish`).
+    /// id the first run starting there, and per run the next one with the same start; the runs
+    /// they form (the obstacle integrals of `finish`). Topology: linked once per candidate set,
+    /// in world space, where collinearity does not depend on the frame.
     runs: Vec<Run>,
     run_start: Vec<u32>,
     run_order: Vec<u32>,
+    run_heads: Vec<RunHead>,
+    /// Per front triangle, its candidate's index.
+    front_source: Vec<u32>,
+    /// Per candidate, its facing test; the front triangles' distinct corner positions (bitwise),
+    /// per front triangle the index of each corner among them, and their projections (one per
+    /// position, not one per corner, in [`reproject`]).
+    facing: Vec<FacingTest>,
+    positions: Vec<DVec3>,
+    corner_position: Vec<[u32; 3]>,
+    projected: Vec<(DVec2, f64)>,
+    position_of_id: Vec<u32>,
     /// The runs' obstacle integrals and orientation counts, in run order.
     beam_pairs: BeamPairs,
     counts: Vec<u32>,
@@ -327,18 +363,31 @@ impl ApertureScratch {
     }
 }
 
-/// A net edge as a directed segment p → q (welded ids `from` → `to`) of positive orientation
-/// count, and the edge that continues it on the same line with the same count (`NO_RUN`: none;
-/// `continues`: this one continues another).
+/// A net edge as a directed segment p → q (welded ids `from` → `to`, world positions `p`, `q`
+/// of the corners `p_corner`, `q_corner` as (front triangle << 2 | corner)) of positive
+/// orientation count, and the edge that continues it on the same line with the same count
+/// (`NO_RUN`: none; `continues`: this one continues another).
 #[derive(Debug, Clone, Copy)]
 struct Run {
     from: u32,
     to: u32,
-    p: DVec2,
-    q: DVec2,
+    p: DVec3,
+    q: DVec3,
+    p_corner: u64,
+    q_corner: u64,
     count: u32,
     next: u32,
     continues: bool,
+}
+
+/// A maximal collinear run of net edges: its first edge's start and its last edge's end (as
+/// (front triangle << 2 | corner)) and its orientation count. The obstacle integrals of
+/// `finish` take one window per run from the screen positions of these corners.
+#[derive(Debug, Clone, Copy)]
+struct RunHead {
+    from: u64,
+    to: u64,
+    count: u32,
 }
 
 const NO_RUN: u32 = u32::MAX;
@@ -795,18 +844,29 @@ fn same_candidates(a: &[CandidateTriangle], b: &[CandidateTriangle]) -> bool {
 }
 
 /// Re-projects the kept topology's candidates onto `frame`: `false` (topology to rebuild) as
-/// soon as one changes facing or a front one changes orientation on the screen.
+/// soon as one changes facing or a front one changes orientation on the screen. Bitwise what
+/// [`project_front_facing`] gives: the same operations on the same corners, each distinct
+/// position projected once.
 #[inline(always)]
 fn reproject(
     frame: &ScreenFrame,
     triangles: &[CandidateTriangle],
     s: &mut ApertureScratch,
 ) -> bool {
-    for (t, &fi) in triangles.iter().zip(&s.front_of) {
-        match (project_front_facing(frame, t), fi) {
-            (None, NOT_FRONT) => {}
-            (Some(_), COLLAPSED) => {}
-            (Some(st), fi) if fi < COLLAPSED => {
+    s.projected.clear();
+    s.projected
+        .extend(s.positions.iter().map(|&p| frame.project(p)));
+    for ((t, &fi), facing) in triangles.iter().zip(&s.front_of).zip(&s.facing) {
+        match (facing.faces_front(frame, t.two_sided), fi) {
+            (false, NOT_FRONT) => {}
+            (true, COLLAPSED) => {}
+            (true, fi) if fi < COLLAPSED => {
+                let c = s.corner_position[fi as usize];
+                let [a, b, d] = c.map(|k| s.projected[k as usize]);
+                let st = ScreenTriangle {
+                    q: [a.0, b.0, d.0],
+                    z: [a.1, b.1, d.1],
+                };
                 let f = &mut s.front[fi as usize];
                 if f.ccw != is_ccw(&st) {
                     return false;
@@ -850,6 +910,15 @@ fn build_topology(
         last_weld_tolerance,
         front_of,
         topology,
+        runs,
+        run_start,
+        run_order,
+        run_heads,
+        front_source,
+        facing: facing_tests,
+        positions,
+        corner_position,
+        position_of_id,
         ..
     } = scratch;
     *topology = false;
@@ -863,8 +932,10 @@ fn build_topology(
     front_of.clear();
     front_of.reserve(triangles.len());
     let mut facing = 0u32;
-    for t in triangles {
-        if faces_front(frame, t) {
+    facing_tests.clear();
+    facing_tests.extend(triangles.iter().map(FacingTest::new));
+    for (t, test) in triangles.iter().zip(facing_tests.iter()) {
+        if test.faces_front(frame, t.two_sided) {
             front_of.push(facing); // provisional: index among the front-facing candidates
             facing += 1;
             points.extend_from_slice(&t.vertices);
@@ -875,7 +946,8 @@ fn build_topology(
     weld_into(points, params.weld_tolerance, weld, welded);
     front.clear();
     front.reserve(facing as usize);
-    for (t, fi) in triangles.iter().zip(front_of.iter_mut()) {
+    front_source.clear();
+    for (ci, (t, fi)) in triangles.iter().zip(front_of.iter_mut()).enumerate() {
         if *fi == NOT_FRONT {
             continue;
         }
@@ -887,6 +959,7 @@ fn build_topology(
         }
         let st = project_triangle(frame, t);
         *fi = front.len() as u32;
+        front_source.push(ci as u32);
         front.push(FrontTriangle {
             st,
             ids,
@@ -900,6 +973,37 @@ fn build_topology(
         "FSD region of {} triangles",
         front.len()
     );
+    // The front triangles' distinct corner positions: a welded id's first position, and any
+    // corner of it that differs in a bit (welded within the tolerance) gets its own.
+    positions.clear();
+    corner_position.clear();
+    position_of_id.clear();
+    position_of_id.resize(
+        welded.iter().map(|&i| i as usize + 1).max().unwrap_or(0),
+        u32::MAX,
+    );
+    for (f, &src) in front.iter().zip(front_source.iter()) {
+        let world = &triangles[src as usize].vertices;
+        let corner = |k: usize, positions: &mut Vec<DVec3>, position_of_id: &mut Vec<u32>| {
+            let (id, p) = (f.ids[k] as usize, world[k]);
+            let bits = |v: DVec3| v.to_array().map(f64::to_bits);
+            let known = position_of_id[id];
+            if known != u32::MAX && bits(positions[known as usize]) == bits(p) {
+                return known;
+            }
+            positions.push(p);
+            let new = (positions.len() - 1) as u32;
+            if known == u32::MAX {
+                position_of_id[id] = new;
+            }
+            new
+        };
+        corner_position.push([
+            corner(0, positions, position_of_id),
+            corner(1, positions, position_of_id),
+            corner(2, positions, position_of_id),
+        ]);
+    }
     // Every edge use (Alg. 1 line 10), gathered per welded edge (key.0 < key.1) by a small
     // open-addressing table, edges in order of first use — deterministic, and no sort of the
     // uses (a sort of packed keys cost ~5 % of a construction). Per edge: the net
@@ -963,10 +1067,118 @@ fn build_topology(
     }
     // Edge order by (triangle, local edge), as before.
     boundary.sort_unstable();
+    link_runs(
+        triangles,
+        front,
+        front_source,
+        net_edges,
+        runs,
+        run_start,
+        run_order,
+        run_heads,
+    );
     last.clear();
     last.extend_from_slice(triangles);
     *last_weld_tolerance = params.weld_tolerance;
     *topology = true;
+}
+
+/// The net edges as directed segments of positive orientation count, linked into maximal
+/// collinear runs (`run_heads`, in the order of their first edges) — topology, decided once
+/// per candidate set in world space: the screen is an orthographic projection, which keeps
+/// points on a line on its image, in order, and never enlarges the triangle a near-collinear
+/// link drops (≤ 10⁻¹²|PQ||QR|/2 in area, far below the integrals' 4·10⁻¹² relative accuracy).
+#[allow(clippy::too_many_arguments)]
+#[inline(always)]
+fn link_runs(
+    triangles: &[CandidateTriangle],
+    front: &[FrontTriangle],
+    front_source: &[u32],
+    net_edges: &[(u64, i32)],
+    runs: &mut Vec<Run>,
+    run_start: &mut Vec<u32>,
+    run_order: &mut Vec<u32>,
+    run_heads: &mut Vec<RunHead>,
+) {
+    runs.clear();
+    for &(tl, net) in net_edges {
+        let fi = (tl >> 2) as usize;
+        let (f, l) = (&front[fi], (tl & 3) as usize);
+        let corners = [l, (l + 1) % 3];
+        let ends = corners.map(|c| f.ids[c]);
+        let world = &triangles[front_source[fi] as usize].vertices;
+        // The edge from key.0 (lower id) to key.1 carries `net`; reversed, −net.
+        let forward = (ends[0] < ends[1]) == (net > 0);
+        let (i, j) = if forward { (0, 1) } else { (1, 0) };
+        let corner = |k: usize| (fi as u64) << 2 | corners[k] as u64;
+        runs.push(Run {
+            from: ends[i],
+            to: ends[j],
+            p: world[corners[i]],
+            q: world[corners[j]],
+            p_corner: corner(i),
+            q_corner: corner(j),
+            count: net.unsigned_abs(),
+            next: NO_RUN,
+            continues: false,
+        });
+    }
+    // Runs by start vertex, without a sort: per welded id the first run starting there, then a
+    // chain through the others (in run order).
+    let ids = runs
+        .iter()
+        .map(|r| r.from.max(r.to) as usize + 1)
+        .max()
+        .unwrap_or(0);
+    run_start.clear();
+    run_start.resize(ids, NO_RUN);
+    run_order.clear();
+    run_order.resize(runs.len(), NO_RUN);
+    for r in (0..runs.len()).rev() {
+        let from = runs[r].from as usize;
+        run_order[r] = run_start[from];
+        run_start[from] = r as u32;
+    }
+    for r in 0..runs.len() {
+        let (to, count, d) = (runs[r].to, runs[r].count, runs[r].q - runs[r].p);
+        let mut s = run_start[to as usize];
+        while s != NO_RUN {
+            let n = &runs[s as usize];
+            let e = n.q - n.p;
+            if n.count == count
+                && !n.continues
+                && d.dot(e) > 0.0
+                && d.cross(e).length_squared()
+                    <= COLLINEAR_SINE * COLLINEAR_SINE * d.length_squared() * e.length_squared()
+            {
+                runs[r].next = s;
+                runs[s as usize].continues = true;
+                break;
+            }
+            s = run_order[s as usize];
+        }
+    }
+    run_heads.clear();
+    let mut walked = 0;
+    for r in 0..runs.len() {
+        if runs[r].continues {
+            continue; // inside a run: integrated from the run's first edge
+        }
+        let mut last = r;
+        while runs[last].next != NO_RUN {
+            last = runs[last].next as usize;
+            walked += 1;
+        }
+        run_heads.push(RunHead {
+            from: runs[r].p_corner,
+            to: runs[last].q_corner,
+            count: runs[r].count,
+        });
+        walked += 1;
+    }
+    // Links only go forward along a line (d·e > 0, zero-length edges never link), so they form
+    // paths, never loops: every edge is integrated once, in the path from its run's head.
+    debug_assert_eq!(walked, runs.len());
 }
 
 /// The per-direction rest of FSD Alg. 1 over the topology in `scratch`: folds, the boundary's
@@ -982,10 +1194,7 @@ fn finish(
         boundary,
         folds,
         pairs,
-        net_edges,
-        runs,
-        run_start,
-        run_order,
+        run_heads,
         stack,
         edges,
         proposal_edges,
@@ -1065,84 +1274,13 @@ fn finish(
     // positive, and followed by an edge of the same count that starts where it ends and runs on
     // in its direction (within 10⁻¹² rad: the triangle dropped or added is ≤ 10⁻¹²|PQ||QR|/2 in
     // area, far below the integrals' 4·10⁻¹² relative accuracy).
-    runs.clear();
-    for &(tl, net) in net_edges.iter() {
-        let f = &front[(tl >> 2) as usize];
-        let l = (tl & 3) as usize;
-        let (ends, q) = (
-            [f.ids[l], f.ids[(l + 1) % 3]],
-            [f.st.q[l], f.st.q[(l + 1) % 3]],
-        );
-        // The edge from key.0 (lower id) to key.1 carries `net`; reversed, −net.
-        let forward = (ends[0] < ends[1]) == (net > 0);
-        let (i, j) = if forward { (0, 1) } else { (1, 0) };
-        runs.push(Run {
-            from: ends[i],
-            to: ends[j],
-            p: q[i],
-            q: q[j],
-            count: net.unsigned_abs(),
-            next: NO_RUN,
-            continues: false,
-        });
-    }
-    // Runs by start vertex, without a sort: per welded id the first run starting there, then a
-    // chain through the others (in run order).
-    let ids = runs
-        .iter()
-        .map(|r| r.from.max(r.to) as usize + 1)
-        .max()
-        .unwrap_or(0);
-    run_start.clear();
-    run_start.resize(ids, NO_RUN);
-    run_order.clear();
-    run_order.resize(runs.len(), NO_RUN);
-    for r in (0..runs.len()).rev() {
-        let from = runs[r].from as usize;
-        run_order[r] = run_start[from];
-        run_start[from] = r as u32;
-    }
-    for r in 0..runs.len() {
-        let (to, count, d) = (runs[r].to, runs[r].count, runs[r].q - runs[r].p);
-        let mut s = run_start[to as usize];
-        while s != NO_RUN {
-            let n = &runs[s as usize];
-            let e = n.q - n.p;
-            if n.count == count
-                && !n.continues
-                && d.dot(e) > 0.0
-                && d.perp_dot(e).powi(2)
-                    <= COLLINEAR_SINE * COLLINEAR_SINE * d.length_squared() * e.length_squared()
-            {
-                runs[r].next = s;
-                runs[s as usize].continues = true;
-                break;
-            }
-            s = run_order[s as usize];
-        }
-    }
-    // |φ|² = e^{−|q|²/σ²} and φ = e^{−|q|²/2σ²} on shared nodes (power.rs), the short windows
-    // of all runs eight at a time; summed in run order as before.
     beam_pairs.clear(params.beam_sigma);
     counts.clear();
-    let mut walked = 0;
-    for r in 0..runs.len() {
-        if runs[r].continues {
-            continue; // inside a run: integrated from the run's first edge
-        }
-        let (p, count) = (runs[r].p, runs[r].count);
-        let mut last = r;
-        while runs[last].next != NO_RUN {
-            last = runs[last].next as usize;
-            walked += 1;
-        }
-        beam_pairs.push(p, runs[last].q);
-        counts.push(count);
-        walked += 1;
+    for h in run_heads.iter() {
+        let corner = |c: u64| front[(c >> 2) as usize].st.q[(c & 3) as usize];
+        beam_pairs.push(corner(h.from), corner(h.to));
+        counts.push(h.count);
     }
-    // Links only go forward along a line (d·e > 0, zero-length edges never link), so they form
-    // paths, never loops: every edge was integrated once, in the path from its run's head.
-    debug_assert_eq!(walked, runs.len());
     beam_pairs.resolve();
     let (mut power, mut integral) = (0.0, 0.0);
     for (i, &count) in counts.iter().enumerate() {

@@ -572,12 +572,13 @@ impl EdgeBatch {
         // Every value is written below (the edges' rows, then the padding), so a recycled
         // buffer is only resized — not zeroed first, which was a 5–10 kB memset per lobe.
         data.resize(COLUMNS * n, 0.0);
-        // Bounds for the range check of the phases: max |v_j| + e_j/2, max |∇z|, max |z(v_j)|,
-        // max k e_j. Maxima of lengths from their squares and k·max e_j (sqrt and the rounding
-        // of k·e are monotonic: the same values, one sqrt per edge fewer); plain comparisons,
-        // equal to f64::max here (the maxima start at 0; a NaN compares false, as f64::max
-        // ignores it) without its NaN handling.
-        let (mut reach, mut max_gradient2, mut max_depth, mut max_length) =
+        // Bounds for the range check of the phases: max |v_j| + max e_j/2 (≥ max(|v_j| + e_j/2):
+        // a bound is all the check needs), max |∇z|, max |z(v_j)|, max k e_j. Maxima of lengths
+        // from their squares and k·max e_j (sqrt and the rounding of k·e are monotonic: the
+        // same values, one sqrt per edge fewer); plain comparisons, equal to f64::max here (the
+        // maxima start at 0; a NaN compares false, as f64::max ignores it) without its NaN
+        // handling.
+        let (mut max_mid2, mut max_gradient2, mut max_depth, mut max_length) =
             (0f64, 0f64, 0f64, 0f64);
         {
             // One slice per column: no index arithmetic or bounds check per value.
@@ -613,9 +614,9 @@ impl EdgeBatch {
                 for (col, v) in cols.iter_mut().zip(row) {
                     col[j] = v;
                 }
-                let r = e.mid.length() + 0.5 * len;
-                if r > reach {
-                    reach = r;
+                let m2 = e.mid.length_squared();
+                if m2 > max_mid2 {
+                    max_mid2 = m2;
                 }
                 let g2 = e.depth_gradient.length_squared();
                 if g2 > max_gradient2 {
@@ -634,6 +635,7 @@ impl EdgeBatch {
             }
         }
         let (max_gradient, max_k_length) = (max_gradient2.sqrt(), k * max_length);
+        let reach = max_mid2.sqrt() + 0.5 * max_length;
         EdgeBatch {
             inv_k: 1.0 / k,
             n,

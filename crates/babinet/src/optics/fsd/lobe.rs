@@ -231,8 +231,13 @@ impl FsdLobe {
             let (mut last_horizon, mut fractions, mut inverses) = (f64::NAN, [0.0; 2], [0.0; 2]);
             // The proposal uses the uniformly tessellated boundary (no folds: fold pairs cancel near
             // the axis and the defensive components cover them).
+            // The uniform pieces of a straight side share their edge vector (aperture.rs): its
+            // length is the previous piece's.
+            let (mut last_edge, mut length) = (DVec2::NAN, 0.0);
             for (j, e) in aperture.proposal_edges.iter().enumerate() {
-                let length = e.length();
+                if e.edge != last_edge {
+                    (last_edge, length) = (e.edge, e.length());
+                }
                 let horizon = k * length;
                 assert!(
                     horizon <= TABLE_RHO_MAX,
@@ -482,10 +487,11 @@ impl FsdLobe {
             _ => {
                 let comp = self.components[c - 2];
                 let e = &self.aperture.proposal_edges[comp.edge as usize];
-                let s = self.k * e.length();
+                // (`comp.length` is this edge's e.length(), kept with the component.)
+                let s = self.k * comp.length;
                 let zeta = table(comp.lobe).sample(s, u);
                 // ζ = k (ξ·e, e ξ·m̂) ⇒ ξ = (ζ_x ê + ζ_y m̂)/(k e).
-                (zeta.x * e.edge / e.length() + zeta.y * e.normal) / s
+                (zeta.x * e.edge / comp.length + zeta.y * e.normal) / s
             }
         }
     }
