@@ -313,6 +313,9 @@ pub struct ApertureScratch {
     corner_position: Vec<[u32; 3]>,
     projected: Vec<(DVec2, f64)>,
     position_of_id: Vec<u32>,
+    /// Whether `positions` and `corner_position` are this topology's (built on its first reuse:
+    /// a region rebuilt at every hit never needs them).
+    positions_ready: bool,
     /// The runs' obstacle integrals and orientation counts, in run order.
     beam_pairs: BeamPairs,
     counts: Vec<u32>,
@@ -843,6 +846,50 @@ fn same_candidates(a: &[CandidateTriangle], b: &[CandidateTriangle]) -> bool {
         })
 }
 
+/// The front triangles' distinct corner positions (`ApertureScratch::positions`): a welded id's
+/// first position, and any corner of it that differs in a bit (welded within the tolerance) gets
+/// its own; per front triangle the index of each corner's.
+fn build_positions(triangles: &[CandidateTriangle], s: &mut ApertureScratch) {
+    let ApertureScratch {
+        front,
+        front_source,
+        welded,
+        positions,
+        corner_position,
+        position_of_id,
+        positions_ready,
+        ..
+    } = s;
+    positions.clear();
+    corner_position.clear();
+    position_of_id.clear();
+    position_of_id.resize(
+        welded.iter().map(|&i| i as usize + 1).max().unwrap_or(0),
+        u32::MAX,
+    );
+    let bits = |v: DVec3| v.to_array().map(f64::to_bits);
+    for (f, &src) in front.iter().zip(front_source.iter()) {
+        let world = &triangles[src as usize].vertices;
+        let mut corners = [0u32; 3];
+        for (k, out) in corners.iter_mut().enumerate() {
+            let (id, p) = (f.ids[k] as usize, world[k]);
+            let known = position_of_id[id];
+            *out = if known != u32::MAX && bits(positions[known as usize]) == bits(p) {
+                known
+            } else {
+                positions.push(p);
+                let new = (positions.len() - 1) as u32;
+                if known == u32::MAX {
+                    position_of_id[id] = new;
+                }
+                new
+            };
+        }
+        corner_position.push(corners);
+    }
+    *positions_ready = true;
+}
+
 /// Re-projects the kept topology's candidates onto `frame`: `false` (topology to rebuild) as
 /// soon as one changes facing or a front one changes orientation on the screen. Bitwise what
 /// [`project_front_facing`] gives: the same operations on the same corners, each distinct
@@ -853,6 +900,9 @@ fn reproject(
     triangles: &[CandidateTriangle],
     s: &mut ApertureScratch,
 ) -> bool {
+    if !s.positions_ready {
+        build_positions(triangles, s);
+    }
     s.projected.clear();
     s.projected
         .extend(s.positions.iter().map(|&p| frame.project(p)));
@@ -916,9 +966,7 @@ fn build_topology(
         run_heads,
         front_source,
         facing: facing_tests,
-        positions,
-        corner_position,
-        position_of_id,
+        positions_ready,
         ..
     } = scratch;
     *topology = false;
@@ -973,37 +1021,7 @@ fn build_topology(
         "FSD region of {} triangles",
         front.len()
     );
-    // The front triangles' distinct corner positions: a welded id's first position, and any
-    // corner of it that differs in a bit (welded within the tolerance) gets its own.
-    positions.clear();
-    corner_position.clear();
-    position_of_id.clear();
-    position_of_id.resize(
-        welded.iter().map(|&i| i as usize + 1).max().unwrap_or(0),
-        u32::MAX,
-    );
-    for (f, &src) in front.iter().zip(front_source.iter()) {
-        let world = &triangles[src as usize].vertices;
-        let corner = |k: usize, positions: &mut Vec<DVec3>, position_of_id: &mut Vec<u32>| {
-            let (id, p) = (f.ids[k] as usize, world[k]);
-            let bits = |v: DVec3| v.to_array().map(f64::to_bits);
-            let known = position_of_id[id];
-            if known != u32::MAX && bits(positions[known as usize]) == bits(p) {
-                return known;
-            }
-            positions.push(p);
-            let new = (positions.len() - 1) as u32;
-            if known == u32::MAX {
-                position_of_id[id] = new;
-            }
-            new
-        };
-        corner_position.push([
-            corner(0, positions, position_of_id),
-            corner(1, positions, position_of_id),
-            corner(2, positions, position_of_id),
-        ]);
-    }
+    *positions_ready = false;
     // Every edge use (Alg. 1 line 10), gathered per welded edge (key.0 < key.1) by a small
     // open-addressing table, edges in order of first use — deterministic, and no sort of the
     // uses (a sort of packed keys cost ~5 % of a construction). Per edge: the net
@@ -1086,8 +1104,14 @@ fn build_topology(
 /// The net edges as directed segments of positive orientation count, linked into maximal
 /// collinear runs (`run_heads`, in the order of their first edges) — topology, decided once
 /// per candidate set in world space: the screen is an orthographic projection, which keeps
-/// points on a line on its image, in order, and never enlarges the triangle a near-collinear
-/// link drops (≤ 10⁻¹²|PQ||QR|/2 in area, far below the integrals' 4·10⁻¹² relative accuracy).
+/// points on a line on its image, in order, and never enlarges the sliver a near-collinear
+/// link drops (≤ 10⁻¹²|PQ||QR|/2 in world area, far below the integrals' 4·10⁻¹² relative
+/// accuracy; relative to the projected lengths it grows as the screen foreshortens the line,
+/// by 1/f² for a factor f). Pieces that line up only on the screen (a boundary seen in its own
+/// plane across a fold) stay apart; P_Ā still equals the per-triangle sum to 10⁻¹¹
+/// (`fold_seen_in_its_boundary_plane_matches_per_triangle_power`). Against the former decision
+/// on the screen, both cases change P_Ā and ψ̄(0) in the last bits only (docs/performance.md,
+/// fifteenth pass, for the shipped scenes' films, bitwise the same).
 #[allow(clippy::too_many_arguments)]
 #[inline(always)]
 fn link_runs(
@@ -1651,6 +1675,59 @@ mod tests {
             ap.field_at_zero / (k / (2.0 * PI) * integral) - 1.0,
         );
         assert!(ep.abs() < 3e-3 && ea.abs() < 3e-3, "{ep:e} {ea:e}");
+    }
+
+    /// Runs are linked in world space (`link_runs`): boundary pieces that only line up on the
+    /// screen — the two sides of a fold, seen in the plane of its crossing boundary — stay two
+    /// windows, pieces across a kink that shows on the screen are never merged, and P_Ā equals
+    /// the per-triangle sum of exact origin-triangle integrals; reuse gives the fresh build's
+    /// bits.
+    #[test]
+    fn fold_seen_in_its_boundary_plane_matches_per_triangle_power() {
+        use super::super::power::origin_triangle_gaussian;
+        let params = ApertureParams::new(1.0);
+        // y ≥ 5; z = 0 for x < 0, z = x/2 for x > 0: the border y = 5 kinks at x = 0.
+        let p = |x: f64, y: f64| DVec3::new(x, y, if x > 0.0 { 0.5 * x } else { 0.0 });
+        let mut tris = Vec::new();
+        for (x0, x1) in [(-40.0, -20.0), (-20.0, 0.0), (0.0, 20.0), (20.0, 40.0)] {
+            tris.extend(quad(
+                [p(x0, 5.0), p(x1, 5.0), p(x1, 45.0), p(x0, 45.0)],
+                true,
+            ));
+        }
+        // Two views in that plane (the pieces line up on the screen), two where the kink shows.
+        let views = [
+            DVec3::new(0.0, 0.0, -1.0),
+            DVec3::new(0.287, 0.0, -0.958),
+            DVec3::new(0.0, 0.3, -1.0),
+            DVec3::new(0.3, 0.3, -1.0),
+        ];
+        for z in views.map(DVec3::normalize) {
+            let frame = ScreenFrame::new(DVec3::new(0.0, 1.0, 0.0), z, DVec3::Y);
+            let ap = Aperture::build(frame, params, &tris).unwrap();
+            let mut reference = 0.0;
+            for t in &tris {
+                let Some(st) = project_front_facing(&frame, t) else {
+                    continue;
+                };
+                let sign = if is_ccw(&st) { 1.0 } else { -1.0 };
+                for i in 0..3 {
+                    reference += sign
+                        * origin_triangle_gaussian(st.q[i], st.q[(i + 1) % 3], params.beam_sigma);
+                }
+            }
+            let err = ap.obstacle_power / reference - 1.0;
+            assert!(err.abs() < 1e-11, "{z}: {err:e}");
+            let mut scratch = ApertureScratch::default();
+            let _ = Aperture::build_with(frame, params, &tris, &mut scratch);
+            let kept = Aperture::build_reusing(frame, params, &tris, &mut scratch).unwrap();
+            // Ten net edges (four pieces each along y = 5 and y = 45, the two ends x = ±40) in
+            // six runs: each border's two pieces on one side of the fold merge, the two halves
+            // across it do not (they kink in 3-D), whether or not the screen shows the kink.
+            assert_eq!((scratch.runs.len(), scratch.run_heads.len()), (10, 6));
+            assert_eq!(kept.obstacle_power.to_bits(), ap.obstacle_power.to_bits());
+            assert_eq!(kept.field_at_zero.to_bits(), ap.field_at_zero.to_bits());
+        }
     }
 
     /// Same input ⇒ bitwise-identical aperture (the edge order does not follow hash order).
