@@ -14,7 +14,9 @@
 
 use crate::optics::fsd::{ApertureParams, FsdLobe, ScreenFrame};
 use crate::rng::SampleStream;
-use crate::scene::{fsd_last_opening, fsd_opening_covered, FsdBoxAxes, FsdRegionScratch, Scene};
+use crate::scene::{
+    fsd_box_covered, fsd_last_opening, fsd_opening_covered, FsdBoxAxes, FsdRegionScratch, Scene,
+};
 use glam::{DVec2, DVec3};
 use std::cell::OnceCell;
 
@@ -121,6 +123,13 @@ pub const DEFAULT_FSD_PROBABILITY: f64 = 0.9;
 /// none of 2000 events fell back, where the sampler that cast a ray per proposal (32 of them)
 /// fell back 50 % of the time (tests/fsd_exit_point.rs).
 pub const EXIT_POINT_TRIALS: u32 = 256;
+/// Proposals covered by the obstacle in a row after which the exit-point sampler checks once
+/// whether its box holds an opening at all (`scene::fsd_opening::box_covered`): rare where
+/// there is one (the Fig. 8 slits take about a third of their box, 0.7¹⁶ ≈ 0.3 % of events
+/// get there), and where there is none — the rim of a region over a wall just behind it, e.g.
+/// the collimated Fig. 1a's emitter disk, lit by light its aluminium screen sends back — it
+/// ends what were 256 rejected proposals, 60 % of that scene's exit points.
+pub const EXIT_POINT_COVERAGE_CHECK: u32 = 16;
 /// Shadow rays of the exit-point sampler before the fallback: proposals that pass the 2-D test
 /// but are blocked by geometry outside the region (a second screen behind the first).
 pub const EXIT_POINT_RAYS: u32 = 32;
@@ -304,6 +313,10 @@ impl FsdEvent {
             None => None,
         };
         let mut cast = 0;
+        // Proposals the obstacle covered since the last uncovered one: after
+        // [`EXIT_POINT_COVERAGE_CHECK`] of them in a row, whether the box holds an opening at
+        // all is checked once (where it does not, every proposal would be rejected).
+        let (mut covered_in_a_row, mut checked) = (0u32, false);
         let mut last = 0; // the triangle that covered the previous proposal: usually again
         let mut spare = None; // the polar method's second normal deviate
         for _ in 0..EXIT_POINT_TRIALS {
@@ -349,8 +362,18 @@ impl FsdEvent {
             }
             if let Some(i) = fsd_opening_covered(obstacle, last, q) {
                 last = i;
+                covered_in_a_row += 1;
+                if covered_in_a_row == EXIT_POINT_COVERAGE_CHECK && !checked {
+                    checked = true;
+                    if let Some((lo, hi, ..)) = boxed {
+                        if fsd_box_covered(obstacle, lo, hi) {
+                            break; // no opening: the fallback, without the other proposals
+                        }
+                    }
+                }
                 continue;
             }
+            covered_in_a_row = 0;
             // Box coordinates (the screen's, or along an oblique opening) back to the screen.
             let q = if axes == FsdBoxAxes::SCREEN {
                 q

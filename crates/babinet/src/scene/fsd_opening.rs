@@ -196,6 +196,99 @@ pub fn covered(obstacle: &[ScreenObstacle], first: usize, q: DVec2) -> Option<us
     obstacle.iter().position(|t| t.covers(q))
 }
 
+/// Is the box lo ≤ q ≤ hi (lo < hi) covered by the union of `obstacle`'s triangles, so that no
+/// proposal there can land in the opening? The box less each triangle in turn (largest first,
+/// so that a wall behind the region takes it at once), as convex pieces clipped by the
+/// triangles' edge lines; pieces below [`SLIVER_AREA`] of the box (rounding along shared
+/// edges) count as covered. `false` where the pieces outgrow [`MAX_PIECES`] (undecided).
+///
+/// Coverage changes only across the obstacle's transitions, so a box around them can hold no
+/// opening at all where every transition separates two covered sides (a region's rim over a
+/// wall just behind it, e.g. an emitter disk in front of a wall): there the exit point's
+/// proposals would all be rejected.
+pub fn box_covered(obstacle: &[ScreenObstacle], lo: DVec2, hi: DVec2) -> bool {
+    let box_area = (hi.x - lo.x) * (hi.y - lo.y);
+    if box_area.is_nan() || box_area <= 0.0 {
+        return false;
+    }
+    let mut order: Vec<&ScreenObstacle> = obstacle.iter().collect();
+    order.sort_by(|a, b| b.area2.abs().total_cmp(&a.area2.abs()));
+    let mut pieces: Vec<Vec<DVec2>> =
+        vec![vec![lo, DVec2::new(hi.x, lo.y), hi, DVec2::new(lo.x, hi.y)]];
+    let mut next = Vec::new();
+    for t in order {
+        next.clear();
+        for piece in pieces.drain(..) {
+            let (plo, phi) = piece
+                .iter()
+                .fold((DVec2::INFINITY, DVec2::NEG_INFINITY), |(a, b), &p| {
+                    (a.min(p), b.max(p))
+                });
+            if phi.x <= t.lo.x || plo.x >= t.hi.x || phi.y <= t.lo.y || plo.y >= t.hi.y {
+                next.push(piece); // apart from the triangle
+                continue;
+            }
+            // The piece outside each edge line in turn (inside: the side of the area's sign),
+            // what is inside all three lines being covered.
+            let mut inside = piece;
+            for i in 0..3 {
+                let (a, b) = (t.q[i], t.q[(i + 1) % 3]);
+                let side = |p: DVec2| (b - a).perp_dot(p - a) * t.area2.signum();
+                let outside = clip_half_plane(&inside, |p| -side(p));
+                if polygon_area(&outside) > SLIVER_AREA * box_area {
+                    next.push(outside);
+                }
+                inside = clip_half_plane(&inside, side);
+                if polygon_area(&inside) <= SLIVER_AREA * box_area {
+                    break;
+                }
+            }
+        }
+        std::mem::swap(&mut pieces, &mut next);
+        if pieces.is_empty() {
+            return true;
+        }
+        if pieces.len() > MAX_PIECES {
+            return false;
+        }
+    }
+    false
+}
+
+/// The part of convex polygon `poly` where `f ≥ 0` (f affine), by Sutherland–Hodgman.
+fn clip_half_plane(poly: &[DVec2], f: impl Fn(DVec2) -> f64) -> Vec<DVec2> {
+    let mut out = Vec::with_capacity(poly.len() + 1);
+    for (i, &p) in poly.iter().enumerate() {
+        let q = poly[(i + 1) % poly.len()];
+        let (fp, fq) = (f(p), f(q));
+        if fp >= 0.0 {
+            out.push(p);
+        }
+        if (fp >= 0.0) != (fq >= 0.0) {
+            out.push(p + (q - p) * (fp / (fp - fq)));
+        }
+    }
+    out
+}
+
+/// Area of a convex polygon (shoelace, absolute).
+fn polygon_area(poly: &[DVec2]) -> f64 {
+    if poly.len() < 3 {
+        return 0.0;
+    }
+    let mut a = 0.0;
+    for (i, &p) in poly.iter().enumerate() {
+        a += p.perp_dot(poly[(i + 1) % poly.len()]);
+    }
+    0.5 * a.abs()
+}
+
+/// Pieces of the box left uncovered below this share of its area are rounding (slivers along
+/// edges two triangles share), not an opening a proposal could find.
+const SLIVER_AREA: f64 = 1e-12;
+/// Most pieces [`box_covered`] keeps before it gives up (an undecided `false`).
+const MAX_PIECES: usize = 64;
+
 /// Relative widening of the opening box (rounding of the clipped edge ends).
 const BOX_SLACK: f64 = 1e-9;
 /// Box width (relative to the radius) at or below which the opening is taken as empty: a few
@@ -413,6 +506,100 @@ mod tests {
         let mut v = quad(0, -h, gap.0).to_vec();
         v.extend(quad(1, gap.1, h));
         v
+    }
+
+    fn obstacle(tris: &[[DVec2; 3]]) -> Vec<ScreenObstacle> {
+        tris.iter()
+            .filter_map(|&q| ScreenObstacle::new(q))
+            .collect()
+    }
+
+    /// Whether a 200 × 200 grid over the box finds a point no triangle covers.
+    fn grid_finds_opening(obstacle: &[ScreenObstacle], lo: DVec2, hi: DVec2) -> bool {
+        (0..200).any(|i| {
+            (0..200).any(|j| {
+                let t = DVec2::new((i as f64 + 0.5) / 200.0, (j as f64 + 0.5) / 200.0);
+                covered(obstacle, 0, lo + (hi - lo) * t).is_none()
+            })
+        })
+    }
+
+    /// Covered by one triangle, by two sharing a diagonal (either winding), by a fan over a wall;
+    /// not where a slit crosses the box or a corner is left out.
+    #[test]
+    fn box_covered_by_the_union_of_triangles() {
+        let v = |x: f64, y: f64| DVec2::new(x, y);
+        let (lo, hi) = (v(-1.0, -1.0), v(1.0, 1.0));
+        assert!(box_covered(
+            &obstacle(&[[v(-5.0, -5.0), v(5.0, -5.0), v(0.0, 8.0)]]),
+            lo,
+            hi
+        ));
+        let wall = [
+            [v(-3.0, -3.0), v(3.0, -3.0), v(3.0, 3.0)],
+            [v(-3.0, -3.0), v(-3.0, 3.0), v(3.0, 3.0)],
+        ];
+        assert!(box_covered(&obstacle(&wall), lo, hi));
+        // A fan of 64 thin triangles (a disk) in front of the wall: still covered.
+        let mut disk: Vec<[DVec2; 3]> = (0..64)
+            .map(|k| {
+                let a = |k: usize| std::f64::consts::TAU * k as f64 / 64.0;
+                [
+                    v(0.3, 0.2),
+                    v(0.3, 0.2) + 0.9 * DVec2::from_angle(a(k)),
+                    v(0.3, 0.2) + 0.9 * DVec2::from_angle(a(k + 1)),
+                ]
+            })
+            .collect();
+        disk.extend(wall);
+        assert!(box_covered(&obstacle(&disk), lo, hi));
+        // A slit x ∈ [0.1, 0.2] through the box, and a quad missing its corner beyond x + y = 1.9.
+        let slit = [
+            [v(-3.0, -3.0), v(0.1, -3.0), v(0.1, 3.0)],
+            [v(-3.0, -3.0), v(0.1, 3.0), v(-3.0, 3.0)],
+            [v(0.2, -3.0), v(3.0, -3.0), v(3.0, 3.0)],
+            [v(0.2, -3.0), v(3.0, 3.0), v(0.2, 3.0)],
+        ];
+        assert!(!box_covered(&obstacle(&slit), lo, hi));
+        let corner = [
+            [v(-3.0, -3.0), v(3.0, -3.0), v(-3.0, 3.0)],
+            [v(3.0, -3.0), v(-1.1, 3.0), v(-3.0, 3.0)],
+        ];
+        assert!(grid_finds_opening(&obstacle(&corner), lo, hi));
+        assert!(!box_covered(&obstacle(&corner), lo, hi));
+    }
+
+    /// Random triangle soups against a grid: `true` only where the grid finds no opening, and
+    /// every opening the grid finds gives `false`.
+    #[test]
+    fn box_covered_agrees_with_a_grid() {
+        let mut state = 0x2545_f491_4f6c_dd1du64;
+        let mut u = || {
+            state ^= state << 13;
+            state ^= state >> 7;
+            state ^= state << 17;
+            (state >> 11) as f64 / (1u64 << 53) as f64
+        };
+        let (lo, hi) = (DVec2::new(-1.0, -0.5), DVec2::new(1.0, 0.5));
+        let (mut yes, mut no) = (0, 0);
+        for _ in 0..400 {
+            let n = 2 + (u() * 10.0) as usize;
+            let mut p = || DVec2::new(6.0 * u() - 3.0, 4.0 * u() - 2.0);
+            let tris: Vec<[DVec2; 3]> = (0..n).map(|_| [p(), p(), p()]).collect();
+            let obs = obstacle(&tris);
+            let open = grid_finds_opening(&obs, lo, hi);
+            let full = box_covered(&obs, lo, hi);
+            assert!(!(open && full), "{tris:?}");
+            if full {
+                yes += 1;
+            } else {
+                no += 1;
+            }
+        }
+        assert!(
+            yes >= 20 && no >= 20,
+            "both answers exercised: {yes} covered, {no} not"
+        );
     }
 
     #[test]

@@ -90,8 +90,9 @@ pub mod diffracting_edges;
 pub use diffracting_edges::DiffractingEdges;
 mod fsd_opening;
 pub use fsd_opening::{
-    covered as fsd_opening_covered, last_opening as fsd_last_opening,
-    opening_box as fsd_opening_box, BoxAxes as FsdBoxAxes, ScreenObstacle,
+    box_covered as fsd_box_covered, covered as fsd_opening_covered,
+    last_opening as fsd_last_opening, opening_box as fsd_opening_box, BoxAxes as FsdBoxAxes,
+    ScreenObstacle,
 };
 mod fsd_region;
 pub use fsd_region::{FsdEarlyExit, FsdRegionScratch};
