@@ -124,11 +124,12 @@ pub const DEFAULT_FSD_PROBABILITY: f64 = 0.9;
 /// fell back 50 % of the time (tests/fsd_exit_point.rs).
 pub const EXIT_POINT_TRIALS: u32 = 256;
 /// Proposals covered by the obstacle in a row after which the exit-point sampler checks once
-/// whether its box holds an opening at all (`scene::fsd_opening::box_covered`): rare where
+/// whether its box holds an opening at all (`scene::fsd_box_covered`, which decides from the
+/// box's 8 largest triangles and counts slivers below 10⁻¹² of the box as covered): rare where
 /// there is one (the Fig. 8 slits take about a third of their box, 0.7¹⁶ ≈ 0.3 % of events
 /// get there), and where there is none — the rim of a region over a wall just behind it, e.g.
 /// the collimated Fig. 1a's emitter disk, lit by light its aluminium screen sends back — it
-/// ends what were 256 rejected proposals, 60 % of that scene's exit points.
+/// ends what were 256 rejected proposals (60 % of that scene's exit points that draw any).
 pub const EXIT_POINT_COVERAGE_CHECK: u32 = 16;
 /// Shadow rays of the exit-point sampler before the fallback: proposals that pass the 2-D test
 /// but are blocked by geometry outside the region (a second screen behind the first).
@@ -272,8 +273,9 @@ impl FsdEvent {
     /// from the beam restricted to the opening's box where one is proven (`scene::fsd_opening`;
     /// per axis uniform and thinned, or normal and restricted: `BoxAxis`), else from the whole
     /// beam; the 2-D test rejects most without a ray. Falls back to `fallback`
-    /// after [`EXIT_POINT_TRIALS`] proposals or [`EXIT_POINT_RAYS`] rays, and at once where the
-    /// region covers the whole disc.
+    /// after [`EXIT_POINT_TRIALS`] proposals or [`EXIT_POINT_RAYS`] rays, at once where the
+    /// region covers the whole disc, and after [`EXIT_POINT_COVERAGE_CHECK`] covered proposals
+    /// in a row where the obstacle proves to cover the whole box.
     ///
     /// `scratch` must be the one this event was built with, unused since; `rays` counts the
     /// test rays cast.

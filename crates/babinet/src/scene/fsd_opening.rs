@@ -197,18 +197,19 @@ pub fn covered(obstacle: &[ScreenObstacle], first: usize, q: DVec2) -> Option<us
 }
 
 /// Is the box lo ≤ q ≤ hi (lo < hi) covered by the union of `obstacle`'s triangles, so that no
-/// proposal there can land in the opening? The box less each triangle in turn (largest first,
-/// so that a wall behind the region takes it at once), as convex pieces clipped by the
-/// triangles' edge lines; pieces below [`SLIVER_AREA`] of the box (rounding along shared
-/// edges) count as covered. `false` where the pieces outgrow [`MAX_PIECES`] (undecided).
+/// proposal there can land in the opening (up to slivers below 10⁻¹² of the box's area)? The box
+/// less the largest triangles in turn, as convex pieces clipped by their edge lines; pieces
+/// below that share count as covered (rounding along edges two triangles share). Only the 8
+/// largest triangles are tried and at most 64 pieces kept: beyond, `false` (undecided), so the
+/// test stays cheap where the box does hold an opening.
 ///
 /// Coverage changes only across the obstacle's transitions, so a box around them can hold no
 /// opening at all where every transition separates two covered sides (a region's rim over a
-/// wall just behind it, e.g. an emitter disk in front of a wall): there the exit point's
-/// proposals would all be rejected.
+/// wall just behind it, e.g. an emitter disk in front of a wall, whose triangles the wall's
+/// few large ones cover): there the exit point's proposals would all be rejected.
 pub fn box_covered(obstacle: &[ScreenObstacle], lo: DVec2, hi: DVec2) -> bool {
     let box_area = (hi.x - lo.x) * (hi.y - lo.y);
-    if box_area.is_nan() || box_area <= 0.0 {
+    if !box_area.is_finite() || box_area <= 0.0 {
         return false;
     }
     let mut order: Vec<&ScreenObstacle> = obstacle.iter().collect();
@@ -216,7 +217,7 @@ pub fn box_covered(obstacle: &[ScreenObstacle], lo: DVec2, hi: DVec2) -> bool {
     let mut pieces: Vec<Vec<DVec2>> =
         vec![vec![lo, DVec2::new(hi.x, lo.y), hi, DVec2::new(lo.x, hi.y)]];
     let mut next = Vec::new();
-    for t in order {
+    for t in order.into_iter().take(COVER_TRIANGLES) {
         next.clear();
         for piece in pieces.drain(..) {
             let (plo, phi) = piece
@@ -271,14 +272,16 @@ fn clip_half_plane(poly: &[DVec2], f: impl Fn(DVec2) -> f64) -> Vec<DVec2> {
     out
 }
 
-/// Area of a convex polygon (shoelace, absolute).
+/// Area of a convex polygon (shoelace about its first vertex, so that the rounding follows the
+/// polygon's size, not its distance from O).
 fn polygon_area(poly: &[DVec2]) -> f64 {
     if poly.len() < 3 {
         return 0.0;
     }
+    let o = poly[0];
     let mut a = 0.0;
-    for (i, &p) in poly.iter().enumerate() {
-        a += p.perp_dot(poly[(i + 1) % poly.len()]);
+    for w in poly[1..].windows(2) {
+        a += (w[0] - o).perp_dot(w[1] - o);
     }
     0.5 * a.abs()
 }
@@ -286,8 +289,10 @@ fn polygon_area(poly: &[DVec2]) -> f64 {
 /// Pieces of the box left uncovered below this share of its area are rounding (slivers along
 /// edges two triangles share), not an opening a proposal could find.
 const SLIVER_AREA: f64 = 1e-12;
-/// Most pieces [`box_covered`] keeps before it gives up (an undecided `false`).
+/// Most pieces [`box_covered`] keeps, and how many of the largest triangles it tries, before it
+/// gives up (an undecided `false`).
 const MAX_PIECES: usize = 64;
+const COVER_TRIANGLES: usize = 8;
 
 /// Relative widening of the opening box (rounding of the clipped edge ends).
 const BOX_SLACK: f64 = 1e-9;
@@ -514,18 +519,22 @@ mod tests {
             .collect()
     }
 
-    /// Whether a 200 × 200 grid over the box finds a point no triangle covers.
+    /// Whether a 200 × 200 grid over the box finds a point no triangle covers (offset from the
+    /// cells' centres, so that no grid point lies on a shared edge through a symmetric centre,
+    /// where `covers`' rounding can leave a crack).
     fn grid_finds_opening(obstacle: &[ScreenObstacle], lo: DVec2, hi: DVec2) -> bool {
         (0..200).any(|i| {
             (0..200).any(|j| {
-                let t = DVec2::new((i as f64 + 0.5) / 200.0, (j as f64 + 0.5) / 200.0);
+                let t = DVec2::new((i as f64 + 0.3141) / 200.0, (j as f64 + 0.7183) / 200.0);
                 covered(obstacle, 0, lo + (hi - lo) * t).is_none()
             })
         })
     }
 
-    /// Covered by one triangle, by two sharing a diagonal (either winding), by a fan over a wall;
-    /// not where a slit crosses the box or a corner is left out.
+    /// Covered by one triangle, by two sharing a diagonal (either winding), by a fan in front of
+    /// a wall (the wall's two triangles, the largest, are tried first); not where a slit
+    /// crosses the box or a corner is left out, and undecided (`false`) for a box only the fan's
+    /// 64 thin triangles cover (beyond the 8 tried).
     #[test]
     fn box_covered_by_the_union_of_triangles() {
         let v = |x: f64, y: f64| DVec2::new(x, y);
@@ -551,9 +560,16 @@ mod tests {
                 ]
             })
             .collect();
+        let inner = (v(0.0, -0.1), v(0.6, 0.5));
+        assert!(!grid_finds_opening(&obstacle(&disk), inner.0, inner.1));
+        assert!(
+            !box_covered(&obstacle(&disk), inner.0, inner.1),
+            "undecided"
+        );
         disk.extend(wall);
         assert!(box_covered(&obstacle(&disk), lo, hi));
-        // A slit x ∈ [0.1, 0.2] through the box, and a quad missing its corner beyond x + y = 1.9.
+        // A slit x ∈ [0.1, 0.2] through the box, and a quad whose second triangle leaves the
+        // corner near (1, 1) uncovered (≈ 10 % of the box).
         let slit = [
             [v(-3.0, -3.0), v(0.1, -3.0), v(0.1, 3.0)],
             [v(-3.0, -3.0), v(0.1, 3.0), v(-3.0, 3.0)],
@@ -567,6 +583,57 @@ mod tests {
         ];
         assert!(grid_finds_opening(&obstacle(&corner), lo, hi));
         assert!(!box_covered(&obstacle(&corner), lo, hi));
+    }
+
+    /// A jittered quad mesh (4 × 4 cells, 32 triangles, shared edges), turned and scaled, over a
+    /// box inside it: covered by its 8 largest triangles where the box meets no more of them,
+    /// and never covered once a triangle over the box is removed.
+    #[test]
+    fn box_covered_by_a_turned_mesh_and_not_with_a_hole() {
+        for (scale, turn) in [(1.0, 0.0), (75.0, 0.4), (1e-3, 2.1)] {
+            let rot = DVec2::from_angle(turn);
+            let jitter = |i: usize, j: usize| 0.05 * (((i * 7 + j * 13) % 11) as f64 / 11.0 - 0.5);
+            let node = |i: usize, j: usize| {
+                let p = DVec2::new(i as f64 + jitter(i, j), j as f64 + jitter(j, i))
+                    - DVec2::splat(2.0);
+                rot.rotate(p) * scale
+            };
+            let mut tris = Vec::new();
+            for i in 0..4 {
+                for j in 0..4 {
+                    let (a, b, c, d) = (
+                        node(i, j),
+                        node(i + 1, j),
+                        node(i + 1, j + 1),
+                        node(i, j + 1),
+                    );
+                    tris.push([a, b, c]);
+                    tris.push([a, d, c]); // the other winding
+                }
+            }
+            // The box around the mesh's centre node (within the 4 cells that share it).
+            let c = node(2, 2);
+            let (lo, hi) = (c - DVec2::splat(0.3 * scale), c + DVec2::splat(0.3 * scale));
+            let obs = obstacle(&tris);
+            let near: Vec<ScreenObstacle> = obs
+                .iter()
+                .filter(|t| t.lo.x <= hi.x && t.hi.x >= lo.x && t.lo.y <= hi.y && t.hi.y >= lo.y)
+                .copied()
+                .collect();
+            assert!(near.len() <= COVER_TRIANGLES, "{}", near.len());
+            assert!(box_covered(&near, lo, hi), "scale {scale}, turn {turn}");
+            for k in 0..near.len() {
+                let mut holed = near.clone();
+                let gone = holed.remove(k);
+                let (glo, ghi) = (gone.lo.max(lo), gone.hi.min(hi));
+                if glo.x < ghi.x && glo.y < ghi.y && grid_finds_opening(&holed, lo, hi) {
+                    assert!(
+                        !box_covered(&holed, lo, hi),
+                        "scale {scale}, turn {turn}, hole {k}"
+                    );
+                }
+            }
+        }
     }
 
     /// Random triangle soups against a grid: `true` only where the grid finds no opening, and
