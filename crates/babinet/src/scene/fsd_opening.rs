@@ -640,12 +640,11 @@ mod tests {
     /// every opening the grid finds gives `false`.
     #[test]
     fn box_covered_agrees_with_a_grid() {
-        let mut state = 0x2545_f491_4f6c_dd1du64;
+        // Counter-based uniforms (the renderer's own hash): deterministic soups.
+        let mut counter = 0u64;
         let mut u = || {
-            state ^= state << 13;
-            state ^= state >> 7;
-            state ^= state << 17;
-            (state >> 11) as f64 / (1u64 << 53) as f64
+            counter += 1;
+            crate::rng::to_unit_f64(crate::rng::hash3(0xB0C5, counter, 0))
         };
         let (lo, hi) = (DVec2::new(-1.0, -0.5), DVec2::new(1.0, 0.5));
         let (mut yes, mut no) = (0, 0);
