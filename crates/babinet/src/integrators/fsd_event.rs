@@ -126,8 +126,8 @@ pub const EXIT_POINT_TRIALS: u32 = 256;
 /// Proposals covered by the obstacle in a row after which the exit-point sampler checks once
 /// whether its box holds an opening at all (`scene::fsd_box_covered`, which decides from the
 /// box's 8 largest triangles and counts slivers below 10⁻¹² of the box as covered): rare where
-/// there is one (the Fig. 8 slits take about a third of their box, 0.7¹⁶ ≈ 0.3 % of events
-/// get there), and where there is none — the rim of a region over a wall just behind it, e.g.
+/// there is one (the Fig. 8 slits are 2λ of their box's 6λ width: an estimated 0.7¹⁶ ≈ 0.3 %
+/// of events get there), and where there is none — the rim of a region over a wall just behind it, e.g.
 /// the collimated Fig. 1a's emitter disk, lit by light its aluminium screen sends back — it
 /// ends what were 256 rejected proposals (60 % of that scene's exit points that draw any).
 pub const EXIT_POINT_COVERAGE_CHECK: u32 = 16;
