@@ -47,10 +47,34 @@ fn short_edge_transfer(length: f64, inv_sigma: f64) -> f64 {
     (1.0 - length * inv_sigma).clamp(0.0, 1.0)
 }
 
+/// Apertures of at most this many straight sides (runs of proposal pieces with one edge
+/// vector) share lobe shapes between parallel sides of equal length (`FsdLobe::new`). Beyond,
+/// the search among shapes would cost more than it saves (a 128-gon's sides are all distinct).
+const SHAPE_MERGE_SIDES: usize = 16;
+/// Relative difference of two sides' edge vectors (up to sign) below which they are one shape:
+/// far above the rounding of projected corners (≈ 10⁻¹⁴ of an edge), far below any real
+/// difference in direction or length.
+const SHAPE_TOLERANCE: f64 = 1e-9;
+
+/// Number of straight sides among proposal edges: runs of consecutive pieces with bitwise one
+/// edge vector (the uniform pieces of a side share it, aperture.rs).
+fn side_count(proposal: &[DiffractingEdge]) -> usize {
+    let mut last = DVec2::NAN;
+    proposal
+        .iter()
+        .filter(|e| {
+            let new = e.edge != last;
+            last = e.edge;
+            new
+        })
+        .count()
+}
+
 /// Key of the fixed Cranley–Patterson rotations of [`FsdLobe::powers`].
 const POWERS_SEED: u64 = 0x5EED_F5D0;
 
-/// One sampling component: lobe `n` (0: (1−χ)α₁², 1: (1−χ)α₂²) of edge `edge`.
+/// One sampling component: lobe `lobe` (0: (1−χ)α₁², 1: (1−χ)α₂²) of a proposal edge, in the
+/// shape of proposal edge `edge` (the edge itself, or the representative of its shape).
 #[derive(Debug, Clone, Copy)]
 struct Component {
     edge: u32,
@@ -100,10 +124,10 @@ pub struct FsdLobe {
     edge_power_sum: f64,
     /// The evaluation edges as a struct of arrays for the vectorised field sum (batch.rs).
     batch: EdgeBatch,
-    /// Per run of consecutive proposal edges with components and one lobe shape (bitwise equal
-    /// Ξ_j: the uniform pieces of a straight side), what [`FsdLobe::pdf_sines`] needs: ζ =
-    /// (ξ·z_x, ξ·z_y) and each lobe's weight in the density (Σ over the run of selection
-    /// probability × Jacobian (k e)² ÷ mass inside the horizon; 0 without that component).
+    /// Per lobe shape (bitwise equal Ξ_j: the uniform pieces of a straight side, and with few
+    /// sides all sides of one shape, `SHAPE_MERGE_SIDES`), what [`FsdLobe::pdf_sines`] needs:
+    /// ζ = (ξ·z_x, ξ·z_y) and each lobe's weight in the density (Σ over its components of
+    /// selection probability × Jacobian (k e)² ÷ mass inside the horizon; 0 without that lobe).
     pdf_edges: Vec<PdfEdge>,
     /// The construction's selection weights, kept only to recycle their vector.
     weights: Vec<f64>,
@@ -233,10 +257,33 @@ impl FsdLobe {
             // the axis and the defensive components cover them).
             // The uniform pieces of a straight side share their edge vector (aperture.rs): its
             // length is the previous piece's.
-            let (mut last_edge, mut length) = (DVec2::NAN, 0.0);
+            // Apertures of a few straight sides (a double slit's 8, a square's 4): the sides of
+            // one lobe shape up to rounding and sign — parallel, of equal length — sample with
+            // one representative side's geometry, so that the density looks each shape up once
+            // (the double slit's 8 table lookups per pdf become 2). The lobes are even in ζₓ
+            // and ζ_y, so a side turned by 180° has the same density; the sampler and the pdf
+            // both use the representative's, so the pdf stays exactly the sampler's density.
+            let merge = side_count(&aperture.proposal_edges) <= SHAPE_MERGE_SIDES;
+            let mut shapes = [(DVec2::NAN, 0u32, 0.0f64); SHAPE_MERGE_SIDES];
+            let mut n_shapes = 0;
+            let (mut last_edge, mut length, mut shape) = (DVec2::NAN, 0.0, 0u32);
             for (j, e) in aperture.proposal_edges.iter().enumerate() {
                 if e.edge != last_edge {
-                    (last_edge, length) = (e.edge, e.length());
+                    (last_edge, length, shape) = (e.edge, e.length(), j as u32);
+                    if merge {
+                        let tol2 = SHAPE_TOLERANCE * SHAPE_TOLERANCE * e.edge.length_squared();
+                        let same = |&(r, _, _): &(DVec2, u32, f64)| {
+                            (e.edge - r).length_squared() <= tol2
+                                || (e.edge + r).length_squared() <= tol2
+                        };
+                        match shapes[..n_shapes].iter().find(|r| same(r)) {
+                            Some(&(_, rep, rep_length)) => (shape, length) = (rep, rep_length),
+                            None => {
+                                shapes[n_shapes] = (e.edge, shape, length);
+                                n_shapes += 1;
+                            }
+                        }
+                    }
                 }
                 let horizon = k * length;
                 assert!(
@@ -259,7 +306,7 @@ impl FsdLobe {
                 for (lobe, (&pw, &frac)) in p.iter().zip(&fractions).enumerate() {
                     if pw > 0.0 && frac > 0.0 {
                         components.push(Component {
-                            edge: j as u32,
+                            edge: shape,
                             lobe: lobe as u8,
                             inv_horizon_fraction: inverses[lobe],
                             length,
@@ -302,25 +349,35 @@ impl FsdLobe {
             pdf_edges.clear();
             // Consecutive edges of one lobe shape (the uniform pieces of a straight side share their
             // edge vector, aperture.rs) share one term: their weights add.
-            let (mut last, mut s) = (u32::MAX, 0.0);
+            let (mut last, mut s, mut term) = (u32::MAX, 0.0, 0);
             for (c, comp) in components.iter().enumerate() {
                 if comp.edge != last {
                     last = comp.edge;
                     let e = &aperture.proposal_edges[comp.edge as usize];
                     s = k * comp.length;
                     let (zeta_x, zeta_y) = (e.edge * k, e.normal * s);
-                    let same = pdf_edges
-                        .last()
-                        .is_some_and(|p: &PdfEdge| p.zeta_x == zeta_x && p.zeta_y == zeta_y);
-                    if !same {
+                    let same = |p: &PdfEdge| p.zeta_x == zeta_x && p.zeta_y == zeta_y;
+                    // Merged shapes recur anywhere among the (at most SHAPE_MERGE_SIDES) terms,
+                    // bitwise equal (one representative's geometry); otherwise only the pieces
+                    // of one side, which are consecutive.
+                    let found = if merge {
+                        pdf_edges.iter().position(same)
+                    } else {
+                        pdf_edges
+                            .last()
+                            .is_some_and(same)
+                            .then(|| pdf_edges.len() - 1)
+                    };
+                    term = found.unwrap_or_else(|| {
                         pdf_edges.push(PdfEdge {
                             zeta_x,
                             zeta_y,
                             weight: [0.0; 2],
                         });
-                    }
+                        pdf_edges.len() - 1
+                    });
                 }
-                if let Some(pe) = pdf_edges.last_mut() {
+                if let Some(pe) = pdf_edges.get_mut(term) {
                     pe.weight[comp.lobe as usize] +=
                         selection.pmf(c + 2) * s * s * comp.inv_horizon_fraction;
                 }
@@ -578,6 +635,29 @@ mod tests {
         let tris: Vec<_> = quad(-m, 5.0).into_iter().chain(quad(15.0, m)).collect();
         let frame = ScreenFrame::new(DVec3::ZERO, DVec3::Z, DVec3::Y);
         FsdLobe::new(Aperture::build(frame, ApertureParams::new(1.0), &tris).unwrap())
+    }
+
+    /// The slit's two sides are parallel, of equal length and opposite direction: one lobe
+    /// shape, so the density sums its components' weights into one term (the sampler uses that
+    /// shape for both sides; fsd_sampling.rs checks the density against quadrature and χ²).
+    #[test]
+    fn parallel_equal_sides_share_one_shape() {
+        let l = slit();
+        let sides = side_count(&l.aperture.proposal_edges);
+        assert_eq!(sides, 2, "{:?}", l.aperture.proposal_edges);
+        assert_eq!(l.pdf_edges.len(), 1);
+        let rep = l.components[0].edge;
+        assert!(l.components.iter().all(|c| c.edge == rep));
+        // Every component's draw lands where the density is positive, and the density of the
+        // merged term is the sum of both sides' weights.
+        let w: f64 = l.pdf_edges[0].weight.iter().sum();
+        assert!(w > 0.0);
+        for i in 0..200 {
+            let u = [(i as f64 + 0.5) / 200.0, 0.37, 0.61];
+            if let Some(x) = l.sample(u) {
+                assert!(x.pdf > 0.0 && x.weight.is_finite());
+            }
+        }
     }
 
     #[test]
