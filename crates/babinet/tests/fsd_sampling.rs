@@ -17,6 +17,21 @@ fn double_slit() -> FsdLobe {
     lobe(&sheet(&tris, flat), params())
 }
 
+/// The double slit's screen cut into 50 rows (a tessellated wall): each slit side is split at
+/// every row, and all of them share one lobe shape (lobe.rs, shape slots).
+fn tessellated_double_slit() -> FsdLobe {
+    let m = MESH_HALF;
+    let rows = 50;
+    let y = |i: usize| -m + 2.0 * m * i as f64 / rows as f64;
+    let mut tris = Vec::new();
+    for i in 0..rows {
+        for (x0, x1) in [(-m, -12.0), (-4.0, 4.0), (12.0, m)] {
+            tris.extend(rect(x0, x1, y(i), y(i + 1)));
+        }
+    }
+    lobe(&sheet(&tris, flat), params())
+}
+
 /// Short edges (1.5λ), where the edge lobes are far wider than the beam's pattern.
 fn polygon_hole() -> FsdLobe {
     let c = v(20.0, 0.0);
@@ -61,6 +76,7 @@ fn disc_integral(g: impl Fn(DVec2) -> f64, n_r: usize, n_phi: usize) -> f64 {
 fn pdf_integrates_to_one_over_solid_angle() {
     for (name, l) in [
         ("double slit", double_slit()),
+        ("tessellated double slit", tessellated_double_slit()),
         ("64-gon", polygon_hole()),
         ("tilted", tilted_slit()),
     ] {
@@ -111,6 +127,7 @@ fn chi2_quantile(nu: f64, z: f64) -> f64 {
 fn sampler_passes_chi2() {
     for (name, l) in [
         ("double slit", double_slit()),
+        ("tessellated double slit", tessellated_double_slit()),
         ("64-gon", polygon_hole()),
         ("tilted", tilted_slit()),
     ] {
@@ -208,6 +225,7 @@ fn sampler_passes_chi2() {
 fn weights_estimate_the_diffracted_albedo() {
     for (name, l) in [
         ("double slit", double_slit()),
+        ("tessellated double slit", tessellated_double_slit()),
         ("64-gon", polygon_hole()),
         ("tilted", tilted_slit()),
     ] {

@@ -47,41 +47,34 @@ fn short_edge_transfer(length: f64, inv_sigma: f64) -> f64 {
     (1.0 - length * inv_sigma).clamp(0.0, 1.0)
 }
 
-/// Apertures of at most this many straight sides (runs of proposal pieces with one edge
-/// vector) share lobe shapes between parallel sides of equal length (`FsdLobe::new`). Beyond,
-/// the search among shapes would cost more than it saves (a 128-gon's sides are all distinct).
-const SHAPE_MERGE_SIDES: usize = 16;
-/// Relative difference of two sides' edge vectors (up to sign) below which they are one shape:
-/// far above the rounding of projected corners (≈ 10⁻¹⁴ of an edge), far below any real
-/// difference in direction or length.
-const SHAPE_TOLERANCE: f64 = 1e-9;
-
-/// Number of straight sides among proposal edges: runs of consecutive pieces with bitwise one
-/// edge vector (the uniform pieces of a side share it, aperture.rs).
-fn side_count(proposal: &[DiffractingEdge]) -> usize {
-    let mut last = DVec2::NAN;
-    proposal
-        .iter()
-        .filter(|e| {
-            let new = e.edge != last;
-            last = e.edge;
-            new
-        })
-        .count()
-}
+/// Lobe shapes that proposal sides may share (`FsdLobe::new`): each new side is compared with
+/// those found so far, and once this many distinct ones exist the rest keep their own, so a
+/// 128-gon's 256 different sides cost at most 16 × 16 comparisons.
+const SHAPE_SLOTS: usize = 16;
+/// No shape slot (a component that keeps its own side's geometry).
+const NO_SLOT: u8 = u8::MAX;
+/// Relative difference (up to sign) of two sides' piece vectors e/n below which they share one
+/// lobe shape. The pdf is the sampler's density whatever it is (both use the representative's
+/// geometry); it only decides which sides propose with one shape, and a proposal 10⁻³ off in
+/// width or direction is as good. Far above the rounding of f32 mesh corners (≈ 6·10⁻⁸ of
+/// the coordinates, relative to an edge 10⁴ times shorter than them: ≈ 6·10⁻⁴). An equal side
+/// left apart only loses the saving, not exactness.
+const SHAPE_TOLERANCE: f64 = 1e-3;
 
 /// Key of the fixed Cranley–Patterson rotations of [`FsdLobe::powers`].
 const POWERS_SEED: u64 = 0x5EED_F5D0;
 
-/// One sampling component: lobe `lobe` (0: (1−χ)α₁², 1: (1−χ)α₂²) of a proposal edge, in the
-/// shape of proposal edge `edge` (the edge itself, or the representative of its shape).
+/// One sampling component: lobe `lobe` (0: (1−χ)α₁², 1: (1−χ)α₂²) of a proposal edge, drawn in
+/// the geometry of proposal edge `edge`: the first piece of its side, or of the side that
+/// represents its lobe shape (shape slot `slot`; [`NO_SLOT`]: none).
 #[derive(Debug, Clone, Copy)]
 struct Component {
     edge: u32,
     lobe: u8,
-    /// 1/(tabulated mass fraction inside the horizon |ζ| < k e_j).
+    slot: u8,
+    /// 1/(tabulated mass fraction inside the horizon |ζ| < k e_j), e_j the geometry's.
     inv_horizon_fraction: f64,
-    /// The edge's length e_j (one square root per edge for the weights and the pdf table).
+    /// The geometry's length e_j (one square root per side for the weights and the pdf table).
     length: f64,
 }
 
@@ -124,8 +117,8 @@ pub struct FsdLobe {
     edge_power_sum: f64,
     /// The evaluation edges as a struct of arrays for the vectorised field sum (batch.rs).
     batch: EdgeBatch,
-    /// Per lobe shape (bitwise equal Ξ_j: the uniform pieces of a straight side, and with few
-    /// sides all sides of one shape, `SHAPE_MERGE_SIDES`), what [`FsdLobe::pdf_sines`] needs:
+    /// Per lobe shape (one geometry: the uniform pieces of a straight side, or the sides of a
+    /// shape slot, [`SHAPE_SLOTS`]), what [`FsdLobe::pdf_sines`] needs:
     /// ζ = (ξ·z_x, ξ·z_y) and each lobe's weight in the density (Σ over its components of
     /// selection probability × Jacobian (k e)² ÷ mass inside the horizon; 0 without that lobe).
     pdf_edges: Vec<PdfEdge>,
@@ -255,35 +248,48 @@ impl FsdLobe {
             let (mut last_horizon, mut fractions, mut inverses) = (f64::NAN, [0.0; 2], [0.0; 2]);
             // The proposal uses the uniformly tessellated boundary (no folds: fold pairs cancel near
             // the axis and the defensive components cover them).
-            // The uniform pieces of a straight side share their edge vector (aperture.rs): its
-            // length is the previous piece's.
-            // Apertures of a few straight sides (a double slit's 8, a square's 4): the sides of
-            // one lobe shape up to rounding and sign — parallel, of equal length — sample with
-            // one representative side's geometry, so that the density looks each shape up once
-            // (the double slit's 8 table lookups per pdf become 2). The lobes are even in ζₓ
-            // and ζ_y, so a side turned by 180° has the same density; the sampler and the pdf
-            // both use the representative's, so the pdf stays exactly the sampler's density.
-            let merge = side_count(&aperture.proposal_edges) <= SHAPE_MERGE_SIDES;
-            let mut shapes = [(DVec2::NAN, 0u32, 0.0f64); SHAPE_MERGE_SIDES];
+            // The uniform pieces of a straight side share their edge vector and normal
+            // (aperture.rs): they draw with the side's first piece's geometry. Sides of one lobe
+            // shape up to rounding and sign — piece vectors parallel and of one length, like the
+            // two sides of a slit — share one representative's geometry (a shape slot), so the
+            // density looks the shape up once: at the Fig. 8 double slit's hits 6.1 lookups per
+            // pdf on average become 2. The lobes are even in ζₓ and ζ_y, so a side turned by
+            // 180° proposes alike; the sampler and the pdf both use the representative's
+            // geometry, so the pdf stays exactly the sampler's density.
+            let mut shapes = [(DVec2::NAN, 0u32, 0.0f64); SHAPE_SLOTS];
             let mut n_shapes = 0;
-            let (mut last_edge, mut length, mut shape) = (DVec2::NAN, 0.0, 0u32);
+            // Sides are matched against the shape slots up to the first one that finds neither
+            // a shape nor a free slot; from there on (a polygonal curve's many directions) each
+            // piece keeps its own geometry.
+            let mut merging = true;
+            let (mut last_edge, mut length, mut shape, mut slot) = (DVec2::NAN, 0.0, 0u32, NO_SLOT);
             for (j, e) in aperture.proposal_edges.iter().enumerate() {
                 if e.edge != last_edge {
-                    (last_edge, length, shape) = (e.edge, e.length(), j as u32);
-                    if merge {
-                        let tol2 = SHAPE_TOLERANCE * SHAPE_TOLERANCE * e.edge.length_squared();
+                    (last_edge, length, slot) = (e.edge, e.length(), NO_SLOT);
+                    if merging {
+                        let tol2 = SHAPE_TOLERANCE * SHAPE_TOLERANCE * length * length;
                         let same = |&(r, _, _): &(DVec2, u32, f64)| {
                             (e.edge - r).length_squared() <= tol2
                                 || (e.edge + r).length_squared() <= tol2
                         };
-                        match shapes[..n_shapes].iter().find(|r| same(r)) {
-                            Some(&(_, rep, rep_length)) => (shape, length) = (rep, rep_length),
-                            None => {
-                                shapes[n_shapes] = (e.edge, shape, length);
-                                n_shapes += 1;
-                            }
+                        if !tol2.is_finite() {
+                            // (an infinite edge: the horizon check below refuses it)
+                        } else if let Some(i) = shapes[..n_shapes].iter().position(same) {
+                            (_, shape, length) = shapes[i];
+                            slot = i as u8;
+                        } else if n_shapes < SHAPE_SLOTS {
+                            shapes[n_shapes] = (e.edge, j as u32, length);
+                            (shape, slot) = (j as u32, n_shapes as u8);
+                            n_shapes += 1;
+                        } else {
+                            merging = false;
                         }
                     }
+                }
+                // Outside a slot each piece keeps its own geometry (the pdf merges consecutive
+                // pieces of bitwise one geometry: a side's).
+                if slot == NO_SLOT {
+                    shape = j as u32;
                 }
                 let horizon = k * length;
                 assert!(
@@ -308,6 +314,7 @@ impl FsdLobe {
                         components.push(Component {
                             edge: shape,
                             lobe: lobe as u8,
+                            slot,
                             inv_horizon_fraction: inverses[lobe],
                             length,
                         });
@@ -316,8 +323,8 @@ impl FsdLobe {
                     }
                 }
             }
-            // An edge's components are consecutive: its transfer share is computed once per edge and
-            // pass, not per component.
+            // Components of one geometry are mostly consecutive: the transfer share (a function of
+            // the geometry's length) is recomputed only where it changes.
             let (mut last, mut share) = (u32::MAX, 0.0);
             let mut transfer = |c: &Component| {
                 if c.edge != last {
@@ -347,8 +354,9 @@ impl FsdLobe {
             let batch = EdgeBatch::new_in(k, &aperture.edges, std::mem::take(&mut buffers.batch));
             let mut pdf_edges = std::mem::take(&mut buffers.pdf_edges);
             pdf_edges.clear();
-            // Consecutive edges of one lobe shape (the uniform pieces of a straight side share their
-            // edge vector, aperture.rs) share one term: their weights add.
+            // One term per lobe shape: the sides of a shape slot (anywhere; bitwise one geometry,
+            // the representative's), and consecutive pieces of bitwise one geometry (a side).
+            let mut slot_terms = [usize::MAX; SHAPE_SLOTS];
             let (mut last, mut s, mut term) = (u32::MAX, 0.0, 0);
             for (c, comp) in components.iter().enumerate() {
                 if comp.edge != last {
@@ -356,26 +364,26 @@ impl FsdLobe {
                     let e = &aperture.proposal_edges[comp.edge as usize];
                     s = k * comp.length;
                     let (zeta_x, zeta_y) = (e.edge * k, e.normal * s);
-                    let same = |p: &PdfEdge| p.zeta_x == zeta_x && p.zeta_y == zeta_y;
-                    // Merged shapes recur anywhere among the (at most SHAPE_MERGE_SIDES) terms,
-                    // bitwise equal (one representative's geometry); otherwise only the pieces
-                    // of one side, which are consecutive.
-                    let found = if merge {
-                        pdf_edges.iter().position(same)
-                    } else {
-                        pdf_edges
-                            .last()
-                            .is_some_and(same)
-                            .then(|| pdf_edges.len() - 1)
+                    let new = PdfEdge {
+                        zeta_x,
+                        zeta_y,
+                        weight: [0.0; 2],
                     };
-                    term = found.unwrap_or_else(|| {
-                        pdf_edges.push(PdfEdge {
-                            zeta_x,
-                            zeta_y,
-                            weight: [0.0; 2],
-                        });
-                        pdf_edges.len() - 1
-                    });
+                    if let Some(t) = slot_terms.get_mut(comp.slot as usize) {
+                        if *t == usize::MAX {
+                            pdf_edges.push(new);
+                            *t = pdf_edges.len() - 1;
+                        }
+                        term = *t;
+                    } else {
+                        let same = pdf_edges
+                            .last()
+                            .is_some_and(|p| p.zeta_x == zeta_x && p.zeta_y == zeta_y);
+                        if !same {
+                            pdf_edges.push(new);
+                        }
+                        term = pdf_edges.len() - 1;
+                    }
                 }
                 if let Some(pe) = pdf_edges.get_mut(term) {
                     pe.weight[comp.lobe as usize] +=
@@ -510,9 +518,9 @@ impl FsdLobe {
     }
 
     /// Importance-samples a direction (FSD Alg. 3, exact): component by the selection
-    /// distribution, then the table draw restricted to the horizon, mapped to ξ by Ξ_j
-    /// (a rotation to (ê_j, m̂_j) and a scale 1/(k e_j)). `u` ∈ [0,1)³. `None` only for the
-    /// measure-zero draw ξ = 0.
+    /// distribution, then the table draw restricted to the horizon, mapped to ξ by the
+    /// component's Ξ_j (a rotation to (ê_j, m̂_j) and a scale 1/(k e_j): its side's, or its
+    /// shape's representative's). `u` ∈ [0,1)³. `None` only for the measure-zero draw ξ = 0.
     pub fn sample(&self, u: [f64; 3]) -> Option<FsdSample> {
         let (c, _, u0) = self.selection.sample(u[0]);
         let xi = self.sample_component(c, [u0, u[1], u[2]]);
@@ -544,7 +552,7 @@ impl FsdLobe {
             _ => {
                 let comp = self.components[c - 2];
                 let e = &self.aperture.proposal_edges[comp.edge as usize];
-                // (`comp.length` is this edge's e.length(), kept with the component.)
+                // (`comp.length` is that geometry's e.length(), kept with the component.)
                 let s = self.k * comp.length;
                 let zeta = table(comp.lobe).sample(s, u);
                 // ζ = k (ξ·e, e ξ·m̂) ⇒ ξ = (ζ_x ê + ζ_y m̂)/(k e).
@@ -637,27 +645,79 @@ mod tests {
         FsdLobe::new(Aperture::build(frame, ApertureParams::new(1.0), &tris).unwrap())
     }
 
-    /// The slit's two sides are parallel, of equal length and opposite direction: one lobe
-    /// shape, so the density sums its components' weights into one term (the sampler uses that
-    /// shape for both sides; fsd_sampling.rs checks the density against quadrature and χ²).
+    /// A 10λ slit 5λ from the hit in a sheet of `rows` quads along y (sheet to ±200λ).
+    fn slit_in_rows(rows: usize) -> FsdLobe {
+        let m = 200.0;
+        let quad = |x0: f64, x1: f64, y0: f64, y1: f64| {
+            let c = [
+                DVec3::new(x0, y0, 0.0),
+                DVec3::new(x1, y0, 0.0),
+                DVec3::new(x1, y1, 0.0),
+                DVec3::new(x0, y1, 0.0),
+            ];
+            [[c[0], c[1], c[2]], [c[0], c[2], c[3]]].map(|v| CandidateTriangle {
+                vertices: v,
+                two_sided: true,
+                rim: [false; 3],
+            })
+        };
+        let row = |i: usize| -m + 2.0 * m * i as f64 / rows as f64;
+        let tris: Vec<_> = (0..rows)
+            .flat_map(|i| {
+                let (y0, y1) = (row(i), row(i + 1));
+                quad(-m, 5.0, y0, y1)
+                    .into_iter()
+                    .chain(quad(15.0, m, y0, y1))
+            })
+            .collect();
+        let frame = ScreenFrame::new(DVec3::ZERO, DVec3::Z, DVec3::Y);
+        FsdLobe::new(Aperture::build(frame, ApertureParams::new(1.0), &tris).unwrap())
+    }
+
+    /// The two sides of a slit are parallel, of one length and opposite: one lobe shape, so
+    /// the density has one term — also where a tessellated wall splits each side at every row
+    /// into dozens of runs. A 64-gon's many directions stop the matching after 16 shapes.
+    /// (fsd_sampling.rs checks the density of such lobes against quadrature and χ².)
     #[test]
     fn parallel_equal_sides_share_one_shape() {
-        let l = slit();
-        let sides = side_count(&l.aperture.proposal_edges);
-        assert_eq!(sides, 2, "{:?}", l.aperture.proposal_edges);
-        assert_eq!(l.pdf_edges.len(), 1);
-        let rep = l.components[0].edge;
-        assert!(l.components.iter().all(|c| c.edge == rep));
-        // Every component's draw lands where the density is positive, and the density of the
-        // merged term is the sum of both sides' weights.
-        let w: f64 = l.pdf_edges[0].weight.iter().sum();
-        assert!(w > 0.0);
-        for i in 0..200 {
-            let u = [(i as f64 + 0.5) / 200.0, 0.37, 0.61];
-            if let Some(x) = l.sample(u) {
-                assert!(x.pdf > 0.0 && x.weight.is_finite());
+        for l in [slit(), slit_in_rows(50)] {
+            let runs = l
+                .aperture
+                .proposal_edges
+                .windows(2)
+                .filter(|w| w[0].edge != w[1].edge)
+                .count()
+                + 1;
+            assert_eq!(l.pdf_edges.len(), 1, "{runs} runs");
+            let rep = l.components[0].edge;
+            assert!(l.components.iter().all(|c| c.edge == rep && c.slot == 0));
+        }
+        assert!(slit_in_rows(50).aperture.proposal_edges.len() > 2 * SHAPE_SLOTS);
+        let n = 64;
+        let ring: Vec<_> = (0..n)
+            .map(|i| {
+                let a = std::f64::consts::TAU * i as f64 / n as f64;
+                DVec3::new(10.0 * a.cos(), 10.0 * a.sin(), 0.0)
+            })
+            .collect();
+        let mut tris = Vec::new();
+        for i in 0..n {
+            let (p, q) = (ring[i], ring[(i + 1) % n]);
+            let far = |v: DVec3| v * 20.0;
+            for t in [[p, far(p), far(q)], [p, far(q), q]] {
+                tris.push(CandidateTriangle {
+                    vertices: t,
+                    two_sided: true,
+                    rim: [false; 3],
+                });
             }
         }
+        let frame = ScreenFrame::new(DVec3::ZERO, DVec3::Z, DVec3::Y);
+        let l = FsdLobe::new(Aperture::build(frame, ApertureParams::new(1.0), &tris).unwrap());
+        // Its first 16 sides take the slots, the 17th finds none free and the matching stops
+        // there (the partner of side i, i + 32, comes too late): every side keeps its own term.
+        assert_eq!(l.pdf_edges.len(), n);
+        assert!(l.components.iter().any(|c| c.slot == NO_SLOT));
     }
 
     #[test]
