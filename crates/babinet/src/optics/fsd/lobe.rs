@@ -48,8 +48,8 @@ fn short_edge_transfer(length: f64, inv_sigma: f64) -> f64 {
 }
 
 /// Lobe shapes that proposal sides may share (`FsdLobe::new`): each new side is compared with
-/// those found so far, and once this many distinct ones exist the rest keep their own, so a
-/// 128-gon's 256 different sides cost at most 16 × 16 comparisons.
+/// those found so far; the first that matches none once this many are taken ends the matching
+/// and the rest keep their own geometry, so a 128-gon's 256 sides cost ≤ 16 × 16 comparisons.
 const SHAPE_SLOTS: usize = 16;
 /// No shape slot (a component that keeps its own side's geometry).
 const NO_SLOT: u8 = u8::MAX;
