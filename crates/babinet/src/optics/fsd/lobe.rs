@@ -626,23 +626,7 @@ mod tests {
 
     /// A screen with a 10λ slit 5λ from the hit (sheet to ±200λ).
     fn slit() -> FsdLobe {
-        let m = 200.0;
-        let quad = |x0: f64, x1: f64| {
-            let c = [
-                DVec3::new(x0, -m, 0.0),
-                DVec3::new(x1, -m, 0.0),
-                DVec3::new(x1, m, 0.0),
-                DVec3::new(x0, m, 0.0),
-            ];
-            [[c[0], c[1], c[2]], [c[0], c[2], c[3]]].map(|v| CandidateTriangle {
-                vertices: v,
-                two_sided: true,
-                rim: [false; 3],
-            })
-        };
-        let tris: Vec<_> = quad(-m, 5.0).into_iter().chain(quad(15.0, m)).collect();
-        let frame = ScreenFrame::new(DVec3::ZERO, DVec3::Z, DVec3::Y);
-        FsdLobe::new(Aperture::build(frame, ApertureParams::new(1.0), &tris).unwrap())
+        slit_in_rows(1)
     }
 
     /// A 10λ slit 5λ from the hit in a sheet of `rows` quads along y (sheet to ±200λ).
