@@ -18,6 +18,13 @@ ratios (robust to the host's drift), with the ratio of the medians beside it.
 
     python3 benches/fsd_transport.py [--res 64] [--ref-spp 1024] [--threads 2]
 
+Instructions (`--instructions`, needs valgrind): the same ratio counted instead of timed, by
+callgrind inside `BidirIntegrator::estimate` (16 spp, one thread), for hosts too noisy to time a
+few-per-cent change: the counts are deterministic. They are not times: under valgrind the
+AVX-512 paths of the early exit and the field sum run as their four-lane and AVX2 twins, and
+memory stalls count nothing — the 200 k-triangle box's FSD-off time is largely cache misses, so
+its counted ratio (≈ 3.6) is far above its timed one (≈ 2.5).
+
 Prints a Markdown table; docs/performance.md records a run.
 """
 import argparse
@@ -63,8 +70,12 @@ def main():
     ap.add_argument("--cost-spp", type=int, default=16)
     ap.add_argument("--cost-rounds", type=int, default=5, help="alternated on/off pairs")
     ap.add_argument("--cost-only", action="store_true", help="skip the convergence study")
+    ap.add_argument("--instructions", action="store_true",
+                    help="count instructions per sample with callgrind (valgrind) instead")
     args = ap.parse_args()
     subprocess.run(["cargo", "build", "--release", "-p", "babinet-cli"], cwd=ROOT, check=True)
+    if args.instructions:
+        return instructions(args)
     if not args.cost_only:
         convergence(args)
     cost(args)
@@ -115,6 +126,37 @@ def host():
     wide = flags is not None and "avx512f" in flags.group(1).split()
     return f"{model.group(1) if model else 'unknown CPU'}, {os.cpu_count()} CPUs, " \
            f"AVX-512F {'yes' if wide else 'no'}"
+
+
+def instructions_per_sample(scene, res, fsd):
+    """Instructions callgrind counts inside BidirIntegrator::estimate per sample (16 spp, one
+    thread, fixed seed: deterministic)."""
+    spp = 16
+    with tempfile.TemporaryDirectory() as out:
+        log = os.path.join(out, "callgrind.out")
+        cmd = ["valgrind", "--tool=callgrind", f"--callgrind-out-file={log}",
+               "--toggle-collect=*BidirIntegrator*estimate*", CLI, "render",
+               os.path.join(ROOT, scene), "-o", out, "--spp", str(spp), "--seed", "3",
+               "--threads", "1", "--formats", "npy", "-D", f"res={res}", "-D", f"fsd={fsd}"]
+        subprocess.run(cmd, check=True, capture_output=True)
+        # callgrind's header line "summary: N" is the total of the collected events.
+        with open(log) as f:
+            total = next(int(line.split()[1]) for line in f if line.startswith("summary:"))
+    return total / (spp * res * res)
+
+
+def instructions(args):
+    res = min(args.res, 32)
+    print(f"host: {host()}; callgrind, 16 spp, res {res}, one thread, inside "
+          "BidirIntegrator::estimate")
+    print()
+    print("| scene | FSD on, instructions/sample | FSD off | on / off |")
+    print("|---|---|---|---|")
+    for name in ["scenes/fsd/fig8-double-slit.xml", "scenes/fsd/fig8-double-slit-dense.xml"]:
+        on = instructions_per_sample(name, res, "true")
+        off = instructions_per_sample(name, res, "false")
+        print(f"| {os.path.basename(name)} | {on / 1e3:.1f} k | {off / 1e3:.1f} k | "
+              f"{on / off:.2f} |")
 
 
 def cost(args):
