@@ -22,8 +22,9 @@ Instructions (`--instructions`, needs valgrind): the same ratio counted instead 
 callgrind inside `BidirIntegrator::estimate` (16 spp, one thread), for hosts too noisy to time a
 few-per-cent change: the counts are deterministic. They are not times: under valgrind the
 AVX-512 paths of the early exit and the field sum run as their four-lane and AVX2 twins, and
-memory stalls count nothing — the 200 k-triangle box's FSD-off time is largely cache misses, so
-its counted ratio (≈ 3.6) is far above its timed one (≈ 2.5).
+memory stalls count nothing — the 200 k-triangle box's FSD-off run executes 10 % more
+instructions than the plain box's but takes twice its time, so its counted ratio (≈ 3.6) is far
+above its timed one (≈ 2.5).
 
 Prints a Markdown table; docs/performance.md records a run.
 """

@@ -49,24 +49,28 @@ fn short_edge_transfer(length: f64, inv_sigma: f64) -> f64 {
 
 /// Lobe shapes that proposal sides may share (`FsdLobe::new`): each new side is compared with
 /// those found so far; the first that matches none once this many are taken ends the matching
-/// and the rest keep their own geometry, so a 128-gon's 256 sides cost ≤ 16 × 16 comparisons.
+/// and the rest keep their own geometry, so the Fig. 8 ring's 256 sides (two 128-gons) cost
+/// ≤ 16 × 16 comparisons. (Matching the later sides against the full slots would merge a
+/// polygon's late partners too, at 16 comparisons per side: ≈ +8 % on that ring's
+/// construction, estimated.)
 const SHAPE_SLOTS: usize = 16;
 /// No shape slot (a component that keeps its own side's geometry).
 const NO_SLOT: u8 = u8::MAX;
 /// Relative difference (up to sign) of two sides' piece vectors e/n below which they share one
 /// lobe shape. The pdf is the sampler's density whatever it is (both use the representative's
 /// geometry); it only decides which sides propose with one shape, and a proposal 10⁻³ off in
-/// width or direction is as good. Far above the rounding of f32 mesh corners (≈ 6·10⁻⁸ of
-/// the coordinates, relative to an edge 10⁴ times shorter than them: ≈ 6·10⁻⁴). An equal side
-/// left apart only loses the saving, not exactness.
+/// width or direction is as good. f32 mesh corners round at ≈ 6·10⁻⁸ of their coordinates and
+/// an edge vector, their difference, at up to twice that, relative to the edge: sides longer
+/// than ≈ 10⁻⁴ of their coordinates match (a 1λ slit within ≈ 10³λ of the origin); shorter
+/// ones may stay apart, which loses only the saving, not exactness.
 const SHAPE_TOLERANCE: f64 = 1e-3;
 
 /// Key of the fixed Cranley–Patterson rotations of [`FsdLobe::powers`].
 const POWERS_SEED: u64 = 0x5EED_F5D0;
 
 /// One sampling component: lobe `lobe` (0: (1−χ)α₁², 1: (1−χ)α₂²) of a proposal edge, drawn in
-/// the geometry of proposal edge `edge`: the first piece of its side, or of the side that
-/// represents its lobe shape (shape slot `slot`; [`NO_SLOT`]: none).
+/// the geometry of proposal edge `edge`: the piece itself ([`NO_SLOT`]), or the first piece of
+/// the side that represents its lobe shape (shape slot `slot`).
 #[derive(Debug, Clone, Copy)]
 struct Component {
     edge: u32,
@@ -249,7 +253,7 @@ impl FsdLobe {
             // The proposal uses the uniformly tessellated boundary (no folds: fold pairs cancel near
             // the axis and the defensive components cover them).
             // The uniform pieces of a straight side share their edge vector and normal
-            // (aperture.rs): they draw with the side's first piece's geometry. Sides of one lobe
+            // (aperture.rs), bitwise one geometry. Sides of one lobe
             // shape up to rounding and sign — piece vectors parallel and of one length, like the
             // two sides of a slit — share one representative's geometry (a shape slot), so the
             // density looks the shape up once: at the Fig. 8 double slit's hits 6.1 lookups per
