@@ -26,6 +26,11 @@ memory stalls count nothing — the 200 k-triangle box's FSD-off run executes 10
 instructions than the plain box's but takes twice its time, so its counted ratio (≈ 3.6) is far
 above its timed one (≈ 2.5).
 
+The double-slit scenes share each light subpath among four consecutive samples of a pixel
+(`light_reuse` 4, docs/transport.md §3): every cost is measured with the scenes' setting and
+with one light subpath per sample (`-D light_reuse=1`), FSD on and off alike; the convergence
+table compares both against a light_reuse 1 reference.
+
 Prints a Markdown table; docs/performance.md records a run.
 """
 import argparse
@@ -86,7 +91,10 @@ def main():
 def convergence(args):
 
     scene = "scenes/fsd/fig8-double-slit.xml"
-    ref, ref_s = render(scene, args.ref_spp, 1_000_003, args.res, args.threads)
+    # The reference traces one light subpath per sample (light_reuse 1): independent of the
+    # scene's shared subpaths (light_reuse 4), which the table compares with it.
+    ref, ref_s = render(scene, args.ref_spp, 1_000_003, args.res, args.threads,
+                        ["-D", "light_reuse=1"])
     # Exclude the central columns: the direct term (rays through the slits) and the beam's
     # central lobe are ray optics, not the FSD pattern.
     # The pattern: pixels where the reference exceeds 1 % of its largest off-centre value (the
@@ -98,19 +106,26 @@ def convergence(args):
     print(f"pattern: {mask.sum()} of {mask.size} pixels")
     print(f"reference: {args.ref_spp} spp at {args.res}x{args.res} in {ref_s:.1f} s")
     print()
-    print("| spp | relative RMSE vs reference | seconds |")
-    print("|---|---|---|")
-    reached = None
+    print("| spp | relative RMSE (scene: light_reuse 4) | seconds | relative RMSE (light_reuse 1) "
+          "| seconds |")
+    print("|---|---|---|---|---|")
+    reached = {}
     spp = 1
     while spp <= min(256, args.ref_spp // 4):
-        img, s = render(scene, spp, 7 + spp, args.res, args.threads)
-        rmse = np.sqrt(np.mean((img[mask] - r) ** 2)) / np.sqrt(np.mean(r ** 2))
-        print(f"| {spp} | {rmse:.4f} | {s:.2f} |")
-        if reached is None and rmse < 0.05:
-            reached = spp
+        row = []
+        for reuse in ("4", "1"):
+            img, s = render(scene, spp, 7 + spp, args.res, args.threads,
+                            ["-D", f"light_reuse={reuse}"])
+            rmse = np.sqrt(np.mean((img[mask] - r) ** 2)) / np.sqrt(np.mean(r ** 2))
+            row += [f"{rmse:.4f}", f"{s:.2f}"]
+            if reuse not in reached and rmse < 0.05:
+                reached[reuse] = spp
+        print(f"| {spp} | " + " | ".join(row) + " |")
         spp *= 2
     print()
-    print(f"spp to reach 5 % relative RMSE: {reached if reached else '> 256'}")
+    for reuse in ("4", "1"):
+        print(f"light_reuse {reuse}: spp to reach 5 % relative RMSE: "
+              f"{reached.get(reuse, '> 256')}")
     print()
 
 
@@ -129,7 +144,7 @@ def host():
            f"AVX-512F {'yes' if wide else 'no'}"
 
 
-def instructions_per_sample(scene, res, fsd):
+def instructions_per_sample(scene, res, fsd, extra=()):
     """Instructions callgrind counts inside BidirIntegrator::estimate per sample (16 spp, one
     thread, fixed seed: deterministic)."""
     spp = 16
@@ -138,7 +153,8 @@ def instructions_per_sample(scene, res, fsd):
         cmd = ["valgrind", "--tool=callgrind", f"--callgrind-out-file={log}",
                "--toggle-collect=*BidirIntegrator*estimate*", CLI, "render",
                os.path.join(ROOT, scene), "-o", out, "--spp", str(spp), "--seed", "3",
-               "--threads", "1", "--formats", "npy", "-D", f"res={res}", "-D", f"fsd={fsd}"]
+               "--threads", "1", "--formats", "npy", "-D", f"res={res}", "-D", f"fsd={fsd}",
+               *extra]
         subprocess.run(cmd, check=True, capture_output=True)
         # callgrind's header line "summary: N" is the total of the collected events.
         with open(log) as f:
@@ -151,13 +167,19 @@ def instructions(args):
     print(f"host: {host()}; callgrind, 16 spp, res {res}, one thread, inside "
           "BidirIntegrator::estimate")
     print()
-    print("| scene | FSD on, instructions/sample | FSD off | on / off |")
-    print("|---|---|---|---|")
+    print("| scene | light_reuse | FSD on, instructions/sample | FSD off | on / off |")
+    print("|---|---|---|---|---|")
     for name in ["scenes/fsd/fig8-double-slit.xml", "scenes/fsd/fig8-double-slit-dense.xml"]:
-        on = instructions_per_sample(name, res, "true")
-        off = instructions_per_sample(name, res, "false")
-        print(f"| {os.path.basename(name)} | {on / 1e3:.1f} k | {off / 1e3:.1f} k | "
-              f"{on / off:.2f} |")
+        for label, extra in LIGHT_REUSE_RUNS:
+            on = instructions_per_sample(name, res, "true", extra)
+            off = instructions_per_sample(name, res, "false", extra)
+            print(f"| {os.path.basename(name)} | {label} | {on / 1e3:.1f} k | {off / 1e3:.1f} k | "
+                  f"{on / off:.2f} |")
+
+
+# The scene's own light_reuse (4: four samples of a pixel share a light subpath), and one light
+# subpath per sample.
+LIGHT_REUSE_RUNS = [("4 (scene)", []), ("1", ["-D", "light_reuse=1"])]
 
 
 def cost(args):
@@ -169,25 +191,26 @@ def cost(args):
     print(f"host: {host()}; {args.cost_rounds} alternated pairs, {args.threads} thread(s), "
           f"res {args.res}")
     print()
-    print("| scene | FSD on µs/sample (median, min) | FSD off µs/sample (median, min) | on / off "
-          "(median of pairs; of medians) | rays/sample on, off | FSD lobes/sample |")
-    print("|---|---|---|---|---|---|")
+    print("| scene | light_reuse | FSD on µs/sample (median, min) | FSD off µs/sample (median, min) "
+          "| on / off (median of pairs; of medians) | rays/sample on, off | FSD lobes/sample |")
+    print("|---|---|---|---|---|---|---|")
     for name in ["scenes/fsd/fig8-double-slit.xml", "scenes/fsd/fig8-double-slit-dense.xml"]:
-        times = {"true": [], "false": []}
-        info = {}
-        for _ in range(args.cost_rounds):
-            for fsd, spp in [("true", args.cost_spp), ("false", 4 * args.cost_spp)]:
-                render(name, spp, 1, args.res, args.threads, ["-D", f"fsd={fsd}"])
-                times[fsd].append(render.last["us_per_sample"])
-                info[fsd] = render.last
-        on, off = info["true"], info["false"]
-        med = {k: float(np.median(v)) for k, v in times.items()}
-        pairs = float(np.median(np.array(times["true"]) / np.array(times["false"])))
-        print(f"| {os.path.basename(name)} | {med['true']:.1f}, {min(times['true']):.1f} | "
-              f"{med['false']:.1f}, {min(times['false']):.1f} | "
-              f"{pairs:.2f}; {med['true'] / med['false']:.2f} | "
-              f"{on['rays_per_sample']:.1f}, {off['rays_per_sample']:.1f} | "
-              f"{on['lobes_per_sample']:.3f} |")
+        for label, extra in LIGHT_REUSE_RUNS:
+            times = {"true": [], "false": []}
+            info = {}
+            for _ in range(args.cost_rounds):
+                for fsd, spp in [("true", args.cost_spp), ("false", 4 * args.cost_spp)]:
+                    render(name, spp, 1, args.res, args.threads, ["-D", f"fsd={fsd}", *extra])
+                    times[fsd].append(render.last["us_per_sample"])
+                    info[fsd] = render.last
+            on, off = info["true"], info["false"]
+            med = {k: float(np.median(v)) for k, v in times.items()}
+            pairs = float(np.median(np.array(times["true"]) / np.array(times["false"])))
+            print(f"| {os.path.basename(name)} | {label} | {med['true']:.1f}, "
+                  f"{min(times['true']):.1f} | {med['false']:.1f}, {min(times['false']):.1f} | "
+                  f"{pairs:.2f}; {med['true'] / med['false']:.2f} | "
+                  f"{on['rays_per_sample']:.1f}, {off['rays_per_sample']:.1f} | "
+                  f"{on['lobes_per_sample']:.3f} |")
 
 
 if __name__ == "__main__":

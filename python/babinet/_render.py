@@ -143,9 +143,12 @@ def plan_chunks(spp: int, chunk_spp: int) -> List[Tuple[int, int]]:
     return [(s, min(chunk_spp, spp - s)) for s in range(0, spp, chunk_spp)]
 
 
-def default_chunk_spp(spp: int) -> int:
-    """16 chunks (fewer when spp < 16): independent of the cluster, so the bits are too."""
-    return max(1, -(-spp // 16))
+def default_chunk_spp(spp: int, light_reuse: int = 1) -> int:
+    """16 chunks (fewer when spp < 16), rounded up to a multiple of the scene's ``light_reuse``
+    (so no chunk boundary cuts a group of samples sharing a light subpath, which would trace it
+    once per chunk): independent of the cluster, so the bits are too."""
+    chunk = max(1, -(-spp // 16))
+    return -(-chunk // light_reuse) * light_reuse
 
 
 def render_chunked(
@@ -160,7 +163,7 @@ def render_chunked(
     """Renders ``spp`` samples as :func:`plan_chunks` and merges them in chunk order: bitwise what
     :func:`babinet.distributed.render` returns for the same arguments."""
     spp = scene.sensors[sensor]["spp"] if spp is None else spp
-    chunk_spp = default_chunk_spp(spp) if chunk_spp is None else chunk_spp
+    chunk_spp = default_chunk_spp(spp, scene.light_reuse) if chunk_spp is None else chunk_spp
     return merge(
         render_partial(scene, sensor, count, seed, first, threads=threads)
         for first, count in plan_chunks(spp, chunk_spp)

@@ -298,24 +298,30 @@ class Scene:
         fsd_probability: float = 0.9,
         fsd_beam_sigma: float = 25.0,
         fsd_search_radius: float = 3.0,
+        light_reuse: int = 1,
     ) -> None:
         """Integrator settings: ``kind`` "path" (ray optics, the default), "ptracer" (light
         tracer) or "bdpt" (bidirectional, the FSD paper's choice); ``max_depth`` segments (−1
         unbounded; 1 = emitters seen directly), Russian roulette from ``rr_depth``,
         ``hide_emitters``. Free-space diffraction (``fsd``, default on for ptracer and bdpt, as
-        in XML): FSD probability, beam σ in wavelengths, search radius in σ (FSD §6)."""
+        in XML): FSD probability, beam σ in wavelengths, search radius in σ (FSD §6).
+        ``light_reuse`` (bdpt only): consecutive samples of a pixel that share one light
+        subpath (docs/transport.md §3)."""
         self._check_open()
         if rr_depth < 0:
             raise ValueError(f"rr_depth must be ≥ 0, got {rr_depth}")
+        if light_reuse < 1:
+            raise ValueError(f"light_reuse must be ≥ 1, got {light_reuse}")
         on = (kind != "path") if fsd is None else bool(fsd)
         self._builder.set_integrator(  # type: ignore[union-attr]
             int(max_depth), int(rr_depth), bool(hide_emitters), str(kind), on,
             float(fsd_probability), float(fsd_beam_sigma), float(fsd_search_radius),
+            int(light_reuse),
         )
         self._record(
             "set_integrator", max_depth=max_depth, rr_depth=rr_depth, hide_emitters=hide_emitters,
             kind=kind, fsd=fsd, fsd_probability=fsd_probability, fsd_beam_sigma=fsd_beam_sigma,
-            fsd_search_radius=fsd_search_radius,
+            fsd_search_radius=fsd_search_radius, light_reuse=light_reuse,
         )
 
     def _check_open(self) -> None:
@@ -336,6 +342,12 @@ class Scene:
     def sensors(self) -> List[Dict[str, Any]]:
         """Per sensor: id, kind, width, height, wavelength_nm (None = RGB), measure, spp, seed."""
         return self._native_scene().sensors()
+
+    @property
+    def light_reuse(self) -> int:
+        """Consecutive samples of a pixel that share one light subpath (BDPT's ``light_reuse``;
+        1 for the other integrators). Chunked renders keep chunks on its multiples."""
+        return self._native_scene().light_reuse
 
     @property
     def caveats(self) -> List[str]:

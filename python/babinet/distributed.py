@@ -72,7 +72,8 @@ def render(
     if not 0 <= sensor < len(sensors):
         raise ValueError(f"sensor {sensor} does not exist: the scene has {len(sensors)}")
     spp = sensors[sensor]["spp"] if spp is None else int(spp)
-    chunk_spp = default_chunk_spp(spp) if chunk_spp is None else int(chunk_spp)
+    chunk_spp = (default_chunk_spp(spp, scene.light_reuse) if chunk_spp is None
+                 else int(chunk_spp))
     chunks = plan_chunks(spp, chunk_spp)
 
     [remote_scene] = client.scatter([scene], broadcast=True)

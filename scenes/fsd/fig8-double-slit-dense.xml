@@ -8,10 +8,14 @@
     <default name="spp" value="64"/>
     <default name="res" value="256"/>
     <default name="max_depth" value="6"/>
+    <!-- light_reuse: consecutive samples of a pixel sharing one light subpath (and its
+         FSD lobe at the slits); 1 = one each. docs/transport.md §3. -->
+    <default name="light_reuse" value="4"/>
 
     <integrator type="bdpt">
         <integer name="max_depth" value="$max_depth"/>
         <boolean name="fsd" value="$fsd"/>
+        <integer name="light_reuse" value="$light_reuse"/>
     </integrator>
 
     <!-- Irradiance on the right wall: column = wall local x (world +z), row = local y, top = +y. -->

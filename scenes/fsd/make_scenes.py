@@ -468,9 +468,28 @@ def ply_shape(sid, filename, bsdf):
     )
 
 
-def header(comment, film_wavelength=True, spp=64):
+# Consecutive samples of a pixel sharing one light subpath (bdpt `light_reuse`), set in the
+# double-slit boxes only: there nearly every light subpath builds the slits' FSD lobe and the
+# pattern's noise comes from the sensor point in the pixel, so 4 sensor points per lobe kept the
+# pattern's error (×0.93–1.08 in MSE at 8–128 spp) for 0.59× the instructions. On the ring and
+# the 30° single slit the MSE grew ×1.5 and ×1.9, no gain: they keep 1 (docs/transport.md §3,
+# docs/performance.md "Seventeenth pass").
+LIGHT_REUSE = 4
+
+
+def header(comment, film_wavelength=True, spp=64, light_reuse=None):
     film_wl = (
         '\n            <string name="wavelength" value="550nm"/>' if film_wavelength else ""
+    )
+    reuse_default = (
+        "\n    <!-- light_reuse: consecutive samples of a pixel sharing one light subpath (and its\n"
+        "         FSD lobe at the slits); 1 = one each. docs/transport.md §3. -->\n"
+        f'    <default name="light_reuse" value="{light_reuse}"/>'
+        if light_reuse
+        else ""
+    )
+    reuse_param = (
+        '\n        <integer name="light_reuse" value="$light_reuse"/>' if light_reuse else ""
     )
     return f"""<?xml version="1.0" encoding="utf-8"?>
 <!-- {comment}
@@ -479,11 +498,11 @@ def header(comment, film_wavelength=True, spp=64):
     <default name="fsd" value="true"/>
     <default name="spp" value="{spp}"/>
     <default name="res" value="256"/>
-    <default name="max_depth" value="6"/>
+    <default name="max_depth" value="6"/>{reuse_default}
 
     <integrator type="bdpt">
         <integer name="max_depth" value="$max_depth"/>
-        <boolean name="fsd" value="$fsd"/>
+        <boolean name="fsd" value="$fsd"/>{reuse_param}
     </integrator>
 
     <!-- Irradiance on the right wall: column = wall local x (world +z), row = local y, top = +y. -->
@@ -521,9 +540,9 @@ SCREEN_BSDF = (
 )
 
 
-def box_scene(comment, screen_ply, light_origin, light_target, dense=None):
+def box_scene(comment, screen_ply, light_origin, light_target, dense=None, light_reuse=None):
     return (
-        header(comment)
+        header(comment, light_reuse=light_reuse)
         + "\n"
         + spot(light_origin, light_target)
         + "\n"
@@ -604,6 +623,7 @@ def main():
                 ply,
                 light,
                 centre,
+                light_reuse=LIGHT_REUSE if name == "double-slit" else None,
             )
         )
         written.append(xml)
@@ -670,6 +690,7 @@ def main():
             light,
             centre,
             dense,
+            light_reuse=LIGHT_REUSE,
         )
     )
     written.append(xml)

@@ -176,8 +176,9 @@ def plane_pixel_means(intensity, h, size, n, sub=32):
     return e.reshape(n, sub, n, sub).mean(axis=(1, 3))
 
 
-@pytest.mark.parametrize("kind", ["path", "ptracer", "bdpt"])
-def test_irradiance_plane_and_meter_match_the_inverse_square_law(kind):
+@pytest.mark.parametrize("kind,light_reuse",
+                         [("path", 1), ("ptracer", 1), ("bdpt", 1), ("bdpt", 4)])
+def test_irradiance_plane_and_meter_match_the_inverse_square_law(kind, light_reuse):
     intensity, h, size, n = 2.5, 1.0, 0.6, 5
     s = babinet.Scene()
     # A black floor far below.
@@ -193,7 +194,7 @@ def test_irradiance_plane_and_meter_match_the_inverse_square_law(kind):
     s.add_irradiance_plane((0, 0, 0), (0, 0, 1), (0, 1, 0), (size, size), n, n,
                            wavelength_nm=500, spp=spp)
     s.add_irradiance_meter(meter, n, n, wavelength_nm=500, spp=spp)
-    s.set_integrator(kind=kind)
+    s.set_integrator(kind=kind, light_reuse=light_reuse)
     plane, on_quad = s.render_all(seed=4)
     # path and bdpt connect each pixel's own sensor point to the light (exact up to the pixel
     # integral); the light tracer splats one random sensor point per light path: ≈ 3 % noise
@@ -215,6 +216,10 @@ def test_set_integrator_and_sensors_reject_bad_values():
         s.set_integrator(kind="path", fsd=True)
     with pytest.raises(ValueError, match="fsd_probability"):
         s.set_integrator(kind="bdpt", fsd_probability=1.5)
+    with pytest.raises(ValueError, match="light_reuse"):
+        s.set_integrator(kind="bdpt", light_reuse=0)
+    with pytest.raises(ValueError, match="light_reuse"):
+        s.set_integrator(kind="ptracer", light_reuse=4)
     with pytest.raises(ValueError, match="size"):
         s.add_irradiance_plane((0, 0, 0), (0, 0, 1), size=(0.0, 1.0))
     with pytest.raises(ValueError, match="parallel"):

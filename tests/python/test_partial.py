@@ -67,3 +67,30 @@ def test_film_resolves_empty_pixels_to_zero(scene):
     film.counts[0, 0] = 0
     img = film.image()
     assert np.all(img[0, 0] == 0) and np.array_equal(img[1:], r.image[1:])
+
+
+def test_chunks_of_shared_light_subpaths_merge_to_the_full_render():
+    from babinet._render import default_chunk_spp
+
+    s = furnace(0.6, 0.5, wavelength_nm=None, spp=12)
+    s.set_integrator(kind="bdpt", max_depth=4, light_reuse=4)
+    assert s.light_reuse == 4
+    # Default chunks keep whole groups of four samples; a chunk of 5 cuts them, which only
+    # retraces the same light subpaths.
+    assert default_chunk_spp(100) == 7 and default_chunk_spp(100, 4) == 8
+    full = s.render(spp=12, seed=4)
+    chunked = babinet.render_chunked(s, spp=12, chunk_spp=5, seed=4)
+    np.testing.assert_allclose(chunked.film.sums, full.film.sums, rtol=1e-12, atol=0)
+    assert full.image.mean() > 0
+    s.set_integrator(kind="ptracer")
+    assert s.light_reuse == 1
+
+
+def test_shared_light_subpaths_keep_the_furnace():
+    # BDPT inside a closed emitting box (albedo 0.5, Le 0.7): Le/(1 − albedo) = 1.4 everywhere,
+    # with four samples per light subpath as with one.
+    s = furnace(0.5, 0.7, spp=32)
+    s.set_integrator(kind="bdpt", max_depth=-1, light_reuse=4)
+    img = s.render(seed=5).image
+    sem = img.std(ddof=1) / np.sqrt(img.size)
+    assert abs(img.mean() - 1.4) < 4 * sem + 0.01 * 1.4, (img.mean(), sem)

@@ -425,8 +425,9 @@ impl SceneBuilder {
     /// Integrator settings. `kind`: "path" (ray optics), "ptracer" (light tracer) or "bdpt";
     /// `max_depth` (−1 unbounded), Russian roulette from `rr_depth`, `hide_emitters` (path
     /// only). Free-space diffraction (`fsd`, ptracer and bdpt only) with its probability, beam
-    /// σ in wavelengths and search radius in σ (FSD §6 defaults 0.9, 25, 3).
-    #[pyo3(signature = (max_depth, rr_depth, hide_emitters, kind, fsd, fsd_probability, fsd_beam_sigma, fsd_search_radius))]
+    /// σ in wavelengths and search radius in σ (FSD §6 defaults 0.9, 25, 3). `light_reuse`
+    /// (bdpt only): consecutive samples of a pixel that share one light subpath.
+    #[pyo3(signature = (max_depth, rr_depth, hide_emitters, kind, fsd, fsd_probability, fsd_beam_sigma, fsd_search_radius, light_reuse=1))]
     #[allow(clippy::too_many_arguments)]
     fn set_integrator(
         &mut self,
@@ -438,6 +439,7 @@ impl SceneBuilder {
         fsd_probability: f64,
         fsd_beam_sigma: f64,
         fsd_search_radius: f64,
+        light_reuse: u32,
     ) -> PyResult<()> {
         if max_depth < -1 {
             return Err(value_error(format!(
@@ -470,6 +472,15 @@ impl SceneBuilder {
         if let Err(why) = babinet::integrators::check_search_radius(fsd_search_radius) {
             return Err(value_error(format!("fsd_search_radius {why}")));
         }
+        let max_reuse = babinet::integrators::bdpt::MAX_LIGHT_REUSE;
+        if !(1..=max_reuse).contains(&light_reuse)
+            || (light_reuse > 1 && kind != IntegratorKind::Bdpt)
+        {
+            return Err(value_error(format!(
+                "light_reuse {light_reuse}: must lie in [1, {max_reuse}], and exceed 1 only for \
+                 kind 'bdpt'"
+            )));
+        }
         self.integrator = IntegratorDesc {
             kind,
             max_depth,
@@ -481,6 +492,7 @@ impl SceneBuilder {
                 beam_sigma_wavelengths: fsd_beam_sigma,
                 search_radius_sigmas: fsd_search_radius,
             },
+            light_reuse,
         };
         Ok(())
     }

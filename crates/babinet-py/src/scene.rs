@@ -74,6 +74,16 @@ impl Scene {
         self.inner.emitters.len()
     }
 
+    /// Consecutive samples of a pixel that share one light subpath (BDPT's `light_reuse`; 1 for
+    /// every other integrator): sample ranges that start and end on its multiples keep the reuse.
+    #[getter]
+    fn light_reuse(&self) -> u32 {
+        match self.inner.integrator.kind {
+            babinet::scene::IntegratorKind::Bdpt => self.inner.integrator.light_reuse.max(1),
+            _ => 1,
+        }
+    }
+
     /// What the scene's integrator cannot render here (e.g. caveats of the path tracer with
     /// point lights and mirrors), one sentence each; empty when nothing is known to be missing.
     #[getter]

@@ -79,11 +79,13 @@ fn the_double_slit_diffracts_only_with_fsd_on() {
 
 #[test]
 fn bidirectional_renders_count_rays_and_fsd_lobes() {
-    // Every light subpath of the Fig. 8 double slit meets the slits: ≥ 1 lobe per sample with
-    // FSD on (light side), none with it off; at least the camera subpath's first ray per sample.
+    // Every light subpath of the Fig. 8 double slit meets the slits: ≥ 1 lobe per light subpath
+    // with FSD on (light side), none with it off; at least the camera subpath's first ray per
+    // sample. With one light subpath per sample (light_reuse 1), ≥ 1 lobe per sample.
     let path = scenes_dir().join("fig8-double-slit.xml");
     for (fsd, lobes) in [("true", true), ("false", false)] {
-        let (_, stats) = render_with_stats(&path, &[("res", "8"), ("fsd", fsd)], 2);
+        let defines = [("res", "8"), ("fsd", fsd), ("light_reuse", "1")];
+        let (_, stats) = render_with_stats(&path, &defines, 2);
         assert!(stats.rays >= stats.samples, "{fsd}: {stats:?}");
         if lobes {
             assert!(stats.fsd_lobes >= stats.samples * 9 / 10, "{stats:?}");
@@ -91,4 +93,10 @@ fn bidirectional_renders_count_rays_and_fsd_lobes() {
             assert_eq!(stats.fsd_lobes, 0, "{stats:?}");
         }
     }
+    // The scene's own light_reuse 4: four samples share each light subpath and its lobe at the
+    // slits, so the lobes built fall to about a quarter per sample (plus the camera side's
+    // ≈ 0.2 at connection ends near the screen's border).
+    let (_, stats) = render_with_stats(&path, &[("res", "8")], 8);
+    assert!(stats.fsd_lobes >= stats.samples / 4 * 9 / 10, "{stats:?}");
+    assert!(stats.fsd_lobes < stats.samples * 6 / 10, "{stats:?}");
 }

@@ -9,7 +9,8 @@
 //!   FSD added its lobe without taking the material's share, the flux would exceed Φ by the
 //!   diffracted power: +0.7 % for BDPT here (measured by disabling the share). Tolerance
 //!   0.5 %: three seeds gave −0.07 … +0.23 % (BDPT) and −0.3 … +0.2 % (light tracer).
-//!   BDPT with FSD off and the light tracer with FSD on are checked the same way.
+//!   BDPT with FSD off, the light tracer with FSD on, and BDPT with four samples sharing each
+//!   light subpath (`light_reuse`, at 4× the samples) are checked the same way.
 //! - **Early exit.** A closed box seen from inside has no diffracting edge (every triangle faces
 //!   away from light inside it): BDPT with FSD on and off give bitwise-identical films.
 
@@ -102,11 +103,15 @@ fn flux_through_a_closed_surface_equals_the_emitted_power_with_fsd_on() {
         ([0.0, 0.0, half], "0,1,0"),
         ([0.0, 0.0, -half], "0,1,0"),
     ];
-    let mut flux = [0.0; 3];
-    for (k, (integrator, fsd)) in [("bdpt", "true"), ("bdpt", "false"), ("ptracer", "true")]
-        .iter()
-        .enumerate()
-    {
+    let mut flux = [0.0; 4];
+    // (integrator, fsd, light_reuse): BDPT with four samples sharing each light subpath too.
+    let runs = [
+        ("bdpt", "true", 1),
+        ("bdpt", "false", 1),
+        ("ptracer", "true", 1),
+        ("bdpt", "true", 4),
+    ];
+    for (k, (integrator, fsd, reuse)) in runs.iter().enumerate() {
         for (i, (c, up)) in faces.iter().enumerate() {
             let xml = format!(
                 r#"<scene version="3.0.0">
@@ -127,22 +132,24 @@ fn flux_through_a_closed_surface_equals_the_emitted_power_with_fsd_on() {
                 // The face behind the screen gets the direct beam through the hole, a spot of
                 // 10⁻⁴ of its area: fine pixels stratify the sensor point over it.
                 res = if c[2] > 0.0 { 192 } else { 32 },
-                fsdparam = if *integrator == "path" {
-                    String::new()
-                } else {
-                    format!("<boolean name=\"fsd\" value=\"{fsd}\"/>")
+                fsdparam = match (*integrator, reuse) {
+                    ("bdpt", r) if *r > 1 => format!(
+                        "<boolean name=\"fsd\" value=\"{fsd}\"/><integer name=\"light_reuse\" value=\"{r}\"/>"
+                    ),
+                    _ => format!("<boolean name=\"fsd\" value=\"{fsd}\"/>"),
                 },
                 ply = ply.display(),
                 cx = c[0],
                 cy = c[1],
                 cz = c[2],
             );
-            let scene = load(&xml, &format!("flux-{integrator}-{fsd}-{i}"), &[]);
+            let scene = load(&xml, &format!("flux-{integrator}-{fsd}-{reuse}-{i}"), &[]);
             // The light tracer splats one sensor point per light subpath: its flux is about 2×
             // noisier per sample than BDPT's (σ ≈ 0.35 % of Φ per run at BDPT's counts over six
             // seeds, against the 0.5 % tolerance). 4× the samples halve that, so the assertion
             // holds with ≈ 3σ margin for any seed, not just the one a change happens to draw.
-            let boost = if *integrator == "ptracer" { 4 } else { 1 };
+            // Shared light subpaths: as many distinct ones as plain BDPT traces.
+            let boost = if *integrator == "ptracer" { 4 } else { *reuse };
             let spp = boost * if c[2] > 0.0 { 4 } else { 16 };
             flux[k] += mean(&scene, spp) * (2.0 * half) * (2.0 * half);
         }
@@ -150,10 +157,12 @@ fn flux_through_a_closed_surface_equals_the_emitted_power_with_fsd_on() {
     // Φ = 2πI(1 − cos θ_c) for a uniform cone.
     let power = 2.0 * PI * intensity * (1.0 - cutoff_deg.to_radians().cos());
     eprintln!("flux {flux:?}, emitted {power:.5}");
-    for (f, what) in flux
-        .iter()
-        .zip(["BDPT, FSD on", "BDPT, FSD off", "light tracer, FSD on"])
-    {
+    for (f, what) in flux.iter().zip([
+        "BDPT, FSD on",
+        "BDPT, FSD off",
+        "light tracer, FSD on",
+        "BDPT, FSD on, light_reuse 4",
+    ]) {
         assert!(
             (f / power - 1.0).abs() < 0.005,
             "{what}: flux {f} vs emitted {power}"

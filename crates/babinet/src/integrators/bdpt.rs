@@ -37,6 +37,10 @@ use crate::sensors::{PerspectiveCamera, PlaneSensor, Sensor};
 use crate::spectrum::SpectralMeasure;
 use glam::DVec3;
 
+/// Largest `light_reuse`: far beyond any useful group (the samples of a group share one light
+/// subpath, so its share of the variance falls only with the number of groups).
+pub const MAX_LIGHT_REUSE: u32 = 1 << 16;
+
 /// Relative shortening of connection rays (as in the path tracer).
 const SHADOW_EPSILON: f64 = 1e-3;
 /// Largest Russian-roulette survival probability (Mitsuba 3's 0.95).
@@ -278,6 +282,36 @@ pub struct BidirScratch {
     /// left the scene, or the Dirac continuation of a last vertex at the length limit — what
     /// t = 0 needs beyond the stored vertices ([`LightTail`]).
     tail: Option<LightTail>,
+    /// The group whose shared light subpath `light` and `tail` hold
+    /// ([`LightSubpath::Shared`]); `None` after a light subpath of a sample's own.
+    light_group: Option<LightGroup>,
+}
+
+/// What a shared light subpath is a function of (with the scene): a scratch holding another
+/// group's subpath — another pixel, seed or wavelength — traces anew.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub struct LightGroup {
+    pub seed: u64,
+    pub pixel: u64,
+    /// ⌊sample index / light_reuse⌋.
+    pub group: u64,
+    /// The group's wavelength (`f64::to_bits`).
+    pub lambda_bits: u64,
+}
+
+/// Where a sample's light subpath comes from (`light_reuse`, docs/transport.md §3).
+#[derive(Debug, Clone)]
+pub enum LightSubpath {
+    /// Traced after the camera subpath from the sample's own stream (`light_reuse` 1).
+    Own,
+    /// Shared by the consecutive samples of one group of a pixel: traced from `stream` on the
+    /// first sample of group `key` the scratch meets, kept for the rest. `stream` must be a
+    /// function of `key` alone, so renders stay reproducible whatever the thread count or the
+    /// split of samples into passes and ranges.
+    Shared {
+        key: LightGroup,
+        stream: SampleStream,
+    },
 }
 
 /// A light-subpath segment after its last vertex (for t = 0 only: no vertex is stored for it).
@@ -327,6 +361,16 @@ impl BidirIntegrator {
         }
     }
 
+    /// Consecutive samples of a pixel that share a light subpath (1 for the light tracer,
+    /// whose samples are nothing but their light subpaths).
+    pub fn light_reuse(&self) -> u32 {
+        if self.light_only {
+            1
+        } else {
+            self.settings.light_reuse.max(1)
+        }
+    }
+
     fn fsd(&self) -> &FsdSettings {
         &self.settings.fsd
     }
@@ -359,6 +403,7 @@ impl BidirIntegrator {
         lambda: f64,
         measure: SpectralMeasure,
         rng: &mut SampleStream,
+        light_subpath: LightSubpath,
         scratch: &mut BidirScratch,
         splats: &mut Vec<Splat>,
     ) -> f64 {
@@ -373,15 +418,29 @@ impl BidirIntegrator {
         };
         let mut light = std::mem::take(&mut scratch.light);
         let mut camera = std::mem::take(&mut scratch.camera);
-        light.clear();
         camera.clear();
         let value = if self.light_only {
+            light.clear();
+            scratch.light_group = None;
             self.trace_light(scene, sp, rng, scratch, &mut light);
             self.splat_light_subpath(scene, sensor, sp, rng, &light, splats, scratch);
             0.0
         } else {
             self.trace_camera(scene, sensor, pixel, sp, rng, scratch, &mut camera);
-            self.trace_light(scene, sp, rng, scratch, &mut light);
+            match light_subpath {
+                LightSubpath::Own => {
+                    light.clear();
+                    scratch.light_group = None;
+                    self.trace_light(scene, sp, rng, scratch, &mut light);
+                }
+                LightSubpath::Shared { key, mut stream } => {
+                    if scratch.light_group != Some(key) {
+                        light.clear();
+                        self.trace_light(scene, sp, &mut stream, scratch, &mut light);
+                        scratch.light_group = Some(key);
+                    }
+                }
+            }
             self.connect_all(scene, sensor, sp, rng, &light, &camera, splats, scratch)
         };
         if let Sensor::Plane(ps) = sensor {

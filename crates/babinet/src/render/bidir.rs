@@ -10,7 +10,7 @@
 
 use super::{stratified_wavelength_u, ProgressFn, RenderOutput, RenderStats, TARGET_PASSES};
 use crate::error::{Error, Result};
-use crate::integrators::bdpt::{BidirIntegrator, BidirScratch, Splat};
+use crate::integrators::bdpt::{BidirIntegrator, BidirScratch, LightGroup, LightSubpath, Splat};
 use crate::rng::SampleStream;
 use crate::scene::Scene;
 use crate::sensors::{Sensor, SensorDesc};
@@ -18,6 +18,11 @@ use crate::spectrum::WavelengthSampler;
 use rayon::prelude::*;
 use std::sync::atomic::{AtomicBool, AtomicU64, Ordering};
 use std::time::Instant;
+
+/// Sample-index bit of the shared light subpaths' streams: (seed, pixel, bit | group) never
+/// meets a sample's own stream (seed, pixel, s) for s < 2⁶³, nor the wavelength key (u64::MAX
+/// would need 2⁶³ − 1 groups).
+const SHARED_LIGHT_SUBPATH: u64 = 1 << 63;
 
 /// One row's results of one pass.
 struct RowResult {
@@ -60,6 +65,9 @@ pub(super) fn render_bidirectional(
     }
     let setup_seconds = setup.elapsed().as_secs_f64();
     let start = Instant::now();
+    let reuse = u64::from(integrator.light_reuse());
+    // Passes hold whole light-reuse groups (a group split over passes traces its light subpath
+    // once per pass: the same subpath, so the film is unchanged, but the reuse is lost).
     let pass_spp = spp.div_ceil(TARGET_PASSES).max(1);
     let mut next = 0u32;
     let mut interrupted = false;
@@ -68,8 +76,11 @@ pub(super) fn render_bidirectional(
             interrupted = true;
             break;
         }
-        let count = pass_spp.min(spp - next);
         let first = options.first_sample + next as u64;
+        // A pass ends on a group boundary (counted from sample 0), also when the range starts
+        // inside a group: only the range's own ends can cut a group.
+        let end = (first + u64::from(pass_spp)).next_multiple_of(reuse);
+        let count = ((end - first) as u32).min(spp - next);
         let rows: Vec<Option<RowResult>> = pool.install(|| {
             (0..height)
                 .into_par_iter()
@@ -87,7 +98,28 @@ pub(super) fn render_bidirectional(
                         let pixel = y as u64 * width as u64 + x as u64;
                         for s in first..first + count as u64 {
                             let mut rng = SampleStream::new(seed, pixel, s);
-                            let wl = wavelengths.sample(stratified_wavelength_u(seed, pixel, s));
+                            // Samples of one light-reuse group share the light subpath and so
+                            // its wavelength (stratified over the groups).
+                            let group = s / reuse;
+                            let wl =
+                                wavelengths.sample(stratified_wavelength_u(seed, pixel, group));
+                            let light_subpath = if reuse == 1 {
+                                LightSubpath::Own
+                            } else {
+                                LightSubpath::Shared {
+                                    key: LightGroup {
+                                        seed,
+                                        pixel,
+                                        group,
+                                        lambda_bits: wl.lambda.to_bits(),
+                                    },
+                                    stream: SampleStream::new(
+                                        seed,
+                                        pixel,
+                                        SHARED_LIGHT_SUBPATH | group,
+                                    ),
+                                }
+                            };
                             splats.clear();
                             let value = integrator.estimate(
                                 scene,
@@ -96,6 +128,7 @@ pub(super) fn render_bidirectional(
                                 wl.lambda,
                                 wl.measure,
                                 &mut rng,
+                                light_subpath,
                                 scratch,
                                 &mut splats,
                             );

@@ -55,6 +55,9 @@ pub struct IntegratorDesc {
     pub hide_emitters: bool,
     /// Free-space diffraction (FSD paper) at light-subpath vertices; `ptracer` and `bdpt` only.
     pub fsd: crate::integrators::FsdSettings,
+    /// `bdpt`: consecutive samples of a pixel that share one light subpath (≥ 1; 1 = each
+    /// sample traces its own). docs/transport.md §3, "Light-subpath reuse".
+    pub light_reuse: u32,
 }
 
 impl Default for IntegratorDesc {
@@ -65,6 +68,7 @@ impl Default for IntegratorDesc {
             rr_depth: 5,
             hide_emitters: false,
             fsd: crate::integrators::FsdSettings::disabled(),
+            light_reuse: 1,
         }
     }
 }

@@ -6,6 +6,7 @@
 
 use super::properties::Props;
 use crate::error::Result;
+use crate::integrators::bdpt::MAX_LIGHT_REUSE;
 use crate::integrators::FsdSettings;
 use crate::scene::{IntegratorDesc, IntegratorKind};
 
@@ -22,6 +23,7 @@ fn common(p: &mut Props<'_>, kind: IntegratorKind) -> Result<IntegratorDesc> {
         rr_depth,
         hide_emitters,
         fsd: FsdSettings::disabled(),
+        light_reuse: d.light_reuse,
     })
 }
 
@@ -71,5 +73,11 @@ pub(crate) fn ptracer<'a>(p: &mut Props<'a>) -> Result<IntegratorDesc> {
 pub(crate) fn bdpt<'a>(p: &mut Props<'a>) -> Result<IntegratorDesc> {
     let mut d = common(p, IntegratorKind::Bdpt)?;
     d.fsd = fsd(p)?;
+    d.light_reuse = p.integer_in(
+        "light_reuse",
+        i64::from(d.light_reuse),
+        1,
+        i64::from(MAX_LIGHT_REUSE),
+    )? as u32;
     Ok(d)
 }
