@@ -66,8 +66,6 @@ pub(super) fn render_bidirectional(
     let setup_seconds = setup.elapsed().as_secs_f64();
     let start = Instant::now();
     let reuse = u64::from(integrator.light_reuse());
-    // Passes hold whole light-reuse groups (a group split over passes traces its light subpath
-    // once per pass: the same subpath, so the film is unchanged, but the reuse is lost).
     let pass_spp = spp.div_ceil(TARGET_PASSES).max(1);
     let mut next = 0u32;
     let mut interrupted = false;
@@ -77,8 +75,10 @@ pub(super) fn render_bidirectional(
             break;
         }
         let first = options.first_sample + next as u64;
-        // A pass ends on a group boundary (counted from sample 0), also when the range starts
-        // inside a group: only the range's own ends can cut a group.
+        // A pass ends on a light-reuse group boundary (counted from sample 0), also when the
+        // range starts inside a group, so only the range's own ends can cut a group. (A cut
+        // group traces its light subpath once per piece: the same subpath, so the film is
+        // unchanged, but the reuse is lost.)
         let end = (first + u64::from(pass_spp)).next_multiple_of(reuse);
         let count = ((end - first) as u32).min(spp - next);
         let rows: Vec<Option<RowResult>> = pool.install(|| {
