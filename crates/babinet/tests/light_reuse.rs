@@ -11,6 +11,8 @@
 //! That shared subpaths estimate the right irradiance is checked against an independent
 //! reference, the emitted power, in `transport_energy.rs` (flux through a closed box).
 
+mod common;
+
 use babinet::render::{render, RenderOptions};
 use babinet::scene::{mitsuba, Scene};
 use std::sync::atomic::{AtomicBool, AtomicUsize, Ordering};
@@ -27,37 +29,7 @@ fn xml(integrator: &str, reuse: Option<&str>) -> String {
     let reuse = reuse.map_or(String::new(), |r| {
         format!(r#"<integer name="light_reuse" value="{r}"/>"#)
     });
-    // The sheet as four rectangles' worth of triangles around the hole, one welded mesh.
-    let c = [-h, -a, a, h];
-    let mut verts = Vec::new();
-    for &y in &c {
-        for &x in &c {
-            verts.push(format!("{x:e} {y:e} 0"));
-        }
-    }
-    let mut faces = Vec::new();
-    for j in 0..3 {
-        for i in 0..3 {
-            if i == 1 && j == 1 {
-                continue;
-            }
-            let (p, q, r, s) = (
-                j * 4 + i,
-                j * 4 + i + 1,
-                (j + 1) * 4 + i + 1,
-                (j + 1) * 4 + i,
-            );
-            faces.push(format!("3 {p} {q} {r}"));
-            faces.push(format!("3 {p} {r} {s}"));
-        }
-    }
-    let ply = format!(
-        "ply\nformat ascii 1.0\nelement vertex {}\nproperty float x\nproperty float y\nproperty float z\nelement face {}\nproperty list uchar int vertex_indices\nend_header\n{}\n{}\n",
-        verts.len(),
-        faces.len(),
-        verts.join("\n"),
-        faces.join("\n")
-    );
+    let ply = common::sheet_with_hole_ply([-h, -a, a, h]);
     // Tests run in parallel: each scene gets a file of its own (rewriting a shared one while
     // another test parses it fails).
     let n = FILES.fetch_add(1, Ordering::Relaxed);

@@ -14,6 +14,8 @@
 //! - **Early exit.** A closed box seen from inside has no diffracting edge (every triangle faces
 //!   away from light inside it): BDPT with FSD on and off give bitwise-identical films.
 
+mod common;
+
 use babinet::render::{render, RenderOptions};
 use babinet::scene::{mitsuba, Scene};
 use std::f64::consts::PI;
@@ -50,36 +52,7 @@ fn mean(scene: &Scene, spp: u32) -> f64 {
 
 /// The screen: a 400λ square sheet in z = 0 with a 40λ square hole, as one welded grid mesh.
 fn screen_ply() -> String {
-    let c = [-200.0, -20.0, 20.0, 200.0];
-    let mut v = Vec::new();
-    for &y in &c {
-        for &x in &c {
-            v.push(format!("{:e} {:e} 0", x * LAMBDA, y * LAMBDA));
-        }
-    }
-    let mut f = Vec::new();
-    for j in 0..3 {
-        for i in 0..3 {
-            if i == 1 && j == 1 {
-                continue;
-            }
-            let (a, b, cc, d) = (
-                j * 4 + i,
-                j * 4 + i + 1,
-                (j + 1) * 4 + i + 1,
-                (j + 1) * 4 + i,
-            );
-            f.push(format!("3 {a} {b} {cc}"));
-            f.push(format!("3 {a} {cc} {d}"));
-        }
-    }
-    format!(
-        "ply\nformat ascii 1.0\nelement vertex {}\nproperty float x\nproperty float y\nproperty float z\nelement face {}\nproperty list uchar int vertex_indices\nend_header\n{}\n{}\n",
-        v.len(),
-        f.len(),
-        v.join("\n"),
-        f.join("\n")
-    )
+    common::sheet_with_hole_ply([-200.0, -20.0, 20.0, 200.0].map(|c| c * LAMBDA))
 }
 
 #[test]

@@ -45,3 +45,38 @@ pub fn sphere(r: f64, segments: u32) -> TriangleMesh {
         Transform::scale(DVec3::splat(r)).unwrap(),
     )
 }
+
+/// ASCII PLY of a sheet in z = 0 over the 3 × 3 grid of cells between the coordinates `c`
+/// (the same on both axes, increasing, metres) with the centre cell left open: a square sheet
+/// with a square hole, one welded mesh, wound with normals +z.
+pub fn sheet_with_hole_ply(c: [f64; 4]) -> String {
+    let mut v = Vec::new();
+    for &y in &c {
+        for &x in &c {
+            v.push(format!("{x:e} {y:e} 0"));
+        }
+    }
+    let mut f = Vec::new();
+    for j in 0..3 {
+        for i in 0..3 {
+            if i == 1 && j == 1 {
+                continue;
+            }
+            let (a, b, cc, d) = (
+                j * 4 + i,
+                j * 4 + i + 1,
+                (j + 1) * 4 + i + 1,
+                (j + 1) * 4 + i,
+            );
+            f.push(format!("3 {a} {b} {cc}"));
+            f.push(format!("3 {a} {cc} {d}"));
+        }
+    }
+    format!(
+        "ply\nformat ascii 1.0\nelement vertex {}\nproperty float x\nproperty float y\nproperty float z\nelement face {}\nproperty list uchar int vertex_indices\nend_header\n{}\n{}\n",
+        v.len(),
+        f.len(),
+        v.join("\n"),
+        f.join("\n")
+    )
+}
