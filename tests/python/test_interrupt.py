@@ -12,9 +12,13 @@ import numpy as np
 from conftest import CORNELL
 
 SCRIPT = r"""
-import sys, warnings
+import signal, sys, warnings
 import numpy as np
 import babinet
+
+# Python's own Ctrl-C handler, also where this runs as a background job of a shell without job
+# control, which starts it with SIGINT ignored (POSIX; Python then installs no handler).
+signal.signal(signal.SIGINT, signal.default_int_handler)
 
 scene = babinet.load_scene(sys.argv[1], spp=100000, resx=64, resy=64)
 state = {"started": False}
