@@ -31,6 +31,9 @@ The double-slit scenes share each light subpath among four consecutive samples o
 with one light subpath per sample (`-D light_reuse=1`), FSD on and off alike; the convergence
 table compares both against a light_reuse 1 reference.
 
+Error of shared light subpaths (`--reuse-error`): the pattern's MSE with light_reuse 4 and 1,
+each averaged over `--seeds` seeds (16; ≈ 3 min at res 48), against a light_reuse 1 reference.
+
 Prints a Markdown table; docs/performance.md records a run.
 """
 import argparse
@@ -78,10 +81,15 @@ def main():
     ap.add_argument("--cost-only", action="store_true", help="skip the convergence study")
     ap.add_argument("--instructions", action="store_true",
                     help="count instructions per sample with callgrind (valgrind) instead")
+    ap.add_argument("--reuse-error", action="store_true",
+                    help="the pattern's MSE with light_reuse 4 against 1, over --seeds seeds")
+    ap.add_argument("--seeds", type=int, default=16)
     args = ap.parse_args()
     subprocess.run(["cargo", "build", "--release", "-p", "babinet-cli"], cwd=ROOT, check=True)
     if args.instructions:
         return instructions(args)
+    if args.reuse_error:
+        return reuse_error(args)
     if not args.cost_only:
         convergence(args)
     cost(args)
@@ -99,9 +107,7 @@ def convergence(args):
     # central lobe are ray optics, not the FSD pattern.
     # The pattern: pixels where the reference exceeds 1 % of its largest off-centre value (the
     # dark rest of the wall only holds faint indirect light).
-    cols = np.arange(args.res)
-    off_centre = np.broadcast_to(np.abs(cols - (args.res - 1) / 2) > args.res / 32, ref.shape)
-    mask = off_centre & (ref > 0.01 * ref[off_centre].max())
+    mask = pattern_mask(ref, args.res)
     r = ref[mask]
     print(f"pattern: {mask.sum()} of {mask.size} pixels")
     print(f"reference: {args.ref_spp} spp at {args.res}x{args.res} in {ref_s:.1f} s")
@@ -127,6 +133,42 @@ def convergence(args):
         print(f"light_reuse {reuse}: spp to reach 5 % relative RMSE: "
               f"{reached.get(reuse, '> 256')}")
     print()
+
+
+def pattern_mask(ref, res):
+    """The bench's pattern: pixels above 1 % of the reference's largest off-centre value, the
+    central columns (the direct term through the slits) excluded."""
+    cols = np.arange(res)
+    off_centre = np.broadcast_to(np.abs(cols - (res - 1) / 2) > res / 32, ref.shape)
+    return off_centre & (ref > 0.01 * ref[off_centre].max())
+
+
+def reuse_error(args):
+    """Whether a sample that shares its light subpath is as good a sample: the double slit's
+    pattern MSE (relative to the reference's mean square) with light_reuse 4 and 1, each the
+    mean over --seeds seeds, against a light_reuse 1 reference. One seed's error scatters
+    widely, so single renders cannot compare them."""
+    scene = "scenes/fsd/fig8-double-slit.xml"
+    ref, _ = render(scene, args.ref_spp, 1_000_003, args.res, args.threads,
+                    ["-D", "light_reuse=1"])
+    mask = pattern_mask(ref, args.res)
+    r = ref[mask]
+    print(f"pattern: {mask.sum()} pixels; reference {args.ref_spp} spp (light_reuse 1); "
+          f"{args.seeds} seeds per cell, res {args.res}")
+    print()
+    print("| spp | MSE, light_reuse 1 | MSE, light_reuse 4 | ratio |")
+    print("|---|---|---|---|")
+    for spp in (8, 32, 128, 256):
+        mse = {}
+        for reuse in ("1", "4"):
+            errors = []
+            for seed in range(args.seeds):
+                img, _ = render(scene, spp, 100 + seed, args.res, args.threads,
+                                ["-D", f"light_reuse={reuse}"])
+                errors.append(np.mean((img[mask] - r) ** 2) / np.mean(r ** 2))
+            mse[reuse] = float(np.mean(errors))
+        print(f"| {spp} | {mse['1']:.4g} | {mse['4']:.4g} | {mse['4'] / mse['1']:.2f} |")
+    return 0
 
 
 def host():
