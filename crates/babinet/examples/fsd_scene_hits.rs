@@ -15,15 +15,13 @@
 //! hit, outside the timing: the cache state a render leaves between two lobes (its other work
 //! touches far less than the L2, so 32–256 KB, which evicts L1, is the render-like setting).
 
-use babinet::optics::fsd::{ApertureParams, ScreenFrame};
-use babinet::scene::{mitsuba, FsdRegionScratch, Scene};
-use glam::DVec3;
+use babinet::optics::fsd::ApertureParams;
+use babinet::scene::FsdRegionScratch;
 use std::time::Instant;
 
-/// The Fig. 8 screen plane and the spot footprint on it (scenes/fsd/make_scenes.py).
-const SCREEN_X: f64 = 0.00275;
-const FOOTPRINT_RADIUS: f64 = 14e-6;
-const WAVELENGTH: f64 = 550e-9;
+#[path = "support/spot_hits.rs"]
+mod spot_hits;
+use spot_hits::{footprint_points, frame, load_or_exit, Lcg, WAVELENGTH};
 
 fn main() {
     let mut args = std::env::args().skip(1);
@@ -36,34 +34,12 @@ fn main() {
         .map_or(0, |s| s.parse::<usize>().expect("THRASH_KB"))
         * 1024
         / 8;
-    let scene = match mitsuba::load_scene(path.as_ref(), &[]).and_then(Scene::new) {
-        Ok(s) => s,
-        Err(e) => {
-            eprintln!("{e}");
-            std::process::exit(1);
-        }
-    };
+    let scene = load_or_exit(&path);
     let params = ApertureParams::new(WAVELENGTH);
     let radius = 3.0 * params.beam_sigma;
     let mut scratch = FsdRegionScratch::new();
-    // A fixed LCG: the same points every run.
-    let mut state = 12_345u64;
-    let mut uniform = || {
-        state = state
-            .wrapping_mul(6_364_136_223_846_793_005)
-            .wrapping_add(1_442_695_040_888_963_407);
-        (state >> 11) as f64 / (1u64 << 53) as f64
-    };
-    let points: Vec<DVec3> = (0..n)
-        .map(|_| {
-            let (r, a) = (
-                FOOTPRINT_RADIUS * uniform().sqrt(),
-                std::f64::consts::TAU * uniform(),
-            );
-            DVec3::new(SCREEN_X, r * a.cos(), r * a.sin())
-        })
-        .collect();
-    let frame = |p: DVec3| ScreenFrame::new(p, DVec3::X, DVec3::Y);
+    let mut rng = Lcg::new();
+    let points = footprint_points(n, &mut rng);
     // Warm up: the sampling tables and the diffracting-edge index are built on first use.
     let _ = scene.fsd_lobe(frame(points[0]), params, radius, &mut scratch);
     let mut junk = vec![1u64; thrash_words];

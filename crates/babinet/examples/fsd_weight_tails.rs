@@ -17,14 +17,13 @@
 //! where the depth phases of that wall's edges agree and the lobe has a spike the planar edge
 //! proposals do not cover.
 
-use babinet::optics::fsd::{ApertureParams, ScreenFrame};
-use babinet::scene::{mitsuba, FsdRegionScratch, Scene};
+use babinet::optics::fsd::ApertureParams;
+use babinet::scene::FsdRegionScratch;
 use glam::DVec3;
 
-/// The Fig. 8 screen plane and the spot footprint on it (scenes/fsd/make_scenes.py).
-const SCREEN_X: f64 = 0.00275;
-const FOOTPRINT_RADIUS: f64 = 14e-6;
-const WAVELENGTH: f64 = 550e-9;
+#[path = "support/spot_hits.rs"]
+mod spot_hits;
+use spot_hits::{footprint_points, frame, load_or_exit, Lcg, WAVELENGTH};
 
 fn main() {
     let mut args = std::env::args().skip(1);
@@ -32,34 +31,12 @@ fn main() {
         .next()
         .unwrap_or_else(|| "scenes/fsd/fig8-double-slit.xml".into());
     let n: usize = args.next().map_or(200, |s| s.parse().expect("N"));
-    let scene = match mitsuba::load_scene(path.as_ref(), &[]).and_then(Scene::new) {
-        Ok(s) => s,
-        Err(e) => {
-            eprintln!("{e}");
-            std::process::exit(1);
-        }
-    };
+    let scene = load_or_exit(&path);
     let params = ApertureParams::new(WAVELENGTH);
     let radius = 3.0 * params.beam_sigma;
     let mut scratch = FsdRegionScratch::new();
-    // A fixed LCG: the same points every run.
-    let mut state = 12_345u64;
-    let mut uniform = || {
-        state = state
-            .wrapping_mul(6_364_136_223_846_793_005)
-            .wrapping_add(1_442_695_040_888_963_407);
-        (state >> 11) as f64 / (1u64 << 53) as f64
-    };
-    let points: Vec<DVec3> = (0..n)
-        .map(|_| {
-            let (r, a) = (
-                FOOTPRINT_RADIUS * uniform().sqrt(),
-                std::f64::consts::TAU * uniform(),
-            );
-            DVec3::new(SCREEN_X, r * a.cos(), r * a.sin())
-        })
-        .collect();
-    let frame = |p: DVec3| ScreenFrame::new(p, DVec3::X, DVec3::Y);
+    let mut rng = Lcg::new();
+    let points = footprint_points(n, &mut rng);
     let per: usize = std::env::var("PER")
         .ok()
         .map_or(5000, |s| s.parse().expect("PER: samples per lobe"));
@@ -73,7 +50,7 @@ fn main() {
         built += 1;
         for _ in 0..per {
             // A None draw (ξ = 0, measure zero) is a zero-weight sample of the estimator.
-            let w = match lobe.sample([uniform(), uniform(), uniform()]) {
+            let w = match lobe.sample([rng.uniform(), rng.uniform(), rng.uniform()]) {
                 Some(s) => {
                     if worst.as_ref().is_none_or(|w| s.weight > w.weight) {
                         worst = Some(Worst {
